@@ -1,0 +1,101 @@
+#include "cli.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace hybridnav::cli {
+
+Args& Args::option(const std::string& name, const std::string& help, std::string fallback) {
+  specs_[name] = {help, std::move(fallback), true};
+  order_.push_back(name);
+  return *this;
+}
+
+Args& Args::flag(const std::string& name, const std::string& help) {
+  specs_[name] = {help, "", false};
+  order_.push_back(name);
+  return *this;
+}
+
+void Args::parse(int argc, char** argv, int first) {
+  for (int k = first; k < argc; ++k) {
+    std::string a = argv[k];
+    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
+    std::string name = a.substr(2), value;
+    const auto eq = name.find('=');
+    const bool inline_value = eq != std::string::npos;
+    if (inline_value) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+    }
+    const auto it = specs_.find(name);
+    if (it == specs_.end()) throw UsageError("unknown option --" + name);
+    if (it->second.takes_value && !inline_value) {
+      if (k + 1 >= argc) throw UsageError("option --" + name + " needs a value");
+      value = argv[++k];
+    } else if (!it->second.takes_value && inline_value) {
+      throw UsageError("option --" + name + " takes no value");
+    }
+    values_[name] = value;
+  }
+}
+
+bool Args::has(const std::string& name) const {
+  return values_.count(name) > 0;
+}
+
+std::string Args::get(const std::string& name) const {
+  const auto it = values_.find(name);
+  if (it != values_.end()) return it->second;
+  const auto spec = specs_.find(name);
+  return spec == specs_.end() ? std::string() : spec->second.fallback;
+}
+
+std::string Args::require(const std::string& name) const {
+  if (!has(name)) throw UsageError("missing required option --" + name);
+  return get(name);
+}
+
+double Args::getDouble(const std::string& name) const {
+  const std::string s = get(name);
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != s.size() || s.empty() || !std::isfinite(v))
+    throw UsageError("option --" + name + ": '" + s + "' is not a finite number");
+  return v;
+}
+
+long Args::getInt(const std::string& name) const {
+  const std::string s = get(name);
+  std::size_t used = 0;
+  long v = 0;
+  try {
+    v = std::stol(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != s.size() || s.empty())
+    throw UsageError("option --" + name + ": '" + s + "' is not an integer");
+  return v;
+}
+
+std::string Args::help() const {
+  std::ostringstream out;
+  for (const auto& name : order_) {
+    const Spec& s = specs_.at(name);
+    std::string left = "  --" + name + (s.takes_value ? " VALUE" : "");
+    if (left.size() < 26) left.resize(26, ' ');
+    out << left << ' ' << s.help;
+    if (!s.fallback.empty()) out << " (default " << s.fallback << ")";
+    out << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace hybridnav::cli

@@ -1,0 +1,21 @@
+# Third-party packages, all from Debian (scripts/install-deps.sh). Also included by the
+# installed hybridnavConfig.cmake so that downstream projects see the same imported targets.
+include(CMakeFindDependencyMacro)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fcl 0.7 REQUIRED)
+find_package(octomap 1.9 REQUIRED)
+
+# OMPL 1.5 ships variables only; wrap them in an imported target.
+find_package(ompl 1.5 QUIET)
+if(ompl_FOUND AND NOT TARGET ompl::ompl)
+  add_library(ompl::ompl INTERFACE IMPORTED)
+  set_target_properties(ompl::ompl PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${OMPL_INCLUDE_DIRS}"
+    INTERFACE_LINK_LIBRARIES "${OMPL_LIBRARIES}")
+endif()
+
+find_package(NLopt QUIET)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO IMPORTED_TARGET cairo)

@@ -1,0 +1,73 @@
+// validate() of the world's plain config structs: one place for their range checks.
+#include <cmath>
+#include <string>
+
+#include "hybridnav/world/error.hpp"
+#include "hybridnav/world/lidar_spec.hpp"
+#include "hybridnav/world/robot.hpp"
+#include "hybridnav/world/scene.hpp"
+
+namespace hybridnav::world {
+namespace {
+
+void requirePositive(double value, const char* field) {
+  if (!(value > 0.0) || !std::isfinite(value))
+    throw InputError(std::string(field) + " must be positive and finite, got " +
+                     std::to_string(value));
+}
+
+void requireFinite(double value, const char* field) {
+  if (!std::isfinite(value))
+    throw InputError(std::string(field) + " must be finite, got " + std::to_string(value));
+}
+
+}  // namespace
+
+double Footprint::boundingRadius() const {
+  return kind == Kind::Circle ? radius : 0.5 * std::hypot(length, width);
+}
+
+void Footprint::validate() const {
+  if (kind == Kind::Circle) {
+    requirePositive(radius, "robot.radius");
+  } else {
+    requirePositive(length, "robot.length");
+    requirePositive(width, "robot.width");
+  }
+}
+
+void DiffDriveLimits::validate() const {
+  requirePositive(v_max, "robot.v_max");
+  requirePositive(w_max, "robot.w_max");
+  requireFinite(v_min, "robot.v_min");
+  requireFinite(a_max, "robot.a_max");
+  requireFinite(alpha_max, "robot.alpha_max");
+  if (v_min > v_max)
+    throw InputError("robot.v_min (" + std::to_string(v_min) + ") exceeds robot.v_max (" +
+                     std::to_string(v_max) + ")");
+}
+
+void LidarSpec::validate() const {
+  if (beams < 1) throw InputError("lidar.beams must be >= 1, got " + std::to_string(beams));
+  requirePositive(fov, "lidar.fov");
+  if (fov > 2.0 * kPi + 1e-9)
+    throw InputError("lidar.fov must be at most 2 pi rad (360 deg), got " + std::to_string(fov));
+  requirePositive(max_range, "lidar.max_range");
+  requireFinite(min_range, "lidar.min_range");
+  if (min_range < 0.0 || min_range >= max_range)
+    throw InputError("lidar.min_range must be in [0, max_range), got " + std::to_string(min_range));
+  if (!isFinite(mount)) throw InputError("lidar.mount must be finite");
+}
+
+void Scene::validate() const {
+  if (!grid) throw InputError("scene '" + name + "' has no map");
+  robot.validate();
+  lidar.validate();
+  if (!isFinite(start)) throw InputError("scene '" + name + "': start must be finite");
+  if (!isFinite(goal)) throw InputError("scene '" + name + "': goal must be finite");
+  requirePositive(goal_tolerance, "goal_tolerance");
+  requirePositive(time_limit, "time_limit");
+  if (reference_length) requirePositive(*reference_length, "reference_length");
+}
+
+}  // namespace hybridnav::world
