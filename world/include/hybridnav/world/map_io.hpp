@@ -1,0 +1,43 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "hybridnav/world/occupancy_grid.hpp"
+#include "hybridnav/world/scene.hpp"
+
+namespace hybridnav::world {
+
+/// \brief ROS map_server map (yaml + pgm). Modes trinary (default), scale, raw; negate;
+/// origin [x, y, yaw] of the lower-left pixel; image path relative to the yaml's folder.
+/// Image row 0 is the top: it becomes grid row height - 1. Throws InputError naming the file
+/// and field on malformed input.
+OccupancyGrid loadMapServer(const std::filesystem::path& yaml_path);
+
+/// \brief MovingAI `.map` (octile): `.` and `G` free, everything else occupied.
+/// Resolution 1 m/cell, origin (0, 0); file row 0 (top) becomes grid row height - 1, so
+/// MovingAI (x, y) maps to cell (x, height - 1 - y). CRLF tolerant.
+OccupancyGrid loadMovingAiMap(const std::filesystem::path& path);
+
+/// \brief One line of a MovingAI `.scen` file (coordinates in the file's own convention:
+/// x = column, y = row from the top).
+struct MovingAiScenario {
+  int bucket = 0;
+  std::string map;
+  int width = 0;
+  int height = 0;
+  int start_x = 0;
+  int start_y = 0;
+  int goal_x = 0;
+  int goal_y = 0;
+  double optimal_length = 0.0;
+};
+std::vector<MovingAiScenario> loadMovingAiScen(const std::filesystem::path& path);
+
+/// \brief Any supported bare map by extension: `.yaml`/`.yml` (map_server), `.map`
+/// (MovingAI), `.npy` (BARN grid).
+OccupancyGrid loadMap(const std::filesystem::path& path);
+
+}  // namespace hybridnav::world
