@@ -21,3 +21,10 @@ function(hybridnav_add_test_suite module)
 endfunction()
 
 hybridnav_add_test_suite(world LIBS hybridnav::world)
+
+# An outside project builds against the installed package (find_package(hybridnav)).
+add_test(NAME install.find_package_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DGENERATOR=${CMAKE_GENERATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+set_tests_properties(install.find_package_consumer PROPERTIES LABELS install TIMEOUT 300)

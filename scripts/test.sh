@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Installs the dependencies, builds hybridnav (Release, warnings as errors) and runs every test.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+build_dir=${HYBRIDNAV_BUILD_DIR:-build}
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHYBRIDNAV_WERROR=ON
+cmake --build "$build_dir" -j2
+ctest --test-dir "$build_dir" --output-on-failure -j2 --timeout 900
