@@ -1,0 +1,14 @@
+#include "commands.hpp"
+
+namespace hybridnav::cli {
+
+std::vector<Command> allCommands() {
+  return {
+      {"scene", "summary of a scene or bare map (size, free fraction, obstacles, clearance)",
+       runScene},
+      {"render", "picture of a scene with one LiDAR scan (PNG and/or SVG)", runRender},
+      {"sim-bench", "simulator and LiDAR throughput against OctoMap castRay", runSimBench},
+  };
+}
+
+}  // namespace hybridnav::cli

@@ -1,0 +1,16 @@
+#pragma once
+
+#include <vector>
+
+#include "cli.hpp"
+
+namespace hybridnav::cli {
+
+/// \brief Every subcommand of `hybridnav`, in the order `--help` lists them.
+std::vector<Command> allCommands();
+
+int runScene(int argc, char** argv);
+int runRender(int argc, char** argv);
+int runSimBench(int argc, char** argv);
+
+}  // namespace hybridnav::cli

@@ -1,0 +1,51 @@
+// hybridnav: the command line. One subcommand per job; bad input is one line on stderr and
+// exit code 2.
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "commands.hpp"
+#include "hybridnav/world/error.hpp"
+
+namespace {
+
+void printUsage(const std::vector<hybridnav::cli::Command>& commands) {
+  std::cout << "usage: hybridnav <command> [options]   (hybridnav <command> --help for options)\n"
+               "\nHeadless planning-plus-learning robot navigation.\n\ncommands:\n";
+  for (const auto& c : commands) {
+    std::string name = "  " + c.name;
+    if (name.size() < 14) name.resize(14, ' ');
+    std::cout << name << ' ' << c.summary << '\n';
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const auto commands = hybridnav::cli::allCommands();
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
+      !std::strcmp(argv[1], "help")) {
+    printUsage(commands);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string name = argv[1];
+  for (const auto& c : commands) {
+    if (c.name != name) continue;
+    try {
+      return c.run(argc - 1, argv + 1);
+    } catch (const hybridnav::cli::UsageError& e) {
+      std::cerr << "hybridnav " << name << ": " << e.what() << " (see hybridnav " << name
+                << " --help)\n";
+      return 2;
+    } catch (const hybridnav::world::InputError& e) {
+      std::cerr << "hybridnav " << name << ": " << e.what() << '\n';
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "hybridnav " << name << ": internal error: " << e.what() << '\n';
+      return 1;
+    }
+  }
+  std::cerr << "hybridnav: unknown command '" << name << "' (hybridnav --help lists them)\n";
+  return 2;
+}
