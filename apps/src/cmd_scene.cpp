@@ -28,9 +28,8 @@ Json gridJson(const OccupancyGrid& g) {
       .set("height", g.height())
       .set("resolution", g.resolution())
       .set("origin", Json::array().push(g.origin().x).push(g.origin().y))
-      .set("size_m", Json::array()
-                         .push(g.width() * g.resolution())
-                         .push(g.height() * g.resolution()))
+      .set("size_m",
+           Json::array().push(g.width() * g.resolution()).push(g.height() * g.resolution()))
       .set("free", n.free)
       .set("occupied", n.occupied)
       .set("unknown", n.unknown)
@@ -39,9 +38,9 @@ Json gridJson(const OccupancyGrid& g) {
 
 void printGrid(const OccupancyGrid& g) {
   const world::CellCounts n = g.counts();
-  std::cout << "grid        " << g.width() << " x " << g.height() << " cells at "
-            << g.resolution() << " m (" << fmt("%.2f x %.2f m", g.width() * g.resolution(),
-                                               g.height() * g.resolution())
+  std::cout << "grid        " << g.width() << " x " << g.height() << " cells at " << g.resolution()
+            << " m ("
+            << fmt("%.2f x %.2f m", g.width() * g.resolution(), g.height() * g.resolution())
             << "), origin " << fmt("(%.3f, %.3f)", g.origin().x, g.origin().y) << '\n'
             << "cells       free " << n.free << ", occupied " << n.occupied << ", unknown "
             << n.unknown << fmt("  (free fraction %.3f)", n.free / double(g.cells().size()))
@@ -87,12 +86,11 @@ int describeScene(const Scene& s, bool json) {
   std::cout << "obstacles   " << s.shapes.size() << " shapes, " << collision.obstacleCount()
             << " collision boxes after merging cells\n"
             << "agents      " << s.agents.size() << '\n'
-            << "robot       bounding radius " << s.robot.footprint.boundingRadius()
-            << " m, v_max " << s.robot.limits.v_max << " m/s, w_max " << s.robot.limits.w_max
-            << " rad/s\n"
+            << "robot       bounding radius " << s.robot.footprint.boundingRadius() << " m, v_max "
+            << s.robot.limits.v_max << " m/s, w_max " << s.robot.limits.w_max << " rad/s\n"
             << "lidar       " << s.lidar.beams << " beams, fov "
-            << fmt("%.0f", s.lidar.fov * 180.0 / world::kPi) << " deg, range "
-            << s.lidar.min_range << "-" << s.lidar.max_range << " m\n"
+            << fmt("%.0f", s.lidar.fov * 180.0 / world::kPi) << " deg, range " << s.lidar.min_range
+            << "-" << s.lidar.max_range << " m\n"
             << "start       " << fmt("(%.3f, %.3f, %.3f)", s.start.x, s.start.y, s.start.theta)
             << fmt("  clearance %.3f m", start_clearance) << '\n'
             << "goal        " << fmt("(%.3f, %.3f, %.3f)", s.goal.x, s.goal.y, s.goal.theta)
@@ -120,7 +118,8 @@ int runScene(int argc, char** argv) {
     return 0;
   }
   const auto loaded = world::loadSceneOrMap(args.require("scene"));
-  if (const auto* scene = std::get_if<Scene>(&loaded)) return describeScene(*scene, args.has("json"));
+  if (const auto* scene = std::get_if<Scene>(&loaded))
+    return describeScene(*scene, args.has("json"));
   const auto& grid = std::get<OccupancyGrid>(loaded);
   if (args.has("json")) {
     std::cout << gridJson(grid).dump() << '\n';
@@ -135,17 +134,19 @@ int runRender(int argc, char** argv) {
   args.option("scene", "scene YAML or bare map")
       .option("png", "output PNG")
       .option("svg", "output SVG")
-      .option("corruption", "sensor corruption spec applied to the drawn scan, e.g. "
-                            "sectors:k=3,width=20deg")
+      .option("corruption",
+              "sensor corruption spec applied to the drawn scan, e.g. "
+              "sectors:k=3,width=20deg")
       .option("seed", "seed of the corruption draw", "0")
       .option("scale", "pixels per metre", "40")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
   if (args.has("help")) {
-    std::cout << "usage: hybridnav render --scene FILE --png OUT [--svg OUT] [--corruption SPEC]\n\n"
-                 "Top-down picture of a scene: map, shapes, agents, start and goal, and one\n"
-                 "LiDAR scan from the start (damaged beams drawn in magenta).\n\n"
-              << args.help();
+    std::cout
+        << "usage: hybridnav render --scene FILE --png OUT [--svg OUT] [--corruption SPEC]\n\n"
+           "Top-down picture of a scene: map, shapes, agents, start and goal, and one\n"
+           "LiDAR scan from the start (damaged beams drawn in magenta).\n\n"
+        << args.help();
     return 0;
   }
   if (!args.has("png") && !args.has("svg")) throw UsageError("give --png OUT and/or --svg OUT");

@@ -1,0 +1,62 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hybridnav/world/geometry.hpp"
+
+namespace hybridnav::planning {
+
+/// \brief Outcome of a planning query. Expected failures are values, not exceptions.
+enum class PlanStatus {
+  Exact,          ///< a path that reaches the goal
+  Approximate,    ///< a path that ends near, not at, the goal
+  StartOccupied,  ///< the start is in collision for the robot radius
+  GoalOccupied,   ///< the goal is in collision for the robot radius
+  OutOfBounds,    ///< start or goal outside the map
+  NoPath,         ///< the search finished without connecting start and goal
+  Timeout,        ///< the time limit ran out first
+  Cancelled,      ///< the cancel callback asked to stop
+};
+
+/// \brief Lower-case name of a status ("exact", "no_path", ...).
+std::string_view toString(PlanStatus status);
+
+/// \brief What a planning query asks for.
+struct PlanRequest {
+  double time_limit = 1.0;        ///< wall-clock budget (s)
+  double robot_radius = 0.0;      ///< radius of the disc the path must keep free (m)
+  double clearance_margin = 0.0;  ///< extra free distance beyond the radius (m)
+  std::function<bool()> cancel;   ///< polled during the search; true stops it
+  void validate() const;
+};
+
+/// \brief A planned path and how it was found.
+struct PlanResult {
+  PlanStatus status = PlanStatus::NoPath;
+  std::vector<world::Pose2D> path;  ///< start ... goal; headings where the space has them
+  double cost = 0.0;                ///< path length (m) unless the planner says otherwise
+  double solve_time_s = 0.0;        ///< wall-clock time spent (s)
+
+  bool solved() const { return status == PlanStatus::Exact || status == PlanStatus::Approximate; }
+};
+
+/// \brief Length of a polyline through the path's positions (m).
+double pathLength(const std::vector<world::Pose2D>& path);
+
+/// \brief A global strategy: start and goal in, a path out.
+///
+/// The single method a user implements to put their own strategy in front of a local
+/// controller. Configure in the constructor; plan() may be called many times.
+class GlobalPlanner {
+ public:
+  virtual ~GlobalPlanner() = default;
+  virtual PlanResult plan(const world::Pose2D& start, const world::Pose2D& goal,
+                          const PlanRequest& request) = 0;
+  /// \brief A short name for tables ("astar", "RRTConnect", ...).
+  virtual std::string name() const = 0;
+};
+
+}  // namespace hybridnav::planning
