@@ -28,3 +28,4 @@ add_test(NAME install.find_package_consumer
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DGENERATOR=${CMAKE_GENERATOR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(install.find_package_consumer PROPERTIES LABELS install TIMEOUT 300)
+hybridnav_add_test_suite(mapping LIBS hybridnav::mapping)

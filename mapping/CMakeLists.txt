@@ -1,0 +1,5 @@
+file(GLOB HYBRIDNAV_MAPPING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+hybridnav_add_module(mapping
+  SOURCES ${HYBRIDNAV_MAPPING_SOURCES}
+  PUBLIC_DEPS hybridnav::world
+  PRIVATE_DEPS octomap octomath)

@@ -1,0 +1,220 @@
+#include "hybridnav/mapping/occupancy_map.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hybridnav/world/atomic_file.hpp"
+#include "hybridnav/world/error.hpp"
+
+namespace hybridnav::mapping {
+namespace {
+
+using world::CellState;
+
+void requireProbability(double p, const char* field) {
+  if (!(p > 0.0 && p < 1.0))
+    throw world::InputError(std::string("mapping.") + field + " must be in (0, 1), got " +
+                            std::to_string(p));
+}
+
+}  // namespace
+
+void OccupancyMapConfig::validate() const {
+  if (!(resolution > 0.0) || !std::isfinite(resolution))
+    throw world::InputError("mapping.resolution must be positive, got " +
+                            std::to_string(resolution));
+  requireProbability(prob_hit, "prob_hit");
+  requireProbability(prob_miss, "prob_miss");
+  requireProbability(clamp_min, "clamp_min");
+  requireProbability(clamp_max, "clamp_max");
+  requireProbability(occupied_threshold, "occupied_threshold");
+  if (prob_hit <= 0.5 || prob_miss >= 0.5)
+    throw world::InputError("mapping: prob_hit must exceed 0.5 and prob_miss be below 0.5");
+}
+
+struct OccupancyMap::Impl {
+  octomap::OcTree tree;
+  world::OccupancyGrid window;   // the cells the belief is projected onto; its states = cache
+  octomap::key_type key_x0 = 0;  // key of window cell column 0
+  octomap::key_type key_y0 = 0;  // key of window cell row 0
+  octomap::key_type key_z = 0;   // the one z slab
+  double z = 0.0;
+
+  explicit Impl(double resolution) : tree(resolution) {}
+
+  void attach(const world::OccupancyGrid& extent) {
+    window = world::OccupancyGrid(extent.width(), extent.height(), extent.resolution(),
+                                  extent.origin(), CellState::Unknown);
+    const world::Vec2 c0 = window.cellCenter(0, 0);
+    key_x0 = tree.coordToKey(c0.x);
+    key_y0 = tree.coordToKey(c0.y);
+    z = 0.5 * tree.getResolution();
+    key_z = tree.coordToKey(z);
+  }
+
+  octomap::OcTreeKey key(int i, int j) const {
+    return octomap::OcTreeKey(static_cast<octomap::key_type>(key_x0 + i),
+                              static_cast<octomap::key_type>(key_y0 + j), key_z);
+  }
+  bool cellOf(const octomap::OcTreeKey& k, int& i, int& j) const {
+    i = static_cast<int>(k[0]) - static_cast<int>(key_x0);
+    j = static_cast<int>(k[1]) - static_cast<int>(key_y0);
+    return window.inBounds(i, j);
+  }
+  CellState stateOf(const octomap::OcTreeNode* node) const {
+    if (!node) return CellState::Unknown;
+    return tree.isNodeOccupied(node) ? CellState::Occupied : CellState::Free;
+  }
+  void refreshWindow() {
+    for (int j = 0; j < window.height(); ++j)
+      for (int i = 0; i < window.width(); ++i) window.set(i, j, stateOf(tree.search(key(i, j))));
+  }
+};
+
+OccupancyMap::OccupancyMap(const world::OccupancyGrid& extent, OccupancyMapConfig config) {
+  config.resolution = extent.resolution();
+  config.validate();
+  impl_ = std::make_unique<Impl>(config.resolution);
+  octomap::OcTree& t = impl_->tree;
+  t.setProbHit(config.prob_hit);
+  t.setProbMiss(config.prob_miss);
+  t.setClampingThresMin(config.clamp_min);
+  t.setClampingThresMax(config.clamp_max);
+  t.setOccupancyThres(config.occupied_threshold);
+  impl_->attach(extent);
+}
+
+OccupancyMap::~OccupancyMap() = default;
+OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
+OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
+OccupancyMap::OccupancyMap(const OccupancyMap& other)
+    : impl_(std::make_unique<Impl>(*other.impl_)), version_(other.version_) {}
+OccupancyMap& OccupancyMap::operator=(const OccupancyMap& other) {
+  if (this != &other) {
+    impl_ = std::make_unique<Impl>(*other.impl_);
+    version_ = other.version_;
+  }
+  return *this;
+}
+
+OccupancyMap OccupancyMap::fromGrid(const world::OccupancyGrid& grid) {
+  OccupancyMap map(grid);
+  Impl& m = *map.impl_;
+  const float occupied = m.tree.getClampingThresMaxLog();
+  const float free = m.tree.getClampingThresMinLog();
+  for (int j = 0; j < grid.height(); ++j)
+    for (int i = 0; i < grid.width(); ++i) {
+      const CellState s = grid.at(i, j);
+      if (s == CellState::Unknown) continue;
+      m.tree.setNodeValue(m.key(i, j), s == CellState::Occupied ? occupied : free, true);
+      m.window.set(i, j, s);
+    }
+  m.tree.updateInnerOccupancy();
+  return map;
+}
+
+void OccupancyMap::insertScan(const world::Pose2D& robot_pose, const world::LidarSpec& spec,
+                              std::span<const float> ranges) {
+  Impl& m = *impl_;
+  const world::Vec2 o = robot_pose.transform(spec.mount.position());
+  const double heading = robot_pose.theta + spec.mount.theta;
+  const octomap::point3d origin(static_cast<float>(o.x), static_cast<float>(o.y),
+                                static_cast<float>(m.z));
+  octomap::KeySet free_keys, occupied_keys;
+  octomap::KeyRay ray;
+  const std::size_t n = std::min<std::size_t>(ranges.size(), static_cast<std::size_t>(spec.beams));
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = ranges[k];
+    if (!(r > 0.0) || !std::isfinite(r)) continue;  // a damaged beam says nothing
+    const bool hit = r < spec.max_range - 1e-6;
+    const double a = heading + spec.beamAngle(static_cast<int>(k));
+    const double reach = std::min(r, spec.max_range);
+    const octomap::point3d end(static_cast<float>(o.x + reach * std::cos(a)),
+                               static_cast<float>(o.y + reach * std::sin(a)),
+                               static_cast<float>(m.z));
+    if (m.tree.computeRayKeys(origin, end, ray)) free_keys.insert(ray.begin(), ray.end());
+    octomap::OcTreeKey end_key;
+    if (!m.tree.coordToKeyChecked(end, end_key)) continue;
+    if (hit)
+      occupied_keys.insert(end_key);
+    else
+      free_keys.insert(end_key);
+  }
+  bool changed = false;
+  auto apply = [&](const octomap::OcTreeKey& key, bool occupied) {
+    octomap::OcTreeNode* node = m.tree.updateNode(key, occupied, false);
+    int i = 0, j = 0;
+    if (!m.cellOf(key, i, j)) return;
+    const CellState s = m.stateOf(node);
+    if (m.window.at(i, j) != s) {
+      m.window.set(i, j, s);
+      changed = true;
+    }
+  };
+  for (const auto& key : free_keys)
+    if (!occupied_keys.count(key)) apply(key, false);
+  for (const auto& key : occupied_keys) apply(key, true);
+  if (changed) ++version_;
+}
+
+CellState OccupancyMap::state(world::Vec2 p) const {
+  const Impl& m = *impl_;
+  if (const auto c = m.window.cellAt(p)) return m.window.at(*c);
+  octomap::OcTreeKey key;
+  if (!m.tree.coordToKeyChecked(octomap::point3d(static_cast<float>(p.x), static_cast<float>(p.y),
+                                                 static_cast<float>(m.z)),
+                                key))
+    return CellState::Unknown;
+  return m.stateOf(m.tree.search(key));
+}
+
+world::OccupancyGrid OccupancyMap::toGrid() const {
+  return impl_->window;
+}
+world::CellCounts OccupancyMap::counts() const {
+  return impl_->window.counts();
+}
+double OccupancyMap::resolution() const {
+  return impl_->tree.getResolution();
+}
+std::size_t OccupancyMap::leafCount() const {
+  return impl_->tree.getNumLeafNodes();
+}
+
+void OccupancyMap::save(const std::filesystem::path& path) const {
+  std::ostringstream out(std::ios::binary);
+  if (!impl_->tree.writeBinaryConst(out))
+    throw world::InputError(path.string() + ": cannot serialise the OcTree");
+  world::writeFileAtomic(path, out.str());
+}
+
+OccupancyMap OccupancyMap::load(const std::filesystem::path& path) {
+  std::istringstream in(world::readFile(path), std::ios::binary);
+  std::string first;
+  std::getline(in, first);
+  if (first.rfind("# Octomap OcTree binary file", 0) != 0)
+    throw world::InputError(path.string() + ": not an OctoMap binary (.bt) file");
+  in.seekg(0);
+  octomap::OcTree tree(0.1);
+  if (!tree.readBinary(in) || tree.getResolution() <= 0.0)
+    throw world::InputError(path.string() + ": truncated or unreadable OctoMap binary file");
+  // The window: the tree's bounding box in the slab's plane, on the voxel lattice.
+  double x0, y0, z0, x1, y1, z1;
+  tree.getMetricMin(x0, y0, z0);
+  tree.getMetricMax(x1, y1, z1);
+  const double res = tree.getResolution();
+  const int w = std::max(1, static_cast<int>(std::lround((x1 - x0) / res)));
+  const int h = std::max(1, static_cast<int>(std::lround((y1 - y0) / res)));
+  OccupancyMap map;
+  map.impl_ = std::make_unique<Impl>(res);
+  map.impl_->tree.swapContent(tree);
+  map.impl_->attach(world::OccupancyGrid(w, h, res, {x0, y0}));
+  map.impl_->refreshWindow();
+  return map;
+}
+
+}  // namespace hybridnav::mapping
