@@ -2,6 +2,7 @@
 #include <cmath>
 #include <string>
 
+#include "hybridnav/world/collision.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/lidar_spec.hpp"
 #include "hybridnav/world/robot.hpp"
@@ -57,6 +58,11 @@ void LidarSpec::validate() const {
   if (min_range < 0.0 || min_range >= max_range)
     throw InputError("lidar.min_range must be in [0, max_range), got " + std::to_string(min_range));
   if (!isFinite(mount)) throw InputError("lidar.mount must be finite");
+}
+
+void CollisionConfig::validate() const {
+  requirePositive(wall_height, "collision.wall_height");
+  requirePositive(sweep_tolerance, "collision.sweep_tolerance");
 }
 
 void Scene::validate() const {
