@@ -8,10 +8,7 @@
 #include "hybridnav/world/diff_drive.hpp"
 #include "hybridnav/world/error.hpp"
 // random.hpp uses unsigned __int128, which -Wpedantic rejects.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpedantic"
 #include "hybridnav/world/random.hpp"
-#pragma GCC diagnostic pop
 
 using namespace hybridnav::world;
 
