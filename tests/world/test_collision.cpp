@@ -7,7 +7,6 @@
 #include "hybridnav/world/collision.hpp"
 #include "hybridnav/world/diff_drive.hpp"
 #include "hybridnav/world/error.hpp"
-// random.hpp uses unsigned __int128, which -Wpedantic rejects.
 #include "hybridnav/world/random.hpp"
 
 using namespace hybridnav::world;
