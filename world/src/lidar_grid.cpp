@@ -2,25 +2,48 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace hybridnav::world::detail {
 namespace {
 
-constexpr double kNever = 1e300;  // a crossing parameter that is never reached
+constexpr double kNever = 1e300;              // a crossing parameter that is never reached
+constexpr std::uint8_t kOutside = 255;        // padding cell: the ray has left the grid
+constexpr std::uint8_t kLargestSquare = 254;  // squares are capped at this side (cells)
 
 }  // namespace
 
 GridRaycaster::GridRaycaster(const OccupancyGrid& grid, bool unknown_blocks)
     : width_(grid.width()),
       height_(grid.height()),
+      stride_(grid.width() + 2),
       resolution_(grid.resolution()),
       inv_resolution_(1.0 / grid.resolution()),
       origin_(grid.origin()) {
-  blocked_.resize(grid.cells().size());
-  std::transform(grid.cells().begin(), grid.cells().end(), blocked_.begin(), [&](CellState s) {
-    return static_cast<std::uint8_t>(s == CellState::Occupied ||
-                                     (unknown_blocks && s == CellState::Unknown));
-  });
+  const auto padded = [&](int i, int j) {
+    return static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(stride_) +
+           static_cast<std::size_t>(i + 1);
+  };
+  for (int q = 0; q < 4; ++q) {
+    const int si = (q & 1) ? -1 : 1, sj = (q & 2) ? -1 : 1;
+    std::vector<std::uint8_t>& sq = squares_[static_cast<std::size_t>(q)];
+    sq.assign(static_cast<std::size_t>(stride_) * static_cast<std::size_t>(height_ + 2), kOutside);
+    // Outside the grid counts as blocking here, so that no square reaches past the padding.
+    const auto side = [&](int i, int j) -> int {
+      return grid.inBounds(i, j) ? sq[padded(i, j)] : 0;
+    };
+    for (int a = 0; a < height_; ++a) {
+      const int j = sj > 0 ? height_ - 1 - a : a;
+      for (int b = 0; b < width_; ++b) {
+        const int i = si > 0 ? width_ - 1 - b : b;
+        const CellState s = grid.at(i, j);
+        const bool blocks = s == CellState::Occupied || (unknown_blocks && s == CellState::Unknown);
+        const int n =
+            blocks ? 0 : 1 + std::min({side(i + si, j), side(i, j + sj), side(i + si, j + sj)});
+        sq[padded(i, j)] = static_cast<std::uint8_t>(std::min<int>(n, kLargestSquare));
+      }
+    }
+  }
 }
 
 double GridRaycaster::cast(Vec2 o, double dx, double dy, double limit) const {
@@ -42,29 +65,57 @@ double GridRaycaster::cast(Vec2 o, double dx, double dy, double limit) const {
   if (!clip(ux, dx, width_) || !clip(uy, dy, height_) || !(t_in < t_out)) return limit;
 
   const double px = ux + t_in * dx, py = uy + t_in * dy;
-  int i = std::clamp(static_cast<int>(std::floor(px)), 0, width_ - 1);
-  int j = std::clamp(static_cast<int>(std::floor(py)), 0, height_ - 1);
+  const int i = std::clamp(static_cast<int>(std::floor(px)), 0, width_ - 1);
+  const int j = std::clamp(static_cast<int>(std::floor(py)), 0, height_ - 1);
 
-  const int step_i = dx >= 0.0 ? 1 : -1;
-  const int step_j = dy >= 0.0 ? 1 : -1;
-  const double delta_x = dx != 0.0 ? 1.0 / std::abs(dx) : kNever;
-  const double delta_y = dy != 0.0 ? 1.0 / std::abs(dy) : kNever;
+  const bool x_up = dx >= 0.0, y_up = dy >= 0.0;
+  const std::uint8_t* sq = squares_[(x_up ? 0u : 1u) | (y_up ? 0u : 2u)].data();
+  const std::ptrdiff_t step_i = x_up ? 1 : -1;
+  const std::ptrdiff_t step_j = y_up ? stride_ : -stride_;
+  const double slope_x = std::abs(dx), slope_y = std::abs(dy);  // crossings per unit t
+  const double delta_x = dx != 0.0 ? 1.0 / slope_x : kNever;
+  const double delta_y = dy != 0.0 ? 1.0 / slope_y : kNever;
   double next_x = dx > 0.0 ? (i + 1 - ux) / dx : dx < 0.0 ? (i - ux) / dx : kNever;
   double next_y = dy > 0.0 ? (j + 1 - uy) / dy : dy < 0.0 ? (j - uy) / dy : kNever;
   double t_enter = t_in;
+  std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(j + 1) * stride_ + (i + 1);
 
   while (true) {
-    if (blocked_[static_cast<std::size_t>(j) * width_ + i]) return t_enter * resolution_;
-    if (next_x < next_y) {
-      t_enter = next_x;
-      next_x += delta_x;
-      i += step_i;
-      if (i < 0 || i >= width_) return limit;
+    const int side = sq[idx];
+    if (side == 0) return t_enter * resolution_;
+    if (side == 1) {
+      if (next_x < next_y) {
+        t_enter = next_x;
+        next_x += delta_x;
+        idx += step_i;
+      } else {
+        t_enter = next_y;
+        next_y += delta_y;
+        idx += step_j;
+      }
+    } else if (side == kOutside) {
+      return limit;
     } else {
-      t_enter = next_y;
-      next_y += delta_y;
-      j += step_j;
-      if (j < 0 || j >= height_) return limit;
+      // Leap to the cell where the ray leaves the empty square of `side` cells.
+      const int extra = side - 1;
+      const double exit_x = next_x + extra * delta_x, exit_y = next_y + extra * delta_y;
+      if (exit_x < exit_y) {
+        int rows = 0;
+        if (next_y <= exit_x)
+          rows = std::min(extra, static_cast<int>((exit_x - next_y) * slope_y) + 1);
+        t_enter = exit_x;
+        next_x = exit_x + delta_x;
+        next_y += rows * delta_y;
+        idx += side * step_i + rows * step_j;
+      } else {
+        int cols = 0;
+        if (next_x < exit_y)
+          cols = std::min(extra, static_cast<int>((exit_y - next_x) * slope_x) + 1);
+        t_enter = exit_y;
+        next_y = exit_y + delta_y;
+        next_x += cols * delta_x;
+        idx += side * step_j + cols * step_i;
+      }
     }
     if (t_enter >= t_out) return limit;
   }
