@@ -52,31 +52,38 @@ double GridRaycaster::cast(Vec2 o, double dx, double dy, double limit) const {
   const double uy = (o.y - origin_.y) * inv_resolution_;
   const double t_limit = limit * inv_resolution_;
 
-  // Clip the ray to the grid rectangle and to [0, t_limit].
-  double t_in = 0.0, t_out = t_limit;
-  const auto clip = [&](double u, double d, double size) {
-    if (d == 0.0) return u >= 0.0 && u < size;
-    double ta = (0.0 - u) / d, tb = (size - u) / d;
-    if (ta > tb) std::swap(ta, tb);
-    t_in = std::max(t_in, ta);
-    t_out = std::min(t_out, tb);
-    return true;
-  };
-  if (!clip(ux, dx, width_) || !clip(uy, dy, height_) || !(t_in < t_out)) return limit;
+  const double inv_dx = dx != 0.0 ? 1.0 / dx : 0.0, inv_dy = dy != 0.0 ? 1.0 / dy : 0.0;
 
-  const double px = ux + t_in * dx, py = uy + t_in * dy;
-  const int i = std::clamp(static_cast<int>(std::floor(px)), 0, width_ - 1);
-  const int j = std::clamp(static_cast<int>(std::floor(py)), 0, height_ - 1);
+  int i = 0, j = 0;
+  double t_in = 0.0, t_out = t_limit;
+  if (ux >= 0.0 && ux < width_ && uy >= 0.0 && uy < height_) {
+    i = static_cast<int>(ux);  // non-negative: truncation is floor
+    j = static_cast<int>(uy);
+  } else {
+    // From outside: clip the ray to the grid rectangle; it leaves through the padding cells.
+    const auto clip = [&](double u, double d, double inv, double size) {
+      if (d == 0.0) return u >= 0.0 && u < size;
+      double ta = -u * inv, tb = (size - u) * inv;
+      if (ta > tb) std::swap(ta, tb);
+      t_in = std::max(t_in, ta);
+      t_out = std::min(t_out, tb);
+      return true;
+    };
+    if (!clip(ux, dx, inv_dx, width_) || !clip(uy, dy, inv_dy, height_) || !(t_in < t_out))
+      return limit;
+    i = std::clamp(static_cast<int>(std::floor(ux + t_in * dx)), 0, width_ - 1);
+    j = std::clamp(static_cast<int>(std::floor(uy + t_in * dy)), 0, height_ - 1);
+  }
 
   const bool x_up = dx >= 0.0, y_up = dy >= 0.0;
   const std::uint8_t* sq = squares_[(x_up ? 0u : 1u) | (y_up ? 0u : 2u)].data();
   const std::ptrdiff_t step_i = x_up ? 1 : -1;
   const std::ptrdiff_t step_j = y_up ? stride_ : -stride_;
   const double slope_x = std::abs(dx), slope_y = std::abs(dy);  // crossings per unit t
-  const double delta_x = dx != 0.0 ? 1.0 / slope_x : kNever;
-  const double delta_y = dy != 0.0 ? 1.0 / slope_y : kNever;
-  double next_x = dx > 0.0 ? (i + 1 - ux) / dx : dx < 0.0 ? (i - ux) / dx : kNever;
-  double next_y = dy > 0.0 ? (j + 1 - uy) / dy : dy < 0.0 ? (j - uy) / dy : kNever;
+  const double delta_x = dx != 0.0 ? std::abs(inv_dx) : kNever;
+  const double delta_y = dy != 0.0 ? std::abs(inv_dy) : kNever;
+  double next_x = dx > 0.0 ? (i + 1 - ux) * inv_dx : dx < 0.0 ? (i - ux) * inv_dx : kNever;
+  double next_y = dy > 0.0 ? (j + 1 - uy) * inv_dy : dy < 0.0 ? (j - uy) * inv_dy : kNever;
   double t_enter = t_in;
   std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(j + 1) * stride_ + (i + 1);
 
