@@ -36,6 +36,19 @@ bool slab(double o, double d, double half, double& t_near, double& t_far) {
   return true;
 }
 
+/// Distance along the unit ray o + t (dx, dy) to the box (centre c, half extents h, yaw with
+/// cosine cy and sine sy), 0 when o is inside, or `best` when missed or not closer. Slab test
+/// in the box frame.
+double rayBox(Vec2 o, double dx, double dy, Vec2 c, Vec2 h, double cy, double sy, double best) {
+  const double rx = o.x - c.x, ry = o.y - c.y;
+  const double ox = cy * rx + sy * ry, oy = -sy * rx + cy * ry;
+  const double bx = cy * dx + sy * dy, by = -sy * dx + cy * dy;
+  double t_near = -1e300, t_far = 1e300;
+  if (!slab(ox, bx, h.x, t_near, t_far) || !slab(oy, by, h.y, t_near, t_far)) return best;
+  if (t_near > t_far || t_far < 0.0) return best;
+  return std::min(best, std::max(t_near, 0.0));
+}
+
 void requirePositiveFinite(double v, const std::string& field) {
   if (!(v > 0.0) || !std::isfinite(v))
     throw InputError("lidar: " + field + " must be positive and finite, got " + std::to_string(v));
@@ -45,6 +58,8 @@ void requireFiniteCenter(Vec2 c, const std::string& field) {
   if (!std::isfinite(c.x) || !std::isfinite(c.y))
     throw InputError("lidar: " + field + " must be finite");
 }
+
+constexpr double kCullMargin = 1e-9;  // rad added to a shape's half angle when culling beams
 
 }  // namespace
 
@@ -83,18 +98,32 @@ double Lidar::castShapes(Vec2 o, double dx, double dy, double limit,
                          std::span<const AgentState> agents) const {
   double best = limit;
   for (const CircleObstacle& c : circles_) best = rayDisc(o, dx, dy, c.center, c.radius, best);
-  for (const AgentState& a : agents) best = rayDisc(o, dx, dy, a.position, a.radius, best);
-  for (const BoxObstacle& b : boxes_) {
-    const double rx = o.x - b.center.x, ry = o.y - b.center.y;
-    const double ox = b.cos_yaw * rx + b.sin_yaw * ry, oy = -b.sin_yaw * rx + b.cos_yaw * ry;
-    const double bx = b.cos_yaw * dx + b.sin_yaw * dy, by = -b.sin_yaw * dx + b.cos_yaw * dy;
-    double t_near = -1e300, t_far = 1e300;
-    if (!slab(ox, bx, b.half_extents.x, t_near, t_far)) continue;
-    if (!slab(oy, by, b.half_extents.y, t_near, t_far)) continue;
-    if (t_near > t_far || t_far < 0.0) continue;
-    best = std::min(best, std::max(t_near, 0.0));
-  }
+  for (const AgentState& a : agents)
+    if (a.radius > 0.0) best = rayDisc(o, dx, dy, a.position, a.radius, best);
+  for (const BoxObstacle& b : boxes_)
+    best = rayBox(o, dx, dy, b.center, b.half_extents, b.cos_yaw, b.sin_yaw, best);
   return best;
+}
+
+template <class Visit>
+void Lidar::forBeamsNear(Vec2 o, double theta, Vec2 center, double radius, Visit&& visit) const {
+  const Vec2 v = center - o;
+  const double dist = v.norm();
+  if (!(dist - radius < spec_.max_range)) return;
+  const int n = spec_.beams;
+  if (dist <= radius || n == 1) {
+    for (int k = 0; k < n; ++k) visit(static_cast<std::size_t>(k));
+    return;
+  }
+  // Beams within the half angle that the bounding disc subtends, counted from beam 0.
+  const double half = std::asin(radius / dist) + kCullMargin;
+  const double inc = spec_.angleIncrement();
+  const double phi = wrapAngle(std::atan2(v.y, v.x) - theta - spec_.angleMin());
+  for (const double shifted : {phi, phi + 2.0 * kPi}) {
+    const int k0 = std::max(0, static_cast<int>(std::ceil((shifted - half) / inc)));
+    const int k1 = static_cast<int>(std::min<double>(n - 1, std::floor((shifted + half) / inc)));
+    for (int k = k0; k <= k1; ++k) visit(static_cast<std::size_t>(k));
+  }
 }
 
 void Lidar::scan(const Pose2D& robot_pose, std::span<const AgentState> agents,
@@ -106,11 +135,31 @@ void Lidar::scan(const Pose2D& robot_pose, std::span<const AgentState> agents,
   const Vec2 o = robot_pose.transform(spec_.mount.position());
   const double theta = robot_pose.theta + spec_.mount.theta;
   const double c = std::cos(theta), s = std::sin(theta);
+  const auto direction = [&](std::size_t k) {
+    return Vec2{c * beam_cos_[k] - s * beam_sin_[k], s * beam_cos_[k] + c * beam_sin_[k]};
+  };
+  // Shapes and agents first, each only on the beams that can meet it; `out` holds the nearest
+  // hit so far, which then bounds the grid walk.
+  std::fill(out.begin(), out.end(), static_cast<float>(spec_.max_range));
+  const auto disc = [&](Vec2 center, double radius) {
+    forBeamsNear(o, theta, center, radius, [&](std::size_t k) {
+      const Vec2 d = direction(k);
+      out[k] = static_cast<float>(rayDisc(o, d.x, d.y, center, radius, out[k]));
+    });
+  };
+  for (const CircleObstacle& ob : circles_) disc(ob.center, ob.radius);
+  for (const AgentState& a : agents)
+    if (a.radius > 0.0) disc(a.position, a.radius);
+  for (const BoxObstacle& b : boxes_) {
+    forBeamsNear(o, theta, b.center, b.bounding_radius, [&](std::size_t k) {
+      const Vec2 d = direction(k);
+      out[k] = static_cast<float>(
+          rayBox(o, d.x, d.y, b.center, b.half_extents, b.cos_yaw, b.sin_yaw, out[k]));
+    });
+  }
   for (std::size_t k = 0; k < out.size(); ++k) {
-    const double dx = c * beam_cos_[k] - s * beam_sin_[k];
-    const double dy = s * beam_cos_[k] + c * beam_sin_[k];
-    double r = castShapes(o, dx, dy, spec_.max_range, agents);
-    r = raycaster_->cast(o, dx, dy, r);
+    const Vec2 d = direction(k);
+    const double r = raycaster_->cast(o, d.x, d.y, out[k]);
     out[k] = static_cast<float>(std::max(r, spec_.min_range));
   }
 }

@@ -44,7 +44,8 @@ class Lidar {
   bool unknownBlocks() const { return unknown_blocks_; }
 
   /// \brief Ranges (m) of one scan from the robot pose (the spec's mount offset applied),
-  /// against grid, static shapes and the given agents (discs). out.size() must equal
+  /// against grid, static shapes and the given agents (discs; an agent of radius <= 0 is not
+  /// seen). out.size() must equal
   /// spec().beams; out[k] is beam k at spec().beamAngle(k). Throws InputError on a wrong
   /// out size or a non-finite pose.
   void scan(const Pose2D& robot_pose, std::span<const AgentState> agents,
@@ -71,6 +72,10 @@ class Lidar {
   /// or `limit` when none is closer.
   double castShapes(Vec2 o, double dx, double dy, double limit,
                     std::span<const AgentState> agents) const;
+  /// Calls visit(k) for every beam k that can meet the disc (center, radius) from a sensor at o
+  /// heading theta (a superset: the exact test decides).
+  template <class Visit>
+  void forBeamsNear(Vec2 o, double theta, Vec2 center, double radius, Visit&& visit) const;
 
   LidarSpec spec_;
   std::shared_ptr<const OccupancyGrid> grid_;
