@@ -121,6 +121,17 @@ TEST(Lidar, PerpendicularWallReadsDistanceToCellBoundary) {
   EXPECT_NEAR(r[0], 10.0, kFloat);
 }
 
+TEST(Lidar, LongEmptyStretchesAreCrossedExactly) {
+  // 588 free cells, more than one empty-space leap covers, before a wall at x = 11.8.
+  auto g = makeGrid(600, 60, 0.02, {0.0, 0.0});
+  fillColumn(*g, 590);
+  const Lidar lidar(spec(360, 2.0 * kPi, 0.0, 20.0), g);
+  const Vec2 o{0.0417, 0.5913};
+  EXPECT_NEAR(lidar.castRay(o, 0.0), 11.8 - o.x, kExact);
+  EXPECT_NEAR(lidar.castRay(o, 0.04), (11.8 - o.x) / std::cos(0.04), kExact);
+  EXPECT_NEAR(lidar.castRay(o, -0.04), (11.8 - o.x) / std::cos(0.04), kExact);
+}
+
 TEST(Lidar, ObliqueBeamsOnWallReadDistanceAlongBeam) {
   auto g = makeGrid(100, 200, 0.05, {-1.3, 0.7});
   fillColumn(*g, 70);
@@ -218,6 +229,9 @@ TEST(Lidar, CloseReturnsAreClampedToMinRange) {
   const Lidar lidar(spec(36, 2.0 * kPi, 0.1, 4.0), g, {Circle{{1.0, 1.0}, 0.2}});
   EXPECT_DOUBLE_EQ(lidar.castRay({2.47, 2.0}, 0.0), 0.1);  // wall 0.03 m ahead
   EXPECT_NEAR(lidar.castRay({2.3, 2.0}, 0.0), 0.2, kExact);
+  // A sensor on the wall's left boundary is in the wall's cell, as OccupancyGrid::cellAt says.
+  ASSERT_EQ(g->cellAt({2.5, 2.0})->i, 50);
+  EXPECT_DOUBLE_EQ(lidar.castRay({2.5, 2.0}, kPi), 0.1);
   // A sensor inside a blocking cell, a shape or an agent hits at 0 on every beam: min_range.
   for (const Pose2D p : {Pose2D{2.52, 2.0, 0.0}, Pose2D{1.05, 1.0, 1.0}, Pose2D{4.1, 3.9, 2.0}})
     for (float r : lidar.scan(p, agent)) EXPECT_FLOAT_EQ(r, 0.1f);
