@@ -21,28 +21,30 @@ GridRaycaster::GridRaycaster(const OccupancyGrid& grid, bool unknown_blocks)
       inv_resolution_(1.0 / grid.resolution()),
       origin_(grid.origin()) {
   const auto padded = [&](int i, int j) {
-    return static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(stride_) +
-           static_cast<std::size_t>(i + 1);
+    return static_cast<std::ptrdiff_t>(j + 1) * stride_ + static_cast<std::ptrdiff_t>(i + 1);
+  };
+  const std::vector<CellState>& cells = grid.cells();
+  const auto blocks = [&](std::size_t k) {
+    return cells[k] == CellState::Occupied || (unknown_blocks && cells[k] == CellState::Unknown);
   };
   for (int q = 0; q < 4; ++q) {
     const int si = (q & 1) ? -1 : 1, sj = (q & 2) ? -1 : 1;
+    const std::ptrdiff_t di = si, dj = sj * static_cast<std::ptrdiff_t>(stride_);
     std::vector<std::uint8_t>& sq = squares_[static_cast<std::size_t>(q)];
-    sq.assign(static_cast<std::size_t>(stride_) * static_cast<std::size_t>(height_ + 2), kOutside);
-    // Outside the grid counts as blocking here, so that no square reaches past the padding.
-    const auto side = [&](int i, int j) -> int {
-      return grid.inBounds(i, j) ? sq[padded(i, j)] : 0;
-    };
+    // The padding reads as blocking while the squares grow, so none reaches past the grid.
+    sq.assign(static_cast<std::size_t>(stride_) * static_cast<std::size_t>(height_ + 2), 0);
     for (int a = 0; a < height_; ++a) {
       const int j = sj > 0 ? height_ - 1 - a : a;
       for (int b = 0; b < width_; ++b) {
         const int i = si > 0 ? width_ - 1 - b : b;
-        const CellState s = grid.at(i, j);
-        const bool blocks = s == CellState::Occupied || (unknown_blocks && s == CellState::Unknown);
+        const std::ptrdiff_t p = padded(i, j);
         const int n =
-            blocks ? 0 : 1 + std::min({side(i + si, j), side(i, j + sj), side(i + si, j + sj)});
-        sq[padded(i, j)] = static_cast<std::uint8_t>(std::min<int>(n, kLargestSquare));
+            blocks(grid.index(i, j)) ? 0 : 1 + std::min({sq[p + di], sq[p + dj], sq[p + di + dj]});
+        sq[p] = static_cast<std::uint8_t>(std::min<int>(n, kLargestSquare));
       }
     }
+    for (int i = -1; i <= width_; ++i) sq[padded(i, -1)] = sq[padded(i, height_)] = kOutside;
+    for (int j = 0; j < height_; ++j) sq[padded(-1, j)] = sq[padded(width_, j)] = kOutside;
   }
 }
 
