@@ -157,9 +157,10 @@ void Lidar::scan(const Pose2D& robot_pose, std::span<const AgentState> agents,
           rayBox(o, d.x, d.y, b.center, b.half_extents, b.cos_yaw, b.sin_yaw, out[k]));
     });
   }
+  const detail::GridRaycaster::Origin start = raycaster_->locate(o);
   for (std::size_t k = 0; k < out.size(); ++k) {
     const Vec2 d = direction(k);
-    const double r = raycaster_->cast(o, d.x, d.y, out[k]);
+    const double r = raycaster_->cast(start, d.x, d.y, out[k]);
     out[k] = static_cast<float>(std::max(r, spec_.min_range));
   }
 }

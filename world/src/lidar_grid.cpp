@@ -48,11 +48,13 @@ GridRaycaster::GridRaycaster(const OccupancyGrid& grid, bool unknown_blocks)
   }
 }
 
-double GridRaycaster::cast(Vec2 o, double dx, double dy, double limit) const {
-  // Work in cell units: the grid is [0, W) x [0, H), t is the ray parameter in cells. Divide as
-  // OccupancyGrid::cellAt does, so that both agree on the cell of a point on a boundary.
-  const double ux = (o.x - origin_.x) / resolution_;
-  const double uy = (o.y - origin_.y) / resolution_;
+GridRaycaster::Origin GridRaycaster::locate(Vec2 o) const {
+  // Divide as OccupancyGrid::cellAt does, so that both agree on the cell of a boundary point.
+  return {(o.x - origin_.x) / resolution_, (o.y - origin_.y) / resolution_};
+}
+
+double GridRaycaster::cast(Origin o, double dx, double dy, double limit) const {
+  const double ux = o.ux, uy = o.uy;
   const double t_limit = limit * inv_resolution_;
 
   const double inv_dx = dx != 0.0 ? 1.0 / dx : 0.0, inv_dy = dy != 0.0 ? 1.0 / dy : 0.0;

@@ -26,9 +26,19 @@ class GridRaycaster {
  public:
   GridRaycaster(const OccupancyGrid& grid, bool unknown_blocks);
 
+  /// A ray origin in cell units: the grid is [0, W) x [0, H).
+  struct Origin {
+    double ux;
+    double uy;
+  };
+  Origin locate(Vec2 o) const;
+
   /// Distance (m) from o along the unit direction (dx, dy) to the boundary of the first
   /// blocking cell (0 when o lies in one), or `limit` when none is closer than `limit`.
-  double cast(Vec2 o, double dx, double dy, double limit) const;
+  double cast(Origin o, double dx, double dy, double limit) const;
+  double cast(Vec2 o, double dx, double dy, double limit) const {
+    return cast(locate(o), dx, dy, limit);
+  }
 
  private:
   int width_ = 0;

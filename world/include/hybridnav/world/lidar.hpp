@@ -21,18 +21,24 @@ class GridRaycaster;
 ///
 /// Grid rays walk the cells exactly (Amanatides & Woo, "A Fast Voxel Traversal Algorithm for
 /// Ray Tracing", Eurographics 1987), so a return is the exact distance to the boundary of the
-/// first blocking cell. Circles, rotated boxes and agents are intersected analytically.
+/// first blocking cell. Empty space is crossed in leaps through a per-quadrant largest-empty-
+/// square field computed at construction (4 bytes per cell, about 3 ms for 400 x 400 cells);
+/// the leaps land on the same cells the walk would visit, so they change the speed only.
+/// Circles, rotated boxes (slab test) and agents are intersected analytically, each only on
+/// the beams that its bounding disc subtends.
 ///
 /// Conventions:
 /// - Cells outside the grid are free space: a ray that leaves the map reads max_range unless
 ///   it hits a shape or an agent; a sensor outside the map still sees the map.
 /// - A ray that starts inside a blocking cell, a shape or an agent hits at distance 0 and
 ///   therefore reads min_range.
-/// - A ray running exactly along a cell boundary belongs to the cell above / right of it
-///   (cell (i, j) covers [i r, (i + 1) r) x [j r, (j + 1) r) from the origin).
+/// - Cell (i, j) covers [i r, (i + 1) r) x [j r, (j + 1) r) from the origin, as in
+///   OccupancyGrid: a ray running exactly along a cell boundary is in the cells above / to
+///   the right of it.
 ///
-/// Immutable after construction: `scan` and `castRay` are const, allocate nothing (except the
-/// vector-returning overload) and are safe to call from several threads at once.
+/// The grid is read once, at construction. Immutable afterwards: `scan` and `castRay` are
+/// const, allocate nothing (except the vector-returning overload) and are safe to call from
+/// several threads at once.
 class Lidar {
  public:
   /// \brief grid: occupied cells block beams; `unknown_blocks` chooses whether unknown cells
@@ -44,10 +50,9 @@ class Lidar {
   bool unknownBlocks() const { return unknown_blocks_; }
 
   /// \brief Ranges (m) of one scan from the robot pose (the spec's mount offset applied),
-  /// against grid, static shapes and the given agents (discs; an agent of radius <= 0 is not
-  /// seen). out.size() must equal
-  /// spec().beams; out[k] is beam k at spec().beamAngle(k). Throws InputError on a wrong
-  /// out size or a non-finite pose.
+  /// against grid, static shapes and the given agents (discs; one of radius <= 0 is not seen).
+  /// out.size() must equal spec().beams; out[k] is beam k at spec().beamAngle(k). Throws
+  /// InputError on a wrong out size or a non-finite pose.
   void scan(const Pose2D& robot_pose, std::span<const AgentState> agents,
             std::span<float> out) const;
   /// \brief As above, returning a new vector of spec().beams ranges (m).
