@@ -424,15 +424,24 @@ TEST(Lidar, ScanMatchesIndependentShapeGeometry) {
 TEST(Lidar, ScanAgreesWithCastRay) {
   auto g = room();
   g->set(30, 30, CellState::Occupied);
-  const Lidar lidar(spec(90, 2.0 * kPi, 0.1, 6.0), g,
-                    {Circle{{1.0, 1.0}, 0.3}, Box{{-1.0, 2.0}, {0.5, 0.2}, 0.7}});
-  const std::vector<AgentState> agents{{{2.0, -1.0}, {}, 0.3}};
-  const Pose2D pose{0.2, 0.4, 1.1};
-  const std::vector<float> r = lidar.scan(pose, agents);
-  for (int k = 0; k < 90; ++k)
-    EXPECT_NEAR(r[k],
-                lidar.castRay(pose.position(), pose.theta + lidar.spec().beamAngle(k), agents),
-                kFloat);
+  const std::vector<Shape> shapes{Circle{{1.0, 1.0}, 0.3}, Box{{-1.0, 2.0}, {0.5, 0.2}, 0.7}};
+  const std::vector<AgentState> agents{{{2.0, -1.0}, {}, 0.3}, {{0.6, 0.5}, {}, 0.1}};
+  // Unwrapped headings, a single beam and a narrow fan exercise the beam culling of shapes.
+  const Vec2 o{0.2, 0.4};
+  const double at_circle = std::atan2(0.6, 0.8);  // the circle is 1 m away, 0.7 m to its edge
+  for (const LidarSpec& s :
+       {spec(90, 2.0 * kPi, 0.1, 6.0), spec(1, 0.5, 0.1, 6.0), spec(7, 10.0 * kDeg, 0.1, 6.0)})
+    for (const double heading : {at_circle, at_circle + 8.0 * kPi, at_circle - 6.0 * kPi}) {
+      const Lidar lidar(s, g, shapes);
+      const Pose2D pose{o.x, o.y, heading};
+      const std::vector<float> r = lidar.scan(pose, agents);
+      for (int k = 0; k < s.beams; ++k)
+        EXPECT_NEAR(r[k], lidar.castRay(o, heading + s.beamAngle(k), agents), kFloat)
+            << s.beams << " beams, heading " << heading << ", beam " << k;
+      if (s.beams == 7) {
+        EXPECT_NEAR(r[3], 0.7, kFloat);
+      }
+    }
 }
 
 TEST(Lidar, RejectsBadInput) {
