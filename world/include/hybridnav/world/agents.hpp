@@ -23,7 +23,7 @@ struct AgentSpec {
   double radius = 0.25;         ///< disc radius (m)
   Vec2 position{};              ///< initial position (m)
   Vec2 velocity{};              ///< ConstantVelocity: initial velocity (m/s)
-  std::vector<Vec2> waypoints;  ///< Patrol: the route (m), visited in order then looped
+  std::vector<Vec2> waypoints;  ///< Patrol: the route (m), looped; Pedestrian: fixed goals (m)
   double speed = 1.0;           ///< Patrol / Pedestrian: (preferred) speed (m/s)
 };
 
