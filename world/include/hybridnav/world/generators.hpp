@@ -165,11 +165,11 @@ struct WarehouseConfig {
 /// random with probability `fill`, smoothed `smoothing_iterations` times, then rasterised
 /// at `resolution`.
 ///
-/// Smoothing (BARN's rule): a cell with more than birth_threshold - 1 (i.e. >= birth_threshold)
-/// occupied neighbours of its 8 becomes occupied, one with fewer than death_threshold becomes
-/// free, others keep their state; all cells update at once. Cells outside the lattice count
-/// as occupied. The outer ring of lattice cells is the border wall and never changes. The
-/// rule removes isolated cells, so the occupied fraction after smoothing is below `fill`.
+/// Smoothing (BARN's rule): a cell with at least birth_threshold of its 8 neighbours occupied
+/// becomes occupied, one with fewer than death_threshold becomes free, others keep their
+/// state; all cells update at once. Cells outside the lattice count as occupied. The outer
+/// ring of lattice cells is the border wall and never changes. At BARN's sparse fills the rule
+/// mostly removes isolated cells, so the occupied fraction ends up below `fill`.
 /// Lattice cell (ci, cj) covers [ci, ci + 1) x [cj, cj + 1) cell_size metres; a grid cell is
 /// occupied when its centre lies in an occupied lattice cell.
 struct CaveConfig {
