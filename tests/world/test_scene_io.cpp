@@ -320,3 +320,29 @@ TEST(SceneIo, MissingFileIsAnInputErrorNamingIt) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent/scene.yaml"));
   }
 }
+
+// ---- The scenes shipped in data/scenes ----
+
+TEST(ShippedScenes, EveryDataSceneLoadsWithConnectedStartAndGoal) {
+  const fs::path folder = sourcePath("data/scenes");
+  ASSERT_TRUE(fs::is_directory(folder)) << folder;
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  EXPECT_GE(files.size(), 7u);
+  for (const fs::path& file : files) {
+    SCOPED_TRACE(file.filename().string());
+    const LoadedScene loaded = loadSceneFile(file);
+    const Scene& s = loaded.scene;
+    EXPECT_EQ(s.name, file.stem().string());
+    const double r = s.robot.footprint.boundingRadius();
+    EXPECT_GE(bruteClearance(*s.grid, s.start.position()), r);
+    EXPECT_GE(bruteClearance(*s.grid, s.goal.position()), r);
+    Components comp(*s.grid, r);
+    EXPECT_GE(comp.label(s.start.position()), 0);
+    EXPECT_EQ(comp.label(s.start.position()), comp.label(s.goal.position()));
+    for (const AgentSpec& a : s.agents) EXPECT_GE(bruteClearance(*s.grid, a.position), a.radius);
+    // Loading twice regenerates the same scene.
+    EXPECT_EQ(*loadScene(file).grid, *s.grid);
+  }
+}
