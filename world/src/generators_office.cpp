@@ -95,7 +95,7 @@ OfficeDraw drawOffice(const OfficeConfig& config, Rng& rng) {
   const Side sides[2] = {{t, c0 - t, c0 - t, c0, true}, {c1 + t, h - t, c1, c1 + t, false}};
   const int along = w - 2 * t;
   for (const Side& side : sides) {
-    const int fit = (along + t) / (min_room + t);
+    const int fit = std::max(1, (along + t) / (min_room + t));
     const int n = rng.uniformInt(std::min(config.min_rooms_per_side, fit),
                                  std::min(config.max_rooms_per_side, fit));
     const std::vector<int> widths = splitWidths(along - (n - 1) * t, n, min_room, rng);
@@ -103,7 +103,8 @@ OfficeDraw drawOffice(const OfficeConfig& config, Rng& rng) {
     for (int k = 0; k < n; ++k) {
       const int x1 = x + widths[k];
       if (k + 1 < n) fillCells(g, x1, side.j0, x1 + t, side.j1);
-      const int d0 = rng.uniformInt(x + jamb, x1 - jamb - door);
+      const int d_lo = x + jamb, d_hi = std::max(d_lo, x1 - jamb - door);
+      const int d0 = rng.uniformInt(d_lo, d_hi);
       fillCells(g, d0, side.wall0, d0 + door, side.wall1, CellState::Free);
       const int k0 = side.below ? side.j1 - clear : side.j0;
       const int k1 = side.below ? side.j1 : side.j0 + clear;
