@@ -30,3 +30,11 @@ add_test(NAME install.find_package_consumer
 set_tests_properties(install.find_package_consumer PROPERTIES LABELS install TIMEOUT 300)
 hybridnav_add_test_suite(mapping LIBS hybridnav::mapping)
 hybridnav_add_test_suite(planning LIBS hybridnav::planning)
+
+# The command line end to end: real runs and bad input (exit code 2, one line on stderr).
+if(TARGET hybridnav)
+  add_test(NAME cli.end_to_end
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:hybridnav>
+            ${PROJECT_SOURCE_DIR} ${HYBRIDNAV_SHARED_DATA})
+  set_tests_properties(cli.end_to_end PROPERTIES LABELS cli TIMEOUT 300)
+endif()

@@ -10,7 +10,7 @@
 #include "hybridnav/world/corruption.hpp"
 #include "hybridnav/world/generators.hpp"
 #include "hybridnav/world/lidar.hpp"
-#include "hybridnav/world/scene_file.hpp"
+#include "hybridnav/world/scene_io.hpp"
 #include "json.hpp"
 #include "table.hpp"
 

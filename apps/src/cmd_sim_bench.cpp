@@ -7,7 +7,7 @@
 
 #include "commands.hpp"
 #include "hybridnav/world/random.hpp"
-#include "hybridnav/world/scene_file.hpp"
+#include "hybridnav/world/scene_io.hpp"
 #include "hybridnav/world/simulator.hpp"
 #include "json.hpp"
 #include "sim_bench_lidar.hpp"
@@ -42,7 +42,8 @@ int runSimBench(int argc, char** argv) {
       .option("range", "LiDAR max range (m)", "10")
       .option("steps", "simulator steps to time", "5000")
       .option("scans", "LiDAR scans to time", "5000")
-      .option("corruption", "sensor corruption spec in the simulator", "sectors:k=3,width=20deg+noise:sigma=0.01")
+      .option("corruption", "sensor corruption spec in the simulator",
+              "sectors:k=3,width=20deg+noise:sigma=0.01")
       .option("seed", "seed of poses, map and commands", "1")
       .flag("no-octomap", "skip the OctoMap castRay reference")
       .flag("json", "print one JSON object")
@@ -56,7 +57,8 @@ int runSimBench(int argc, char** argv) {
               << args.help();
     return 0;
   }
-  const long beams = args.getInt("beams"), steps = args.getInt("steps"), scans = args.getInt("scans");
+  const long beams = args.getInt("beams"), steps = args.getInt("steps"),
+             scans = args.getInt("scans");
   if (beams < 1) throw UsageError("--beams must be >= 1");
   if (steps < 1 || scans < 1) throw UsageError("--steps and --scans must be >= 1");
   const auto seed = static_cast<std::uint64_t>(args.getInt("seed"));
