@@ -1,0 +1,29 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hybridnav/planning/global_planner.hpp"
+#include "hybridnav/world/occupancy_grid.hpp"
+
+namespace hybridnav::planning {
+
+/// \brief Settings shared by every planner the registry builds.
+struct PlannerOptions {
+  bool unknown_is_free = false;  ///< whether unknown cells may be crossed
+  std::uint32_t seed = 1;        ///< seed of sampling-based planners
+  void validate() const {}
+};
+
+/// \brief A planner by name: "astar", "thetastar", or an OMPL planner name.
+/// Throws InputError listing the valid names on an unknown one.
+std::unique_ptr<GlobalPlanner> makePlanner(const std::string& name,
+                                           std::shared_ptr<const world::OccupancyGrid> grid,
+                                           const PlannerOptions& options = {});
+
+/// \brief Every name makePlanner accepts, grid planners first.
+std::vector<std::string> plannerNames();
+
+}  // namespace hybridnav::planning
