@@ -222,6 +222,17 @@ std::string GridPlanner::name() const {
   return impl_->config.algorithm == GridAlgorithm::AStar ? "astar" : "thetastar";
 }
 
+bool GridPlanner::updateMap(const OccupancyGrid& belief) {
+  Impl& m = *impl_;
+  if (belief.width() != m.grid->width() || belief.height() != m.grid->height() ||
+      belief.resolution() != m.grid->resolution() || !(belief.origin() == m.grid->origin()))
+    throw world::InputError(
+        "GridPlanner::updateMap: the belief's size or origin differs from the map's");
+  m.grid = std::make_shared<const OccupancyGrid>(belief);
+  m.blocked_by_radius.clear();
+  return true;
+}
+
 std::optional<CellPath> GridPlanner::searchCells(CellIndex start, CellIndex goal,
                                                  double inflation_m) {
   Impl& m = *impl_;

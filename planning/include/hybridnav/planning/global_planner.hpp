@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hybridnav/world/geometry.hpp"
+#include "hybridnav/world/occupancy_grid.hpp"
 
 namespace hybridnav::planning {
 
@@ -57,6 +58,12 @@ class GlobalPlanner {
                           const PlanRequest& request) = 0;
   /// \brief A short name for tables ("astar", "RRTConnect", ...).
   virtual std::string name() const = 0;
+  /// \brief Takes a new belief grid (same size and origin), for navigation in a map that is
+  /// built while driving. Planners that cannot follow a changing map return false.
+  virtual bool updateMap(const world::OccupancyGrid& belief) {
+    (void)belief;
+    return false;
+  }
 };
 
 }  // namespace hybridnav::planning

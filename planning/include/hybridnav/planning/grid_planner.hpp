@@ -45,6 +45,8 @@ class GridPlanner final : public GlobalPlanner {
   PlanResult plan(const world::Pose2D& start, const world::Pose2D& goal,
                   const PlanRequest& request) override;
   std::string name() const override;
+  /// \brief Replaces the grid (same size and origin); clears the cached inflations.
+  bool updateMap(const world::OccupancyGrid& belief) override;
 
   /// \brief Search between two cells with the given inflation radius (m); nullopt when no
   /// path exists or either cell is blocked.

@@ -1,0 +1,84 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "hybridnav/planning/global_planner.hpp"
+#include "hybridnav/planning/local_controller.hpp"
+#include "hybridnav/planning/waypoint_handoff.hpp"
+#include "hybridnav/world/scoring.hpp"
+#include "hybridnav/world/simulator.hpp"
+
+namespace hybridnav::planning {
+
+/// \brief Whether the robot knows the map before it drives.
+enum class MapMode {
+  Known,    ///< the belief is the scene's grid
+  Unknown,  ///< the belief is built online from the LiDAR; unknown space is planned through
+};
+
+/// \brief Settings of a Navigator.
+struct NavigatorConfig {
+  MapMode map_mode = MapMode::Known;
+  bool use_global_plan = true;         ///< false: the controller drives straight at the goal
+  WaypointConfig waypoints{0.5, 0.4};  ///< handoff spacing and switch radius (m)
+  double plan_time_limit = 1.0;        ///< budget of each plan (s, wall clock)
+  double clearance_margin = 0.15;      ///< planned paths keep radius + this free (m)
+  double replan_deviation = 1.0;       ///< replan when the robot is this far from the path (m)
+  double stuck_distance = 0.3;         ///< stuck when it moved less than this ... (m)
+  double stuck_time = 6.0;             ///< ... over this much simulated time (s)
+  double recovery_backup_time = 1.0;   ///< recovery: back up (or wait) for this long (s)
+  double recovery_rotate_time = 1.5;   ///< recovery: then rotate for this long (s)
+  double replan_interval = 2.0;        ///< with no valid plan, retry after this long (s)
+  int max_replans = 100;               ///< stop replanning after this many (the run goes on)
+  int scan_snapshots = 4;              ///< scans kept for pictures (evenly in time)
+  void validate() const;
+};
+
+/// \brief One scan kept for drawing.
+struct ScanSnapshot {
+  world::Pose2D pose{};
+  std::vector<float> ranges;
+};
+
+/// \brief What happened during one navigation run.
+struct NavigationResult {
+  bool reached_goal = false;
+  bool timed_out = false;
+  int collisions = 0;  ///< contact events the simulator counted
+  int replans = 0;     ///< plans after the first
+  int recoveries = 0;  ///< stuck recoveries
+  PlanStatus first_plan_status = PlanStatus::NoPath;
+  std::vector<world::Pose2D> first_path;  ///< the first global path
+  std::vector<world::Pose2D> path;        ///< the last global path
+  std::vector<world::Pose2D> waypoints;   ///< the last path's waypoints
+  std::vector<world::TimedPose> trajectory;
+  std::vector<world::Twist> twists;  ///< applied twist at each trajectory sample
+  std::vector<std::vector<world::AgentState>> agent_tracks;  ///< agents at each sample
+  std::vector<ScanSnapshot> scans;
+  std::optional<world::OccupancyGrid> belief;  ///< the final belief (unknown-map mode)
+  double wall_time_s = 0.0;
+};
+
+/// \brief The hybrid navigator: a global planner's path handed as waypoints to a local
+/// controller, in the simulator.
+///
+/// Plans on the robot's belief, replans when the robot strays from the path, when progress
+/// stalls (stuck detection, then a recovery: back up, rotate, replan), or, in unknown-map
+/// mode, when newly seen obstacles block the current path. The run ends at the goal, at the
+/// scene's time limit, or at the first contact when the simulator ends episodes on contact.
+class Navigator {
+ public:
+  Navigator(GlobalPlanner& planner, LocalController& controller, NavigatorConfig config = {});
+
+  /// \brief One run from the simulator's reset(seed) to its end.
+  NavigationResult run(world::Simulator& sim, std::uint64_t seed);
+
+ private:
+  GlobalPlanner* planner_;
+  LocalController* controller_;
+  NavigatorConfig config_;
+};
+
+}  // namespace hybridnav::planning
