@@ -1,5 +1,5 @@
 file(GLOB HYBRIDNAV_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 hybridnav_add_module(bench
   SOURCES ${HYBRIDNAV_BENCH_SOURCES}
-  PUBLIC_DEPS hybridnav::world
+  PUBLIC_DEPS hybridnav::world hybridnav::planning
   PRIVATE_DEPS PkgConfig::CAIRO)

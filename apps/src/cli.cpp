@@ -99,3 +99,42 @@ std::string Args::help() const {
 }
 
 }  // namespace hybridnav::cli
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+
+namespace hybridnav::cli {
+namespace {
+
+double nowSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+Progress::Progress(std::string what, long total, std::string unit)
+    : what_(std::move(what)),
+      unit_(std::move(unit)),
+      total_(total),
+      tty_(isatty(2) != 0),
+      start_(nowSeconds()) {}
+
+void Progress::update(long done) {
+  const double elapsed = nowSeconds() - start_;
+  const double rate = elapsed > 0.0 ? done / elapsed : 0.0;
+  const double eta = rate > 0.0 ? (total_ - done) / rate : 0.0;
+  const long decile = total_ > 0 ? done * 10 / total_ : 10;
+  if (!tty_ && decile == last_decile_) return;
+  last_decile_ = decile;
+  std::fprintf(stderr, "%s%s: %ld/%ld %s, %.1f %s/s, ETA %.0f s%s", tty_ ? "\r" : "", what_.c_str(),
+               done, total_, unit_.c_str(), rate, unit_.c_str(), eta, tty_ ? "   " : "\n");
+  std::fflush(stderr);
+}
+
+void Progress::finish() {
+  if (tty_) std::fprintf(stderr, "\n");
+}
+
+}  // namespace hybridnav::cli

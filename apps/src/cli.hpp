@@ -56,3 +56,23 @@ struct Command {
 };
 
 }  // namespace hybridnav::cli
+
+namespace hybridnav::cli {
+
+/// \brief A progress line on stderr for long work: done/total, rate and ETA. Rewrites one
+/// line on a terminal; elsewhere prints a line at every tenth of the work.
+class Progress {
+ public:
+  Progress(std::string what, long total, std::string unit);
+  void update(long done);
+  void finish();
+
+ private:
+  std::string what_, unit_;
+  long total_ = 0;
+  long last_decile_ = -1;
+  bool tty_ = false;
+  double start_ = 0.0;
+};
+
+}  // namespace hybridnav::cli

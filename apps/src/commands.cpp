@@ -8,6 +8,8 @@ std::vector<Command> allCommands() {
        runScene},
       {"render", "picture of a scene with one LiDAR scan (PNG and/or SVG)", runRender},
       {"sim-bench", "simulator and LiDAR throughput against OctoMap castRay", runSimBench},
+      {"navigate", "plan, track with a local controller, score what was driven", runNavigate},
+      {"score", "score any trajectory CSV against a scene with FCL", runScore},
   };
 }
 

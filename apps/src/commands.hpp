@@ -12,5 +12,7 @@ std::vector<Command> allCommands();
 int runScene(int argc, char** argv);
 int runRender(int argc, char** argv);
 int runSimBench(int argc, char** argv);
+int runNavigate(int argc, char** argv);
+int runScore(int argc, char** argv);
 
 }  // namespace hybridnav::cli

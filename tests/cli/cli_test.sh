@@ -80,6 +80,22 @@ fi
 "$hn" sim-bench --scene "$scene" --steps 200 --scans 200 --json >"$tmp/bench.json" 2>&1 || bad sim-bench
 expect_contains sim-bench "$tmp/bench.json" '"lidar_scans_per_s"'
 
+# --- navigate with a classical controller, then score its trajectory independently
+if "$hn" navigate --scene "$scene" --controller pure-pursuit --json --trajectory "$tmp/run.csv" \
+    --png "$tmp/run.png" >"$tmp/nav.json" 2>"$tmp/err"; then
+  expect_contains navigate "$tmp/nav.json" '"goal_reached":true'
+  expect_contains navigate "$tmp/nav.json" '"success_rate":1'
+  "$hn" score --scene "$scene" --trajectory "$tmp/run.csv" --json >"$tmp/score.json" 2>&1 || bad score
+  expect_contains score "$tmp/score.json" '"goal_reached":true'
+  expect_contains score "$tmp/score.json" '"collisions":0'
+else
+  bad "navigate: $(cat "$tmp/err")"
+fi
+expect_bad_input unknown-controller navigate --scene "$scene" --controller teleport
+expect_bad_input unknown-planner navigate --scene "$scene" --planner warp
+printf 't,x,y\n0,1,zz\n' >"$tmp/bad.csv"
+expect_bad_input bad-trajectory score --scene "$scene" --trajectory "$tmp/bad.csv"
+
 # --- bad input: one line, exit code 2
 expect_bad_input missing-file scene --scene "$tmp/nope.yaml"
 printf 'name: x\ngenerator: {type: office, seed: 1\n' >"$tmp/broken.yaml"

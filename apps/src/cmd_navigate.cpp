@@ -1,0 +1,263 @@
+// `hybridnav navigate` and `hybridnav score`: drive scenes with planner + controller and score
+// what the robot actually drove.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <variant>
+
+#include "commands.hpp"
+#include "controllers.hpp"
+#include "hybridnav/bench/navigation_runs.hpp"
+#include "hybridnav/planning/planner_registry.hpp"
+#include "hybridnav/world/barn.hpp"
+#include "hybridnav/world/generators.hpp"
+#include "hybridnav/world/scene_io.hpp"
+#include "json.hpp"
+#include "table.hpp"
+
+namespace hybridnav::cli {
+namespace {
+
+using world::Scene;
+
+/// The scenes of a navigate call: one entry per run.
+struct RunScene {
+  Scene scene;
+  std::uint64_t sim_seed = 0;
+};
+
+std::vector<int> parseWorlds(const std::string& spec) {
+  std::vector<int> out;
+  if (spec == "test" || spec == "all") {
+    for (int k = 0; k < 300; ++k)
+      if (spec == "all" || k % 6 == 0) out.push_back(k);
+    return out;
+  }
+  std::stringstream s(spec);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    std::size_t used = 0;
+    int v = -1;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || v < 0 || v >= 300)
+      throw UsageError("--worlds: '" + item +
+                       "' is not a BARN world index 0-299 (or use test|all)");
+    out.push_back(v);
+  }
+  if (out.empty()) throw UsageError("--worlds is empty");
+  return out;
+}
+
+std::vector<RunScene> runScenes(const Args& args, long runs, std::uint64_t seed) {
+  std::vector<RunScene> out;
+  if (args.has("barn")) {
+    for (int w : parseWorlds(args.get("worlds")))
+      for (long r = 0; r < runs; ++r)
+        out.push_back(
+            {world::loadBarnScene(args.get("barn"), w), seed + static_cast<std::uint64_t>(r)});
+    return out;
+  }
+  const world::LoadedScene loaded = world::loadSceneFile(args.require("scene"));
+  for (long r = 0; r < runs; ++r) {
+    RunScene rs{loaded.scene, seed + static_cast<std::uint64_t>(r)};
+    // A generated scene gives each run its own layout, start and goal.
+    if (const auto* gen = std::get_if<world::GeneratorSource>(&loaded.map); gen && r > 0) {
+      Scene s = world::generateScene(gen->config, gen->seed + static_cast<std::uint64_t>(r),
+                                     loaded.scene.robot, loaded.scene.lidar);
+      s.name = loaded.scene.name;
+      s.goal_tolerance = loaded.scene.goal_tolerance;
+      s.time_limit = loaded.scene.time_limit;
+      rs.scene = std::move(s);
+    }
+    out.push_back(std::move(rs));
+  }
+  return out;
+}
+
+Json rowJson(const bench::RunRow& r) {
+  const world::TrajectoryScore& s = r.score;
+  return Json::object()
+      .set("run", r.run)
+      .set("scene", r.scene)
+      .set("distance", s.distance)
+      .set("collisions", s.collisions)
+      .set("goal_reached", s.goal_reached)
+      .set("success", s.success)
+      .set("timeout", s.timed_out)
+      .set("time", s.time)
+      .set("reference_length", s.reference_length ? Json(*s.reference_length) : Json())
+      .set("length_ratio", s.length_ratio)
+      .set("spl", s.spl)
+      .set("navigation_score", s.navigation_score)
+      .set("barn_score", s.barn_score_k2)
+      .set("barn_score_k4", s.barn_score_k4)
+      .set("min_clearance", s.min_clearance)
+      .set("mean_abs_angular_acceleration", s.mean_abs_angular_acceleration)
+      .set("mean_abs_jerk", s.mean_abs_jerk)
+      .set("replans", r.replans)
+      .set("wall_time_s", r.wall_time_s);
+}
+
+Json summaryJson(const bench::RunSummary& s) {
+  return Json::object()
+      .set("runs", s.runs)
+      .set("success_rate", s.success_rate)
+      .set("collision_rate", s.collision_rate)
+      .set("timeout_rate", s.timeout_rate)
+      .set("collisions_per_run", s.collisions_per_run)
+      .set("mean_navigation_score", s.mean_navigation_score)
+      .set("mean_barn_score", s.mean_barn_score_k2)
+      .set("mean_barn_score_k4", s.mean_barn_score_k4)
+      .set("mean_spl", s.mean_spl)
+      .set("mean_distance", s.mean_distance)
+      .set("mean_time", s.mean_time)
+      .set("mean_wall_time_s", s.mean_wall_time_s);
+}
+
+void printRows(const std::vector<bench::RunRow>& rows, const bench::RunSummary& s) {
+  Table t({"run", "scene", "distance", "collisions", "goal", "time", "nav score", "barn score"});
+  for (const auto& r : rows)
+    t.add({std::to_string(r.run), r.scene, fmt("%.2f m", r.score.distance),
+           std::to_string(r.score.collisions), r.score.goal_reached ? "yes" : "no",
+           fmt("%.1f s", r.score.time), fmt("%.1f", r.score.navigation_score),
+           fmt("%.3f", r.score.barn_score_k2)});
+  t.print();
+  std::cout << fmt("\n%d runs: success %.1f %%, collision %.1f %%, timeout %.1f %%, ", s.runs,
+                   100 * s.success_rate, 100 * s.collision_rate, 100 * s.timeout_rate)
+            << fmt("%.2f collisions/run, navigation score %.1f, BARN score %.3f (k=4: %.3f)\n",
+                   s.collisions_per_run, s.mean_navigation_score, s.mean_barn_score_k2,
+                   s.mean_barn_score_k4);
+}
+
+}  // namespace
+
+int runNavigate(int argc, char** argv) {
+  Args args;
+  args.option("scene", "scene YAML")
+      .option("barn", "BARN dataset folder (instead of --scene)")
+      .option("worlds", "BARN worlds: test (index % 6 == 0), all, or N,M,...", "test")
+      .option("controller", "local controller: " + controllerNames(), "pure-pursuit")
+      .option("policy", "trained policy (safetensors) for td3 controllers")
+      .option("planner", "global planner (hybridnav plan-bench --help lists them)", "thetastar")
+      .option("map", "known (the scene's map) or unknown (built from the LiDAR while driving)",
+              "known")
+      .option("corruption", "sensor corruption spec, e.g. sectors:fraction=25%,k=2")
+      .option("runs", "runs per scene (generated scenes: a new layout per run)", "1")
+      .option("seed", "seed of the first run", "1")
+      .option("png", "picture of the first run")
+      .option("trajectory", "CSV of the first run's trajectory")
+      .flag("json", "print one JSON object")
+      .flag("help", "show this help");
+  args.parse(argc, argv, 1);
+  if (args.has("help")) {
+    std::cout << "usage: hybridnav navigate (--scene FILE | --barn DIR [--worlds test]) "
+                 "[options]\n\nPlans on the robot's map, tracks the path's waypoints with the "
+                 "local controller in the\nsimulator, and scores the executed trajectory with "
+                 "FCL against the true world.\n\n"
+              << args.help();
+    return 0;
+  }
+  if (args.has("barn") == args.has("scene"))
+    throw UsageError("give exactly one of --scene or --barn");
+  const long runs = args.getInt("runs");
+  if (runs < 1) throw UsageError("--runs must be >= 1");
+  const std::string map_mode = args.get("map");
+  if (map_mode != "known" && map_mode != "unknown")
+    throw UsageError("--map must be known or unknown, got '" + map_mode + "'");
+  const auto seed = static_cast<std::uint64_t>(args.getInt("seed"));
+  const std::vector<RunScene> scenes = runScenes(args, runs, seed);
+
+  ControllerFactory make_controller(args.get("controller"), args.get("policy"));
+  std::vector<bench::RunRow> rows;
+  Progress progress("navigate", static_cast<long>(scenes.size()), "runs");
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    const Scene& scene = scenes[k].scene;
+    world::SimulatorConfig sim_config;
+    sim_config.collision_mode = world::CollisionMode::StopAndCount;
+    sim_config.corruption = args.get("corruption");
+    world::Simulator sim(scene, sim_config);
+    planning::PlannerOptions options;
+    options.unknown_is_free = map_mode == "unknown";
+    options.seed = static_cast<std::uint32_t>(scenes[k].sim_seed);
+    auto planner = planning::makePlanner(args.get("planner"), scene.grid, options);
+    auto controller = make_controller.make(scene);
+    planning::NavigatorConfig nav_config;
+    nav_config.map_mode =
+        map_mode == "known" ? planning::MapMode::Known : planning::MapMode::Unknown;
+    nav_config.use_global_plan = make_controller.usesGlobalPlan();
+    planning::Navigator navigator(*planner, *controller, nav_config);
+    const planning::NavigationResult result = navigator.run(sim, scenes[k].sim_seed);
+    rows.push_back(
+        bench::scoreRun(static_cast<int>(k), scene, result, bench::referenceLength(scene)));
+    if (k == 0 && args.has("png")) {
+      bench::SceneCanvas canvas(scene);
+      bench::drawRun(canvas, scene, result, rows.back());
+      canvas.writePng(args.get("png"));
+    }
+    if (k == 0 && args.has("trajectory"))
+      world::saveTrajectoryCsv(args.get("trajectory"), result.trajectory, result.twists);
+    if (scenes.size() > 1) progress.update(static_cast<long>(k + 1));
+  }
+  if (scenes.size() > 1) progress.finish();
+  const bench::RunSummary summary = bench::summarize(rows);
+  if (args.has("json")) {
+    Json list = Json::array();
+    for (const auto& r : rows) list.push(rowJson(r));
+    std::cout << Json::object()
+                     .set("controller", args.get("controller"))
+                     .set("planner", args.get("planner"))
+                     .set("map", map_mode)
+                     .set("corruption", args.get("corruption"))
+                     .set("runs", list)
+                     .set("summary", summaryJson(summary))
+                     .dump()
+              << '\n';
+  } else {
+    printRows(rows, summary);
+    if (args.has("png")) std::cout << "picture: " << args.get("png") << '\n';
+  }
+  return 0;
+}
+
+int runScore(int argc, char** argv) {
+  Args args;
+  args.option("scene", "scene YAML (the true world)")
+      .option("trajectory", "CSV with columns t,x,y[,theta]")
+      .option("reference", "reference (optimal) length in m (default: the scene's, else Theta*)")
+      .flag("json", "print one JSON object")
+      .flag("help", "show this help");
+  args.parse(argc, argv, 1);
+  if (args.has("help")) {
+    std::cout << "usage: hybridnav score --scene FILE --trajectory CSV [--json]\n\n"
+                 "Scores any executed trajectory against the true scene with FCL: contact "
+                 "events on the swept\nsegments, clearance, distance, time, goal reached, "
+                 "navigation score, BARN score.\n\n"
+              << args.help();
+    return 0;
+  }
+  const Scene scene = world::loadScene(args.require("scene"));
+  const auto trajectory = world::loadTrajectoryCsv(args.require("trajectory"));
+  std::optional<double> reference;
+  if (args.has("reference")) {
+    reference = args.getDouble("reference");
+    if (!(*reference > 0.0)) throw UsageError("--reference must be positive");
+  } else {
+    reference = bench::referenceLength(scene);
+  }
+  bench::RunRow row;
+  row.scene = scene.name;
+  row.score = world::scoreTrajectory(scene, trajectory, reference);
+  if (args.has("json")) {
+    std::cout << rowJson(row).dump() << '\n';
+  } else {
+    printRows({row}, bench::summarize({row}));
+  }
+  return 0;
+}
+
+}  // namespace hybridnav::cli

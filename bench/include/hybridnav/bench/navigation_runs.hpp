@@ -1,0 +1,54 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "hybridnav/bench/canvas.hpp"
+#include "hybridnav/planning/navigator.hpp"
+#include "hybridnav/world/scene.hpp"
+#include "hybridnav/world/scoring.hpp"
+
+namespace hybridnav::bench {
+
+/// \brief One navigation run, scored against the true scene.
+struct RunRow {
+  int run = 0;
+  std::string scene;
+  world::TrajectoryScore score;
+  int replans = 0;
+  double wall_time_s = 0.0;
+};
+
+/// \brief Averages over runs.
+struct RunSummary {
+  int runs = 0;
+  double success_rate = 0.0;    ///< goal reached without a collision
+  double collision_rate = 0.0;  ///< runs with at least one collision
+  double timeout_rate = 0.0;    ///< runs that did not reach the goal in time
+  double collisions_per_run = 0.0;
+  double mean_navigation_score = 0.0;  ///< percent
+  double mean_barn_score_k2 = 0.0;
+  double mean_barn_score_k4 = 0.0;
+  double mean_spl = 0.0;
+  double mean_distance = 0.0;     ///< m
+  double mean_time = 0.0;         ///< s, simulated
+  double mean_wall_time_s = 0.0;  ///< s
+};
+
+/// \brief The reference length of a scene: its own (e.g. BARN's L) when it has one,
+/// otherwise the Theta* path length on the true map for the robot's radius (m); nullopt
+/// when the true map has no path.
+std::optional<double> referenceLength(const world::Scene& scene);
+
+/// \brief Scores a navigation result with FCL against the scene (agents as recorded).
+RunRow scoreRun(int run, const world::Scene& scene, const planning::NavigationResult& result,
+                std::optional<double> reference, const world::ScoreConfig& config = {});
+
+RunSummary summarize(const std::vector<RunRow>& rows);
+
+/// \brief Draws a run: global path and waypoints, the trajectory coloured by speed,
+/// collision markers, the agents' tracks and final positions, and the kept LiDAR scans.
+void drawRun(SceneCanvas& canvas, const world::Scene& scene,
+             const planning::NavigationResult& result, const RunRow& row);
+
+}  // namespace hybridnav::bench

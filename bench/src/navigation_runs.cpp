@@ -1,0 +1,97 @@
+#include "hybridnav/bench/navigation_runs.hpp"
+
+#include <cstdio>
+
+#include "hybridnav/planning/grid_planner.hpp"
+
+namespace hybridnav::bench {
+
+std::optional<double> referenceLength(const world::Scene& scene) {
+  if (scene.reference_length) return scene.reference_length;
+  planning::GridPlanner theta(scene.grid, {.algorithm = planning::GridAlgorithm::ThetaStar});
+  planning::PlanRequest request;
+  request.time_limit = 30.0;
+  request.robot_radius = scene.robot.footprint.boundingRadius();
+  const planning::PlanResult r = theta.plan(scene.start, scene.goal, request);
+  if (!r.solved()) return std::nullopt;
+  return r.cost;
+}
+
+RunRow scoreRun(int run, const world::Scene& scene, const planning::NavigationResult& result,
+                std::optional<double> reference, const world::ScoreConfig& config) {
+  RunRow row;
+  row.run = run;
+  row.scene = scene.name;
+  row.score =
+      world::scoreTrajectory(scene, result.trajectory, reference, config, result.agent_tracks);
+  row.replans = result.replans;
+  row.wall_time_s = result.wall_time_s;
+  return row;
+}
+
+RunSummary summarize(const std::vector<RunRow>& rows) {
+  RunSummary s;
+  s.runs = static_cast<int>(rows.size());
+  if (rows.empty()) return s;
+  for (const RunRow& r : rows) {
+    const world::TrajectoryScore& t = r.score;
+    s.success_rate += t.success;
+    s.collision_rate += t.collisions > 0;
+    s.timeout_rate += !t.goal_reached;
+    s.collisions_per_run += t.collisions;
+    s.mean_navigation_score += t.navigation_score;
+    s.mean_barn_score_k2 += t.barn_score_k2;
+    s.mean_barn_score_k4 += t.barn_score_k4;
+    s.mean_spl += t.spl;
+    s.mean_distance += t.distance;
+    s.mean_time += t.time;
+    s.mean_wall_time_s += r.wall_time_s;
+  }
+  const double n = static_cast<double>(rows.size());
+  for (double* v : {&s.success_rate, &s.collision_rate, &s.timeout_rate, &s.collisions_per_run,
+                    &s.mean_navigation_score, &s.mean_barn_score_k2, &s.mean_barn_score_k4,
+                    &s.mean_spl, &s.mean_distance, &s.mean_time, &s.mean_wall_time_s})
+    *v /= n;
+  return s;
+}
+
+void drawRun(SceneCanvas& canvas, const world::Scene& scene,
+             const planning::NavigationResult& result, const RunRow& row) {
+  canvas.drawMap();
+  // Agents' tracks (thin) and final positions.
+  if (!result.agent_tracks.empty() && !result.agent_tracks.front().empty()) {
+    const std::size_t n = result.agent_tracks.front().size();
+    for (std::size_t a = 0; a < n; ++a) {
+      std::vector<world::Vec2> track;
+      for (const auto& sample : result.agent_tracks)
+        if (a < sample.size()) track.push_back(sample[a].position);
+      canvas.drawPolyline(track, {0.3, 0.45, 0.9, 0.5}, 1.0);
+    }
+    canvas.drawAgents(result.agent_tracks.back(), {0.2, 0.4, 0.9, 0.8});
+  }
+  for (const auto& snap : result.scans) canvas.drawScan(snap.pose, scene.lidar, snap.ranges);
+  std::vector<world::Vec2> path;
+  for (const auto& p : result.path) path.push_back(p.position());
+  canvas.drawPolyline(path, {0.1, 0.3, 0.9}, 1.5);
+  std::vector<world::Vec2> waypoints;
+  for (const auto& p : result.waypoints) waypoints.push_back(p.position());
+  canvas.drawPoints(waypoints, {0.1, 0.3, 0.9}, 2.0);
+  std::vector<world::Pose2D> poses;
+  std::vector<double> speeds;
+  for (std::size_t k = 0; k < result.trajectory.size(); ++k) {
+    poses.push_back(result.trajectory[k].pose);
+    speeds.push_back(k < result.twists.size() ? result.twists[k].v : 0.0);
+  }
+  canvas.drawTrajectory(poses, speeds, scene.robot.limits.v_max);
+  canvas.drawStartGoal();
+  if (!poses.empty()) canvas.drawRobot(poses.back(), scene.robot.footprint, {0.2, 0.2, 0.2});
+  canvas.drawMarkers(row.score.contacts, {0.9, 0.0, 0.0});
+  char caption[200];
+  std::snprintf(caption, sizeof caption,
+                "%s  run %d  %s  %.1f m  %.1f s  %d collisions  score %.0f", scene.name.c_str(),
+                row.run, row.score.goal_reached ? "goal" : "no goal", row.score.distance,
+                row.score.time, row.score.collisions, row.score.navigation_score);
+  canvas.drawCaption(caption);
+}
+
+}  // namespace hybridnav::bench
