@@ -288,6 +288,10 @@ void SceneCanvas::drawCaption(const std::string& text) {
   cairo_set_font_size(m.cr, 14.0);
   cairo_text_extents_t ext;
   cairo_text_extents(m.cr, text.c_str(), &ext);
+  if (ext.x_advance > m.width - 16.0) {  // shrink to fit a narrow picture
+    cairo_set_font_size(m.cr, std::max(7.0, 14.0 * (m.width - 16.0) / ext.x_advance));
+    cairo_text_extents(m.cr, text.c_str(), &ext);
+  }
   cairo_rectangle(m.cr, 4.0, 4.0, ext.x_advance + 8.0, 20.0);
   cairo_set_source_rgba(m.cr, 1.0, 1.0, 1.0, 0.8);
   cairo_fill(m.cr);

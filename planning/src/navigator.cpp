@@ -86,6 +86,11 @@ NavigationResult Navigator::run(world::Simulator& sim, std::uint64_t seed) {
     request.robot_radius = radius;
     request.clearance_margin = config_.clearance_margin;
     PlanResult r = planner_->plan(from, scene.goal, request);
+    if (!r.solved() && request.clearance_margin > 0.0) {
+      // A tight passage may admit the robot without the comfort margin.
+      request.clearance_margin = 0.0;
+      r = planner_->plan(from, scene.goal, request);
+    }
     if (out.first_path.empty() && out.trajectory.empty()) out.first_plan_status = r.status;
     last_plan_time = state->time;
     if (!r.solved()) {

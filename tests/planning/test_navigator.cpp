@@ -44,8 +44,6 @@ TEST(Navigator, AStarWithPurePursuitCrossesTheOffice) {
   EXPECT_TRUE(s.goal_reached);
   EXPECT_EQ(s.collisions, 0);
   EXPECT_LT(s.length_ratio, 1.3);
-  std::printf("office: %.2f m driven vs %.2f m planned in %.1f s sim, %.3f s wall, %d replans\n",
-              s.distance, planning::pathLength(r.first_path), s.time, r.wall_time_s, r.replans);
 }
 
 TEST(Navigator, DwaCrossesTheOffice) {
@@ -60,8 +58,6 @@ TEST(Navigator, DwaCrossesTheOffice) {
   const planning::NavigationResult r = nav.run(sim, 3);
   EXPECT_TRUE(r.reached_goal);
   EXPECT_EQ(r.collisions, 0);
-  std::printf("dwa office: %zu samples, %.3f s wall, %d replans, %d recoveries\n",
-              r.trajectory.size(), r.wall_time_s, r.replans, r.recoveries);
 }
 
 TEST(Navigator, UnknownMapBuildsTheBeliefWhileDriving) {
@@ -78,6 +74,4 @@ TEST(Navigator, UnknownMapBuildsTheBeliefWhileDriving) {
   ASSERT_TRUE(r.belief.has_value());
   EXPECT_GT(r.belief->counts().free, 1000u);
   EXPECT_GT(r.belief->counts().unknown, 0u);
-  std::printf("unknown: %d replans, %d collisions, free %zu\n", r.replans, r.collisions,
-              r.belief->counts().free);
 }

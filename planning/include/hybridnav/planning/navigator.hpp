@@ -64,7 +64,8 @@ struct NavigationResult {
 /// \brief The hybrid navigator: a global planner's path handed as waypoints to a local
 /// controller, in the simulator.
 ///
-/// Plans on the robot's belief, replans when the robot strays from the path, when progress
+/// Plans on the robot's belief (with radius + clearance margin, or the bare radius when that
+/// finds no path), replans when the robot strays from the path, when progress
 /// stalls (stuck detection, then a recovery: back up, rotate, replan), or, in unknown-map
 /// mode, when newly seen obstacles block the current path. The run ends at the goal, at the
 /// scene's time limit, or at the first contact when the simulator ends episodes on contact.
