@@ -91,14 +91,19 @@ void DistanceMap::recompute(int i0, int j0, int i1, int j1) {
 }
 
 std::size_t DistanceMap::update(const world::OccupancyGrid& grid) {
+  return update(grid, 0, 0, width_ - 1, height_ - 1);
+}
+
+std::size_t DistanceMap::update(const world::OccupancyGrid& grid, int ci0, int cj0, int ci1,
+                                int cj1) {
   if (grid.width() != width_ || grid.height() != height_)
     throw world::InputError("DistanceMap::update: grid size changed from " +
                             std::to_string(width_) + " x " + std::to_string(height_) + " to " +
                             std::to_string(grid.width()) + " x " + std::to_string(grid.height()));
   int i0 = width_, j0 = height_, i1 = -1, j1 = -1;
   std::size_t changed = 0;
-  for (int j = 0; j < height_; ++j)
-    for (int i = 0; i < width_; ++i) {
+  for (int j = std::max(0, cj0); j <= std::min(height_ - 1, cj1); ++j)
+    for (int i = std::max(0, ci0); i <= std::min(width_ - 1, ci1); ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * width_ + i;
       const std::uint8_t o = isObstacle(grid.cells()[k]);
       if (o == obstacle_[k]) continue;

@@ -3,8 +3,10 @@
 #include <octomap/OcTree.h>
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hybridnav/world/atomic_file.hpp"
@@ -43,6 +45,7 @@ struct OccupancyMap::Impl {
   octomap::key_type key_y0 = 0;  // key of window cell row 0
   octomap::key_type key_z = 0;   // the one z slab
   double z = 0.0;
+  std::optional<CellBox> dirty;  // cells changed since the last takeChanges()
 
   explicit Impl(double resolution) : tree(resolution) {}
 
@@ -132,7 +135,9 @@ void OccupancyMap::insertScan(const world::Pose2D& robot_pose, const world::Lida
     if (!(r > 0.0) || !std::isfinite(r)) continue;  // a damaged beam says nothing
     const bool hit = r < spec.max_range - 1e-6;
     const double a = heading + spec.beamAngle(static_cast<int>(k));
-    const double reach = std::min(r, spec.max_range);
+    // A return lies on the obstacle's surface, often exactly on a voxel boundary: nudge a
+    // hit a quarter voxel inward so it marks the obstacle's voxel, not the free one before it.
+    const double reach = hit ? r + 0.25 * m.tree.getResolution() : std::min(r, spec.max_range);
     const octomap::point3d end(static_cast<float>(o.x + reach * std::cos(a)),
                                static_cast<float>(o.y + reach * std::sin(a)),
                                static_cast<float>(m.z));
@@ -153,6 +158,9 @@ void OccupancyMap::insertScan(const world::Pose2D& robot_pose, const world::Lida
     if (m.window.at(i, j) != s) {
       m.window.set(i, j, s);
       changed = true;
+      m.dirty = m.dirty ? CellBox{std::min(m.dirty->i0, i), std::min(m.dirty->j0, j),
+                                  std::max(m.dirty->i1, i), std::max(m.dirty->j1, j)}
+                        : CellBox{i, j, i, j};
     }
   };
   for (const auto& key : free_keys)
@@ -174,6 +182,10 @@ CellState OccupancyMap::state(world::Vec2 p) const {
 
 world::OccupancyGrid OccupancyMap::toGrid() const {
   return impl_->window;
+}
+const world::OccupancyGrid& OccupancyMap::grid() const { return impl_->window; }
+std::optional<CellBox> OccupancyMap::takeChanges() {
+  return std::exchange(impl_->dirty, std::nullopt);
 }
 world::CellCounts OccupancyMap::counts() const {
   return impl_->window.counts();

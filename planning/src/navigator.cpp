@@ -70,12 +70,13 @@ NavigationResult Navigator::run(world::Simulator& sim, std::uint64_t seed) {
   if (online) {
     belief.emplace(*scene.grid);
     belief->insertScan(state->pose, scene.lidar, state->scan);
-    if (!planner_->updateMap(belief->toGrid()))
+    belief->takeChanges();
+    if (!planner_->updateMap(belief->grid()))
       throw world::InputError("planner '" + planner_->name() +
                               "' cannot plan on a map built while driving (unknown-map mode)");
   }
-  mapping::DistanceMap distance(online ? belief->toGrid() : *scene.grid);
-  std::uint64_t belief_version = online ? belief->version() : 0;
+  mapping::DistanceMap distance(online ? belief->grid() : *scene.grid);
+  bool map_dirty = false, path_blocked = false;
 
   WaypointHandoff handoff;
   bool have_plan = false;
@@ -157,16 +158,20 @@ NavigationResult Navigator::run(world::Simulator& sim, std::uint64_t seed) {
     bool replan = false;
     if (online) {
       belief->insertScan(state->pose, scene.lidar, state->scan);
-      if (belief->version() != belief_version) {
-        belief_version = belief->version();
-        const world::OccupancyGrid grid = belief->toGrid();
-        distance.update(grid);
-        if (have_plan && !pathClear(out.path, distance, keep, 0.25 * grid.resolution())) {
-          planner_->updateMap(grid);
-          replan = true;
-        } else if (!have_plan) {
-          planner_->updateMap(grid);
-        }
+      if (const auto box = belief->takeChanges()) {
+        const world::OccupancyGrid& grid = belief->grid();
+        distance.update(grid, box->i0, box->j0, box->i1, box->j1);
+        map_dirty = true;
+        if (have_plan && !pathClear(out.path, distance, keep, 0.25 * grid.resolution()))
+          path_blocked = true;
+      }
+      // Newly seen obstacles on the path: replan, at most once per replan interval.
+      if ((path_blocked || !have_plan) && map_dirty &&
+          state->time - last_plan_time >= std::min(0.5, config_.replan_interval)) {
+        planner_->updateMap(belief->grid());
+        map_dirty = false;
+        path_blocked = false;
+        replan = true;
       }
     }
     if (!config_.use_global_plan) continue;

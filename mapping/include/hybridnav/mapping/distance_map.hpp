@@ -37,6 +37,9 @@ class DistanceMap {
   /// \brief Re-reads `grid` (same size) and recomputes the distances near the cells whose
   /// obstacle state changed. Returns the number of changed cells.
   std::size_t update(const world::OccupancyGrid& grid);
+  /// \brief As update(grid), comparing only the cells of columns i0..i1 and rows j0..j1 (the
+  /// caller knows nothing changed elsewhere).
+  std::size_t update(const world::OccupancyGrid& grid, int i0, int j0, int i1, int j1);
   int width() const { return width_; }
   int height() const { return height_; }
 

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 
 #include "hybridnav/world/geometry.hpp"
@@ -10,6 +11,11 @@
 #include "hybridnav/world/occupancy_grid.hpp"
 
 namespace hybridnav::mapping {
+
+/// \brief An inclusive rectangle of grid cells: columns i0..i1, rows j0..j1.
+struct CellBox {
+  int i0 = 0, j0 = 0, i1 = -1, j1 = -1;
+};
 
 /// \brief Settings of the robot's occupancy belief.
 struct OccupancyMapConfig {
@@ -48,8 +54,12 @@ class OccupancyMap {
 
   /// \brief Free, occupied or unknown at a world point.
   world::CellState state(world::Vec2 p) const;
-  /// \brief Projects the belief onto its window as a 2D grid.
+  /// \brief Projects the belief onto its window as a 2D grid (a copy).
   world::OccupancyGrid toGrid() const;
+  /// \brief The projection itself, kept up to date by insertScan (valid while the map lives).
+  const world::OccupancyGrid& grid() const;
+  /// \brief The cells whose state changed since the last call (nullopt: none), then forgets them.
+  std::optional<CellBox> takeChanges();
   /// \brief Counts of the window's cells by state.
   world::CellCounts counts() const;
   /// \brief Incremented whenever a scan changes the state of any cell (cheap change test).
