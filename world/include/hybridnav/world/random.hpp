@@ -45,7 +45,8 @@ class Rng {
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// \brief Uniform integer in [0, n), n > 0 (Lemire's multiply-shift, negligible bias).
   std::uint64_t uniformIndex(std::uint64_t n) {
-    return static_cast<std::uint64_t>((static_cast<unsigned __int128>(next()) * n) >> 64);
+    __extension__ using U128 = unsigned __int128;
+    return static_cast<std::uint64_t>((static_cast<U128>(next()) * n) >> 64);
   }
   /// \brief Uniform integer in [lo, hi] inclusive.
   int uniformInt(int lo, int hi) {
