@@ -19,3 +19,7 @@ endif()
 find_package(NLopt QUIET)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO IMPORTED_TARGET cairo)
+
+# OpenBLAS for the learning module's large float matrix products (cblas_sgemm, CPU dispatch
+# at run time). pkg-config points at Debian's openblas-pthread variant and its cblas.h.
+pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)

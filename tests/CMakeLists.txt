@@ -21,3 +21,4 @@ function(hybridnav_add_test_suite module)
 endfunction()
 
 hybridnav_add_test_suite(world LIBS hybridnav::world)
+hybridnav_add_test_suite(learning LIBS hybridnav::learning)
