@@ -1,0 +1,79 @@
+// Replay ring buffer and minibatch sampling.
+#include "hybridnav/learning/replay_buffer.hpp"
+
+#include <string>
+
+#include "hybridnav/world/error.hpp"
+
+namespace hybridnav::learning {
+
+using world::InputError;
+
+void Batch::resize(int observation_dim, int action_dim, int n) {
+  obs.resize(observation_dim, n);
+  action.resize(action_dim, n);
+  reward.resize(n);
+  next_obs.resize(observation_dim, n);
+  terminated.resize(n);
+  truncated.resize(n);
+}
+
+ReplayBuffer::ReplayBuffer(int observation_dim, int action_dim, std::int64_t capacity)
+    : observation_dim_(observation_dim), action_dim_(action_dim), capacity_(capacity) {
+  if (observation_dim < 1 || action_dim < 1 || capacity < 1)
+    throw InputError("replay buffer: observation_dim, action_dim and capacity must be >= 1, got " +
+                     std::to_string(observation_dim) + ", " + std::to_string(action_dim) + ", " +
+                     std::to_string(capacity));
+  obs_.resize(observation_dim, capacity);
+  action_.resize(action_dim, capacity);
+  reward_.resize(capacity);
+  next_obs_.resize(observation_dim, capacity);
+  terminated_.resize(static_cast<std::size_t>(capacity));
+  truncated_.resize(static_cast<std::size_t>(capacity));
+}
+
+void ReplayBuffer::add(const Eigen::Ref<const Eigen::VectorXf>& obs,
+                       const Eigen::Ref<const Eigen::VectorXf>& action, float reward,
+                       const Eigen::Ref<const Eigen::VectorXf>& next_obs, bool terminated,
+                       bool truncated) {
+  if (obs.size() != observation_dim_ || next_obs.size() != observation_dim_ ||
+      action.size() != action_dim_)
+    throw InputError("replay buffer: transition sizes (" + std::to_string(obs.size()) + ", " +
+                     std::to_string(action.size()) + ", " + std::to_string(next_obs.size()) +
+                     ") do not match (" + std::to_string(observation_dim_) + ", " +
+                     std::to_string(action_dim_) + ", " + std::to_string(observation_dim_) + ")");
+  obs_.col(next_) = obs;
+  action_.col(next_) = action;
+  reward_[next_] = reward;
+  next_obs_.col(next_) = next_obs;
+  terminated_[static_cast<std::size_t>(next_)] = terminated ? 1 : 0;
+  truncated_[static_cast<std::size_t>(next_)] = truncated ? 1 : 0;
+  next_ = (next_ + 1) % capacity_;
+  if (size_ < capacity_) ++size_;
+}
+
+void ReplayBuffer::copyTo(std::int64_t i, Batch& out, int j) const {
+  out.obs.col(j) = obs_.col(i);
+  out.action.col(j) = action_.col(i);
+  out.reward[j] = reward_[i];
+  out.next_obs.col(j) = next_obs_.col(i);
+  out.terminated[j] = terminated_[static_cast<std::size_t>(i)];
+  out.truncated[j] = truncated_[static_cast<std::size_t>(i)];
+}
+
+void ReplayBuffer::sample(int n, world::Rng& rng, Batch& out) const {
+  if (size_ < 1 || n < 1)
+    throw InputError("replay buffer: cannot sample " + std::to_string(n) + " from " +
+                     std::to_string(size_) + " stored transitions");
+  out.resize(observation_dim_, action_dim_, n);
+  for (int j = 0; j < n; ++j)
+    copyTo(static_cast<std::int64_t>(rng.uniformIndex(static_cast<std::uint64_t>(size_))), out, j);
+}
+
+Batch ReplayBuffer::sample(int n, world::Rng& rng) const {
+  Batch batch;
+  sample(n, rng, batch);
+  return batch;
+}
+
+}  // namespace hybridnav::learning

@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include "hybridnav/learning/adam.hpp"
+#include "hybridnav/world/error.hpp"
+
+using namespace hybridnav::learning;
+using hybridnav::world::InputError;
+
+TEST(Adam, TwoStepsMatchTheHandComputedPyTorchUpdate) {
+  // lr 0.1, PyTorch betas and eps. Step 1: m = 0.1 g, v = 0.001 g^2, both bias corrections
+  // cancel: p -= 0.1 * g / (|g| + eps), so 1 -> 0.9. Step 2 (g = -1): m = -0.055,
+  // v = 0.00124975, p -= 0.1 / 0.19 * m / (sqrt(v) / sqrt(0.001999) + eps) = 0.93661035.
+  // The second parameter sees -0.04 times the same gradients: Adam is scale invariant.
+  Adam adam(2, {0.1, 0.9, 0.999, 1e-8});
+  Eigen::VectorXf p(2);
+  p << 1.0f, -2.0f;
+  adam.step(p, Eigen::Vector2f(0.5f, -0.02f));
+  EXPECT_NEAR(p[0], 0.9f, 1e-6f);
+  EXPECT_NEAR(p[1], -1.9f, 1e-6f);
+  adam.step(p, Eigen::Vector2f(-1.0f, 0.04f));
+  EXPECT_NEAR(p[0], 0.93661035f, 1e-6f);
+  EXPECT_NEAR(p[1], -1.93661039f, 1e-6f);
+  EXPECT_EQ(adam.steps(), 2);
+  EXPECT_NEAR(adam.firstMoment()[0], -0.055f, 1e-7f);
+  EXPECT_NEAR(adam.secondMoment()[0], 0.00124975f, 1e-9f);
+}
+
+TEST(Adam, EpsilonIsAddedAfterTheBiasCorrectedRoot) {
+  // With g = 1e-8, sqrt(v_hat) = 1e-8 = eps, so the first step is lr * g / (g + eps) = lr / 2.
+  Adam adam(1, {1.0, 0.9, 0.999, 1e-8});
+  Eigen::VectorXf p = Eigen::VectorXf::Zero(1);
+  adam.step(p, Eigen::VectorXf::Constant(1, 1e-8f));
+  EXPECT_NEAR(p[0], -0.5f, 1e-4f);
+}
+
+TEST(Adam, MinimisesAQuadratic) {
+  Adam adam(3, {0.05});
+  Eigen::VectorXf p = Eigen::VectorXf::Zero(3);
+  const Eigen::Vector3f target(1.0f, -2.0f, 0.5f);
+  for (int i = 0; i < 2000; ++i) adam.step(p, 2.0f * (p - target));
+  EXPECT_LT((p - target).norm(), 1e-3f);
+}
+
+TEST(Adam, RejectsBadConfigAndSizes) {
+  EXPECT_THROW(Adam(3, {0.1, 1.0}), InputError);
+  EXPECT_THROW(Adam(3, {0.1, 0.9, 0.999, 0.0}), InputError);
+  Adam adam(3);
+  Eigen::VectorXf p = Eigen::VectorXf::Zero(4);
+  EXPECT_THROW(adam.step(p, Eigen::VectorXf::Zero(4)), InputError);
+  EXPECT_THROW(adam.setState(Eigen::VectorXf::Zero(2), Eigen::VectorXf::Zero(3), 1), InputError);
+}
+
+TEST(Polyak, MovesTargetTauOfTheWayToSource) {
+  Eigen::VectorXf target(3), source(3);
+  target << 1.0f, 2.0f, -4.0f;
+  source << 3.0f, 2.0f, 6.0f;
+  polyak(target, source, 0.25f);
+  EXPECT_FLOAT_EQ(target[0], 1.5f);
+  EXPECT_FLOAT_EQ(target[1], 2.0f);
+  EXPECT_FLOAT_EQ(target[2], -1.5f);
+  polyak(target, source, 1.0f);
+  EXPECT_EQ(target, source);
+}
+
+TEST(Polyak, AveragesNetworksAndRejectsShapeMismatch) {
+  hybridnav::world::Rng rng(3);
+  Mlp source(4, mlpLayers({8}, 2), rng);
+  Mlp target(4, mlpLayers({8}, 2), rng);
+  const Eigen::VectorXf expected = 0.1f * source.params() + 0.9f * target.params();
+  polyak(target, source, 0.1f);
+  EXPECT_LT((target.params() - expected).cwiseAbs().maxCoeff(), 1e-7f);
+  Mlp other(4, mlpLayers({9}, 2));
+  EXPECT_THROW(polyak(other, source, 0.1f), InputError);
+}
