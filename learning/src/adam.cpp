@@ -7,9 +7,72 @@
 
 #include "hybridnav/world/error.hpp"
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define HYBRIDNAV_ADAM_AVX2 1
+#endif
+
 namespace hybridnav::learning {
 
 using world::InputError;
+
+namespace {
+
+struct AdamScalars {
+  float step_size, bc2_sqrt, w1, b2, w2, eps;
+};
+
+/// The update in Eigen (SSE2 at the default flags); blocks stay in L1 so that the four
+/// vectors are streamed from memory once.
+void adamEigen(float* p, const float* g, float* m, float* v, Eigen::Index size,
+               const AdamScalars& k) {
+  constexpr Eigen::Index kBlock = 2048;
+  for (Eigen::Index start = 0; start < size; start += kBlock) {
+    const Eigen::Index n = std::min(kBlock, size - start);
+    Eigen::Map<const Eigen::ArrayXf> gb(g + start, n);
+    Eigen::Map<Eigen::ArrayXf> mb(m + start, n), vb(v + start, n), pb(p + start, n);
+    mb += k.w1 * (gb - mb);
+    vb = k.b2 * vb + k.w2 * gb * gb;
+    pb -= k.step_size * mb / (vb.sqrt() / k.bc2_sqrt + k.eps);
+  }
+}
+
+#ifdef HYBRIDNAV_ADAM_AVX2
+/// The same operations in the same order, eight lanes wide; chosen at run time on CPUs with
+/// AVX2, so results are bit-identical to adamEigen. No Eigen code is compiled for AVX here.
+__attribute__((target("avx2"))) void adamAvx2(float* p, const float* g, float* m, float* v,
+                                              Eigen::Index size, const AdamScalars& k) {
+  const __m256 w1 = _mm256_set1_ps(k.w1), b2 = _mm256_set1_ps(k.b2), w2 = _mm256_set1_ps(k.w2);
+  const __m256 eps = _mm256_set1_ps(k.eps), step = _mm256_set1_ps(k.step_size);
+  const __m256 bc2 = _mm256_set1_ps(k.bc2_sqrt);
+  Eigen::Index i = 0;
+  for (; i + 8 <= size; i += 8) {
+    const __m256 gi = _mm256_loadu_ps(g + i);
+    __m256 mi = _mm256_loadu_ps(m + i);
+    __m256 vi = _mm256_loadu_ps(v + i);
+    mi = _mm256_add_ps(mi, _mm256_mul_ps(w1, _mm256_sub_ps(gi, mi)));
+    vi = _mm256_add_ps(_mm256_mul_ps(b2, vi), _mm256_mul_ps(_mm256_mul_ps(w2, gi), gi));
+    const __m256 denom = _mm256_add_ps(_mm256_div_ps(_mm256_sqrt_ps(vi), bc2), eps);
+    const __m256 pi =
+        _mm256_sub_ps(_mm256_loadu_ps(p + i), _mm256_div_ps(_mm256_mul_ps(step, mi), denom));
+    _mm256_storeu_ps(m + i, mi);
+    _mm256_storeu_ps(v + i, vi);
+    _mm256_storeu_ps(p + i, pi);
+  }
+  if (i < size) adamEigen(p + i, g + i, m + i, v + i, size - i, k);
+}
+#endif
+
+void adamUpdate(float* p, const float* g, float* m, float* v, Eigen::Index size,
+                const AdamScalars& k) {
+#ifdef HYBRIDNAV_ADAM_AVX2
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) return adamAvx2(p, g, m, v, size, k);
+#endif
+  adamEigen(p, g, m, v, size, k);
+}
+
+}  // namespace
 
 void AdamConfig::validate() const {
   if (!(lr >= 0.0) || !std::isfinite(lr))
@@ -40,23 +103,14 @@ void Adam::step(Eigen::Ref<Eigen::VectorXf> params,
   const double t = static_cast<double>(steps_);
   const double bias_correction1 = 1.0 - std::pow(config_.beta1, t);
   const double bias_correction2 = 1.0 - std::pow(config_.beta2, t);
-  const float step_size = static_cast<float>(config_.lr / bias_correction1);
-  const float bc2_sqrt = static_cast<float>(std::sqrt(bias_correction2));
-  const float w1 = static_cast<float>(1.0 - config_.beta1);
-  const float b2 = static_cast<float>(config_.beta2);
-  const float w2 = static_cast<float>(1.0 - config_.beta2);
-  const float eps = static_cast<float>(config_.eps);
-  // Blocks that stay in L1 so the four vectors are streamed from memory once.
-  constexpr Eigen::Index kBlock = 2048;
-  for (Eigen::Index start = 0; start < m_.size(); start += kBlock) {
-    const Eigen::Index n = std::min(kBlock, m_.size() - start);
-    auto g = grads.segment(start, n).array();
-    auto m = m_.segment(start, n).array();
-    auto v = v_.segment(start, n).array();
-    m += w1 * (g - m);
-    v = b2 * v + w2 * g * g;
-    params.segment(start, n).array() -= step_size * m / (v.sqrt() / bc2_sqrt + eps);
-  }
+  AdamScalars k;
+  k.step_size = static_cast<float>(config_.lr / bias_correction1);
+  k.bc2_sqrt = static_cast<float>(std::sqrt(bias_correction2));
+  k.w1 = static_cast<float>(1.0 - config_.beta1);
+  k.b2 = static_cast<float>(config_.beta2);
+  k.w2 = static_cast<float>(1.0 - config_.beta2);
+  k.eps = static_cast<float>(config_.eps);
+  adamUpdate(params.data(), grads.data(), m_.data(), v_.data(), m_.size(), k);
 }
 
 void Adam::setState(Eigen::VectorXf first_moment, Eigen::VectorXf second_moment,

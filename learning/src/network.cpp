@@ -5,6 +5,10 @@
 #include <cstring>
 #include <string>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include "gemm.hpp"
 #include "hybridnav/world/error.hpp"
 
@@ -21,44 +25,94 @@ void require(bool ok, std::size_t index, const char* kind, const std::string& wh
   if (!ok) throw InputError(layerName(index, kind) + ": " + what);
 }
 
-/// y = f(x) elementwise; x and y may be the same storage.
-template <class Scalar, class X, class Y>
-void activate(Activation act, Scalar slope, const Eigen::MatrixBase<X>& x,
-              Eigen::MatrixBase<Y>& y) {
-  switch (act) {
-    case Activation::Identity:
-      y = x;
-      break;
-    case Activation::Relu:
-      y = x.cwiseMax(Scalar(0));
-      break;
-    case Activation::LeakyRelu:
-      y.array() = (x.array() > Scalar(0)).select(x.array(), slope * x.array());
-      break;
-    case Activation::Tanh:
-      y = x.array().tanh().matrix();
-      break;
+/// out[i] = key[i] > 0 ? in[i] : slope * in[i], branch-free; out may alias in or key.
+/// Eigen 3.4 does not vectorise select(), and the sign of ReLU inputs is unpredictable, so
+/// the branchy form costs a mispredicted branch per element.
+void maskedScale(float* out, const float* in, const float* key, Eigen::Index n, float slope) {
+  Eigen::Index i = 0;
+#ifdef __SSE2__
+  const __m128 zero = _mm_setzero_ps(), s = _mm_set1_ps(slope);
+  for (; i + 4 <= n; i += 4) {
+    const __m128 mask = _mm_cmpgt_ps(_mm_loadu_ps(key + i), zero);
+    const __m128 v = _mm_loadu_ps(in + i);
+    _mm_storeu_ps(out + i, _mm_or_ps(_mm_and_ps(mask, v), _mm_andnot_ps(mask, _mm_mul_ps(s, v))));
+  }
+#endif
+  for (; i < n; ++i) out[i] = key[i] > 0.0f ? in[i] : slope * in[i];
+}
+
+void maskedScale(double* out, const double* in, const double* key, Eigen::Index n, double slope) {
+  Eigen::Index i = 0;
+#ifdef __SSE2__
+  const __m128d zero = _mm_setzero_pd(), s = _mm_set1_pd(slope);
+  for (; i + 2 <= n; i += 2) {
+    const __m128d mask = _mm_cmpgt_pd(_mm_loadu_pd(key + i), zero);
+    const __m128d v = _mm_loadu_pd(in + i);
+    _mm_storeu_pd(out + i, _mm_or_pd(_mm_and_pd(mask, v), _mm_andnot_pd(mask, _mm_mul_pd(s, v))));
+  }
+#endif
+  for (; i < n; ++i) out[i] = key[i] > 0.0 ? in[i] : slope * in[i];
+}
+
+/// y = f(x) for `cols` columns of `rows` values (leading dimensions ldx, ldy); y may be x.
+template <class Scalar>
+void activate(Activation act, Scalar slope, const Scalar* x, Eigen::Index ldx, Scalar* y,
+              Eigen::Index ldy, Eigen::Index rows, Eigen::Index cols) {
+  using Array = Eigen::Array<Scalar, Eigen::Dynamic, 1>;
+  for (Eigen::Index j = 0; j < cols; ++j) {
+    const Scalar* xj = x + j * ldx;
+    Scalar* yj = y + j * ldy;
+    switch (act) {
+      case Activation::Identity:
+        if (yj != xj) Eigen::Map<Array>(yj, rows) = Eigen::Map<const Array>(xj, rows);
+        break;
+      case Activation::Relu:
+        Eigen::Map<Array>(yj, rows) = Eigen::Map<const Array>(xj, rows).max(Scalar(0));
+        break;
+      case Activation::LeakyRelu:
+        maskedScale(yj, xj, xj, rows, slope);
+        break;
+      case Activation::Tanh:
+        Eigen::Map<Array>(yj, rows) = Eigen::Map<const Array>(xj, rows).tanh();
+        break;
+    }
   }
 }
 
-/// d *= f'(.) expressed through the activation's output y (ReLU and LeakyReLU keep the sign of
-/// their input for slope >= 0; tanh' = 1 - y^2). d may be the incoming gradient's storage.
-template <class Scalar, class Y, class D>
-void scaleByDerivative(Activation act, Scalar slope, const Eigen::MatrixBase<Y>& y,
-                       Eigen::MatrixBase<D>& d) {
-  switch (act) {
-    case Activation::Identity:
-      break;
-    case Activation::Relu:
-      d.array() = (y.array() > Scalar(0)).select(d.array(), Scalar(0));
-      break;
-    case Activation::LeakyRelu:
-      d.array() = (y.array() > Scalar(0)).select(d.array(), slope * d.array());
-      break;
-    case Activation::Tanh:
-      d.array() *= Scalar(1) - y.array().square();
-      break;
+/// dx = dy * f'(.) expressed through the activation's output y (ReLU and LeakyReLU keep the
+/// sign of their input for slope >= 0; tanh' = 1 - y^2); dx may be dy. Same layout as activate.
+template <class Scalar>
+void activationGradient(Activation act, Scalar slope, const Scalar* y, Eigen::Index ldy,
+                        const Scalar* dy, Eigen::Index lddy, Scalar* dx, Eigen::Index lddx,
+                        Eigen::Index rows, Eigen::Index cols) {
+  using Array = Eigen::Array<Scalar, Eigen::Dynamic, 1>;
+  for (Eigen::Index j = 0; j < cols; ++j) {
+    const Scalar* yj = y + j * ldy;
+    const Scalar* dyj = dy + j * lddy;
+    Scalar* dxj = dx + j * lddx;
+    switch (act) {
+      case Activation::Identity:
+        if (dxj != dyj) Eigen::Map<Array>(dxj, rows) = Eigen::Map<const Array>(dyj, rows);
+        break;
+      case Activation::Relu:
+        maskedScale(dxj, dyj, yj, rows, Scalar(0));
+        break;
+      case Activation::LeakyRelu:
+        maskedScale(dxj, dyj, yj, rows, slope);
+        break;
+      case Activation::Tanh:
+        Eigen::Map<Array>(dxj, rows) = Eigen::Map<const Array>(dyj, rows) *
+                                       (Scalar(1) - Eigen::Map<const Array>(yj, rows).square());
+        break;
+    }
   }
+}
+
+/// out = sum of the columns of m (a bias gradient), column by column so the access is contiguous.
+template <class M, class Out>
+void sumColumns(const M& m, Out&& out) {
+  out = m.col(0);
+  for (Eigen::Index j = 1; j < m.cols(); ++j) out += m.col(j);
 }
 
 }  // namespace
@@ -269,7 +323,7 @@ void BasicMlp<Scalar>::forwardOp(std::size_t i) {
       break;
     }
     case Kind::Activation: {
-      activate(op.act, op.slope, x, y);
+      activate(op.act, op.slope, x.data(), 0, y.data(), 0, x.size(), 1);
       break;
     }
     case Kind::Conv1d: {
@@ -295,8 +349,7 @@ void BasicMlp<Scalar>::forwardOp(std::size_t i) {
       for (int b = 0; b < batch; ++b)
         Eigen::Map<Matrix>(y.col(b).data(), op.len_out, op.c_out) =
             conv_scratch_.middleCols(op.len_out * b, op.len_out).transpose();
-      auto maps = y.topRows(features);
-      activate(op.act, op.slope, maps, maps);
+      activate(op.act, op.slope, y.data(), op.out, y.data(), op.out, features, batch);
       y.bottomRows(op.pass) = x.bottomRows(op.pass);
       break;
     }
@@ -343,7 +396,7 @@ void BasicMlp<Scalar>::backwardOp(std::size_t i, bool param_grads, bool input_gr
       if (param_grads) {
         detail::gemm(false, true, op.in, op.out, batch, Scalar(1), x.data(), op.in, dy.data(),
                      op.out, Scalar(0), dw, op.in);
-        grads_.segment(op.b, op.out) = dy.rowwise().sum();
+        sumColumns(dy, grads_.segment(op.b, op.out));
       }
       if (input_grad) {
         dx.resize(op.in, batch);
@@ -354,8 +407,8 @@ void BasicMlp<Scalar>::backwardOp(std::size_t i, bool param_grads, bool input_gr
     }
     case Kind::Activation: {
       if (input_grad) {
-        dx = dy;
-        scaleByDerivative(op.act, op.slope, y, dx);
+        dx.resize(dy.rows(), dy.cols());
+        activationGradient(op.act, op.slope, y.data(), 0, dy.data(), 0, dx.data(), 0, dy.size(), 1);
       }
       break;
     }
@@ -363,8 +416,8 @@ void BasicMlp<Scalar>::backwardOp(std::size_t i, bool param_grads, bool input_gr
       const int patch = op.c_in * op.kernel;
       const int positions = op.len_out * batch;
       const int features = op.c_out * op.len_out;
-      auto d_maps = dy.topRows(features);
-      scaleByDerivative(op.act, op.slope, y.topRows(features), d_maps);
+      activationGradient(op.act, op.slope, y.data(), op.out, dy.data(), op.out, dy.data(), op.out,
+                         features, batch);
       conv_scratch_.resize(op.c_out, positions);
       for (int b = 0; b < batch; ++b)
         conv_scratch_.middleCols(op.len_out * b, op.len_out) =
@@ -372,7 +425,7 @@ void BasicMlp<Scalar>::backwardOp(std::size_t i, bool param_grads, bool input_gr
       if (param_grads) {
         detail::gemm(false, true, patch, op.c_out, positions, Scalar(1), cols_[i].data(), patch,
                      conv_scratch_.data(), op.c_out, Scalar(0), dw, patch);
-        grads_.segment(op.b, op.c_out) = conv_scratch_.rowwise().sum();
+        sumColumns(conv_scratch_, grads_.segment(op.b, op.c_out));
       }
       if (input_grad) {
         dcol_scratch_.resize(patch, positions);

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "hybridnav/learning/adam.hpp"
 #include "hybridnav/world/error.hpp"
 
@@ -71,4 +74,26 @@ TEST(Polyak, AveragesNetworksAndRejectsShapeMismatch) {
   EXPECT_LT((target.params() - expected).cwiseAbs().maxCoeff(), 1e-7f);
   Mlp other(4, mlpLayers({9}, 2));
   EXPECT_THROW(polyak(other, source, 0.1f), InputError);
+}
+
+TEST(Adam, EveryElementFollowsTheScalarFormula) {
+  // 1003 elements: vector lanes and the scalar tail must agree with a plain float loop.
+  const int n = 1003;
+  hybridnav::world::Rng rng(5);
+  Eigen::VectorXf p(n), g(n);
+  for (int i = 0; i < n; ++i) p[i] = static_cast<float>(rng.normal());
+  std::vector<float> ref(p.data(), p.data() + n), m(n, 0.0f), v(n, 0.0f);
+  Adam adam(n, {0.01});
+  for (int t = 1; t <= 3; ++t) {
+    for (int i = 0; i < n; ++i) g[i] = static_cast<float>(rng.normal());
+    adam.step(p, g);
+    const float step_size = static_cast<float>(0.01 / (1.0 - std::pow(0.9, t)));
+    const float bc2_sqrt = static_cast<float>(std::sqrt(1.0 - std::pow(0.999, t)));
+    for (int i = 0; i < n; ++i) {
+      m[i] += 0.1f * (g[i] - m[i]);
+      v[i] = 0.999f * v[i] + 0.001f * g[i] * g[i];
+      ref[i] -= step_size * m[i] / (std::sqrt(v[i]) / bc2_sqrt + 1e-8f);
+    }
+  }
+  for (int i = 0; i < n; ++i) EXPECT_FLOAT_EQ(p[i], ref[i]) << i;
 }
