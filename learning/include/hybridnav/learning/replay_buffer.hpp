@@ -47,7 +47,7 @@ class ReplayBuffer {
   /// \brief Ring index where the next transition goes.
   std::int64_t position() const { return next_; }
 
-  /// \brief Copies stored transition i (0 <= i < size(), ring order as stored) into column j.
+  /// \brief Copies the transition in storage slot i (0 <= i < size()) into column j of out.
   void copyTo(std::int64_t i, Batch& out, int j) const;
 
   // Raw storage, one transition per column, for checkpoints.

@@ -1,0 +1,28 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace hybridnav::learning {
+
+/// \brief Result of one environment step (the gymnasium step tuple without info).
+struct StepResult {
+  Eigen::VectorXf obs;      ///< observation after the step
+  double reward = 0.0;      ///< reward of the step
+  bool terminated = false;  ///< a terminal state was reached: no bootstrapping past it
+  bool truncated = false;   ///< a time limit ended the episode: the state is not terminal
+};
+
+/// \brief A gymnasium-like episodic environment with actions in [-1, 1]^actionDim().
+class Environment {
+ public:
+  virtual ~Environment() = default;
+  virtual int observationDim() const = 0;
+  virtual int actionDim() const = 0;
+  /// \brief Starts an episode; the same seed gives the same initial state.
+  virtual Eigen::VectorXf reset(std::uint64_t seed) = 0;
+  /// \brief Applies an action in [-1, 1]^n (the environment maps it to its own units).
+  virtual StepResult step(const Eigen::Ref<const Eigen::VectorXf>& action) = 0;
+};
+
+}  // namespace hybridnav::learning

@@ -1,0 +1,207 @@
+// Td3Agent: construction, acting, the clipped double-Q target and the update.
+#include "hybridnav/learning/td3.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "hybridnav/world/error.hpp"
+
+namespace hybridnav::learning {
+
+using world::InputError;
+
+namespace {
+
+void requireRange(double value, double lo, double hi, const char* field, const char* range) {
+  if (!(value >= lo && value <= hi))
+    throw InputError(std::string("td3.") + field + " must be in " + range + ", got " +
+                     std::to_string(value));
+}
+
+void requireAtLeast(std::int64_t value, std::int64_t lo, const char* field) {
+  if (value < lo)
+    throw InputError(std::string("td3.") + field + " must be >= " + std::to_string(lo) + ", got " +
+                     std::to_string(value));
+}
+
+void requireWidths(const std::vector<int>& widths, const char* field) {
+  for (int w : widths)
+    if (w < 1)
+      throw InputError(std::string("td3.") + field + " widths must be >= 1, got " +
+                       std::to_string(w));
+}
+
+}  // namespace
+
+void Td3Config::validate() const {
+  requireWidths(actor_hidden, "actor_hidden");
+  requireWidths(critic_hidden, "critic_hidden");
+  if (encoder) encoder->validate();
+  requireAtLeast(num_critics, 1, "num_critics");
+  requireRange(gamma, 0.0, 1.0, "gamma", "[0, 1]");
+  if (!(tau > 0.0f && tau <= 1.0f))
+    throw InputError("td3.tau must be in (0, 1], got " + std::to_string(tau));
+  requireRange(actor_lr, 0.0, 1e3, "actor_lr", "[0, 1000]");
+  requireRange(critic_lr, 0.0, 1e3, "critic_lr", "[0, 1000]");
+  if (!(adam_beta1 >= 0.0 && adam_beta1 < 1.0))
+    throw InputError("td3.adam_beta1 must be in [0, 1), got " + std::to_string(adam_beta1));
+  if (!(adam_beta2 >= 0.0 && adam_beta2 < 1.0))
+    throw InputError("td3.adam_beta2 must be in [0, 1), got " + std::to_string(adam_beta2));
+  if (!(adam_eps > 0.0 && std::isfinite(adam_eps)))
+    throw InputError("td3.adam_eps must be finite and > 0, got " + std::to_string(adam_eps));
+  requireAtLeast(batch_size, 1, "batch_size");
+  requireAtLeast(policy_delay, 1, "policy_delay");
+  requireRange(target_noise, 0.0, 1e3, "target_noise", "[0, 1000]");
+  requireRange(target_noise_clip, 0.0, 1e3, "target_noise_clip", "[0, 1000]");
+  requireRange(exploration_noise, 0.0, 1e3, "exploration_noise", "[0, 1000]");
+  requireRange(exploration_noise_final, 0.0, 1e3, "exploration_noise_final", "[0, 1000]");
+  requireAtLeast(exploration_decay_steps, 0, "exploration_decay_steps");
+  requireAtLeast(buffer_size, 1, "buffer_size");
+  requireAtLeast(warmup_steps, 0, "warmup_steps");
+  requireAtLeast(train_freq, 1, "train_freq");
+  requireAtLeast(gradient_steps, 0, "gradient_steps");
+}
+
+Td3Config Td3Config::ddpg() {
+  Td3Config c;
+  c.num_critics = 1;
+  c.target_noise = 0.0f;
+  c.target_noise_clip = 0.0f;
+  c.policy_delay = 1;
+  return c;
+}
+
+void clippedDoubleQTarget(const Eigen::RowVectorXf& reward, const Eigen::RowVectorXf& terminated,
+                          const Eigen::MatrixXf& next_q, float gamma, Eigen::RowVectorXf& y) {
+  if (reward.size() != terminated.size() || next_q.cols() != reward.size() || next_q.rows() < 1)
+    throw InputError("td3 target: reward, terminated and next_q columns differ (" +
+                     std::to_string(reward.size()) + ", " + std::to_string(terminated.size()) +
+                     ", " + std::to_string(next_q.cols()) + ")");
+  y = reward.array() + gamma * (1.0f - terminated.array()) * next_q.colwise().minCoeff().array();
+}
+
+Td3Agent::Td3Agent(int observation_dim, int action_dim, const Td3Config& config, std::uint64_t seed)
+    : config_(config), observation_dim_(observation_dim), action_dim_(action_dim), rng_(seed) {
+  config_.validate();
+  if (observation_dim < 1 || action_dim < 1)
+    throw InputError("td3: observation and action dimensions must be >= 1, got " +
+                     std::to_string(observation_dim) + " and " + std::to_string(action_dim));
+  const int scan_rows = config_.encoder ? config_.encoder->inputRows() : 0;
+  if (scan_rows > observation_dim)
+    throw InputError("td3.encoder reads " + std::to_string(scan_rows) +
+                     " rows but the observation has " + std::to_string(observation_dim));
+  const int extra = observation_dim - scan_rows;  // goal, last action, ... after the scan
+
+  std::vector<Layer> actor_layers;
+  std::vector<Layer> critic_layers;
+  if (config_.encoder) {
+    actor_layers = convEncoderLayers(*config_.encoder, extra);
+    critic_layers = convEncoderLayers(*config_.encoder, extra + action_dim);
+  }
+  for (const Layer& l : mlpLayers(config_.actor_hidden, action_dim, Relu{}, Tanh{}))
+    actor_layers.push_back(l);
+  for (const Layer& l : mlpLayers(config_.critic_hidden, 1)) critic_layers.push_back(l);
+
+  actor_ = Mlp(observation_dim, actor_layers, rng_);
+  for (int k = 0; k < config_.num_critics; ++k)
+    critics_.emplace_back(observation_dim + action_dim, critic_layers, rng_);
+  actor_target_ = actor_;
+  critic_targets_ = critics_;
+
+  const auto adam = [this](double lr) {
+    return AdamConfig{lr, config_.adam_beta1, config_.adam_beta2, config_.adam_eps};
+  };
+  actor_optimizer_ = Adam(actor_.numParams(), adam(config_.actor_lr));
+  for (const Mlp& critic : critics_)
+    critic_optimizers_.emplace_back(critic.numParams(), adam(config_.critic_lr));
+}
+
+Eigen::VectorXf Td3Agent::act(const Eigen::Ref<const Eigen::VectorXf>& obs) {
+  return actor_.forward(obs).col(0);
+}
+
+Eigen::VectorXf Td3Agent::explore(const Eigen::Ref<const Eigen::VectorXf>& obs, std::int64_t step) {
+  Eigen::VectorXf a = act(obs);
+  const double sigma = explorationSigma(step);
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    a[i] = std::clamp(a[i] + static_cast<float>(sigma * rng_.normal()), -1.0f, 1.0f);
+  return a;
+}
+
+Eigen::VectorXf Td3Agent::randomAction() {
+  Eigen::VectorXf a(action_dim_);
+  for (Eigen::Index i = 0; i < a.size(); ++i) a[i] = static_cast<float>(rng_.uniform(-1.0, 1.0));
+  return a;
+}
+
+float Td3Agent::explorationSigma(std::int64_t step) const {
+  if (config_.exploration_decay_steps <= 0) return config_.exploration_noise;
+  const double progress = std::clamp(
+      static_cast<double>(step) / static_cast<double>(config_.exploration_decay_steps), 0.0, 1.0);
+  return static_cast<float>(config_.exploration_noise +
+                            progress *
+                                (config_.exploration_noise_final - config_.exploration_noise));
+}
+
+const Eigen::MatrixXf& Td3Agent::criticInput(const Eigen::MatrixXf& obs,
+                                             const Eigen::Ref<const Eigen::MatrixXf>& action) {
+  state_action_.resize(observation_dim_ + action_dim_, obs.cols());
+  state_action_.topRows(observation_dim_) = obs;
+  state_action_.bottomRows(action_dim_) = action;
+  return state_action_;
+}
+
+const Eigen::RowVectorXf& Td3Agent::computeTarget(const Batch& b) {
+  next_action_ = actor_target_.forward(b.next_obs);
+  if (config_.target_noise > 0.0f) {
+    const float clip = config_.target_noise_clip;
+    for (Eigen::Index j = 0; j < next_action_.cols(); ++j)
+      for (Eigen::Index i = 0; i < next_action_.rows(); ++i) {
+        const float noise =
+            std::clamp(static_cast<float>(config_.target_noise * rng_.normal()), -clip, clip);
+        next_action_(i, j) = std::clamp(next_action_(i, j) + noise, -1.0f, 1.0f);
+      }
+  }
+  next_q_.resize(numCritics(), b.size());
+  for (std::size_t k = 0; k < critic_targets_.size(); ++k)
+    next_q_.row(static_cast<Eigen::Index>(k)) =
+        critic_targets_[k].forward(criticInput(b.next_obs, next_action_));
+  clippedDoubleQTarget(b.reward, b.terminated, next_q_, config_.gamma, target_);
+  return target_;
+}
+
+Td3UpdateInfo Td3Agent::update(const Batch& b) {
+  const float n = static_cast<float>(b.size());
+  ++updates_;
+  Td3UpdateInfo info;
+
+  // Clipped double-Q target with target-policy smoothing; terminal states do not bootstrap.
+  const Eigen::RowVectorXf& y = computeTarget(b);
+  info.mean_target = y.mean();
+
+  // Each critic regresses on y (MSE), with its own Adam state.
+  for (std::size_t k = 0; k < critics_.size(); ++k) {
+    const Eigen::MatrixXf& q = critics_[k].forward(criticInput(b.obs, b.action));
+    if (k == 0) info.mean_q = q.mean();
+    info.critic_loss += (q - y).squaredNorm() / n / static_cast<float>(critics_.size());
+    dq_ = (2.0f / n) * (q - y);
+    critics_[k].backward(dq_);
+    critic_optimizers_[k].step(critics_[k]);
+  }
+
+  // Delayed policy update: ascend Q1(s, pi(s)) through dQ1/da, then move the targets.
+  if (updates_ % config_.policy_delay == 0) {
+    const Eigen::MatrixXf& q = critics_[0].forward(criticInput(b.obs, actor_.forward(b.obs)));
+    info.actor_loss = -q.mean();
+    dq_.setConstant(1, b.size(), -1.0f / n);
+    actor_.backward(critics_[0].inputGradient(dq_).bottomRows(action_dim_));
+    actor_optimizer_.step(actor_);
+    polyak(actor_target_, actor_, config_.tau);
+    for (std::size_t k = 0; k < critics_.size(); ++k)
+      polyak(critic_targets_[k], critics_[k], config_.tau);
+  }
+  return info;
+}
+
+}  // namespace hybridnav::learning
