@@ -70,6 +70,36 @@ void ReplayBuffer::sample(int n, world::Rng& rng, Batch& out) const {
     copyTo(static_cast<std::int64_t>(rng.uniformIndex(static_cast<std::uint64_t>(size_))), out, j);
 }
 
+void ReplayBuffer::restore(Eigen::MatrixXf obs, Eigen::MatrixXf action, Eigen::RowVectorXf reward,
+                           Eigen::MatrixXf next_obs, std::vector<std::uint8_t> terminated,
+                           std::vector<std::uint8_t> truncated, std::int64_t size,
+                           std::int64_t position) {
+  const auto cap = static_cast<std::size_t>(capacity_);
+  const bool shapes = obs.rows() == observation_dim_ && obs.cols() == capacity_ &&
+                      next_obs.rows() == observation_dim_ && next_obs.cols() == capacity_ &&
+                      action.rows() == action_dim_ && action.cols() == capacity_ &&
+                      reward.size() == capacity_ && terminated.size() == cap &&
+                      truncated.size() == cap;
+  if (!shapes)
+    throw InputError("replay buffer restore: arrays must be " + std::to_string(observation_dim_) +
+                     " / " + std::to_string(action_dim_) + " rows by capacity " +
+                     std::to_string(capacity_) + " columns");
+  const bool filled = size >= 0 && size <= capacity_ && position >= 0 && position < capacity_ &&
+                      (size == capacity_ || position == size);
+  if (!filled)
+    throw InputError("replay buffer restore: size " + std::to_string(size) + " and position " +
+                     std::to_string(position) + " do not fit capacity " +
+                     std::to_string(capacity_));
+  obs_ = std::move(obs);
+  action_ = std::move(action);
+  reward_ = std::move(reward);
+  next_obs_ = std::move(next_obs);
+  terminated_ = std::move(terminated);
+  truncated_ = std::move(truncated);
+  size_ = size;
+  next_ = position;
+}
+
 Batch ReplayBuffer::sample(int n, world::Rng& rng) const {
   Batch batch;
   sample(n, rng, batch);

@@ -83,3 +83,22 @@ TEST(ReplayBuffer, RejectsBadSizes) {
                           Eigen::Vector2f::Zero(), false, false),
                InputError);
 }
+
+TEST(ReplayBuffer, RestoreReproducesContentsAndSampling) {
+  ReplayBuffer a(2, 1, 8);
+  for (int i = 0; i < 11; ++i) addNumbered(a, i, i % 4 == 0, i % 5 == 0);
+  ReplayBuffer b(2, 1, 8);
+  b.restore(a.observations(), a.actions(), a.rewards(), a.nextObservations(), a.terminatedFlags(),
+            a.truncatedFlags(), a.size(), a.position());
+  Rng ra(3), rb(3);
+  const Batch x = a.sample(50, ra), y = b.sample(50, rb);
+  EXPECT_EQ(x.obs, y.obs);
+  EXPECT_EQ(x.terminated, y.terminated);
+  EXPECT_EQ(x.truncated, y.truncated);
+  addNumbered(a, 11, false, false);
+  addNumbered(b, 11, false, false);
+  EXPECT_EQ(a.rewards(), b.rewards());
+  EXPECT_THROW(b.restore(a.observations(), a.actions(), a.rewards(), a.nextObservations(),
+                         a.terminatedFlags(), a.truncatedFlags(), 5, 2),
+               hybridnav::world::InputError);  // not full, so position must equal size
+}

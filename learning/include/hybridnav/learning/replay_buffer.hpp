@@ -50,6 +50,13 @@ class ReplayBuffer {
   /// \brief Copies the transition in storage slot i (0 <= i < size()) into column j of out.
   void copyTo(std::int64_t i, Batch& out, int j) const;
 
+  /// \brief Replaces the whole contents (e.g. from a checkpoint): arrays with capacity() columns
+  /// (flags capacity() entries), `size` stored transitions and the ring `position`. Throws
+  /// InputError when a shape or the size/position pair does not fit this buffer.
+  void restore(Eigen::MatrixXf obs, Eigen::MatrixXf action, Eigen::RowVectorXf reward,
+               Eigen::MatrixXf next_obs, std::vector<std::uint8_t> terminated,
+               std::vector<std::uint8_t> truncated, std::int64_t size, std::int64_t position);
+
   // Raw storage, one transition per column, for checkpoints.
   const Eigen::MatrixXf& observations() const { return obs_; }
   const Eigen::MatrixXf& actions() const { return action_; }
