@@ -319,3 +319,16 @@ TEST(Td3Config, ValidateNamesTheBadField) {
   EXPECT_NE(thrownMessage(c).find("td3.adam_beta2"), std::string::npos);
   EXPECT_THROW(Td3Agent(0, 1, Td3Config{}, 1), InputError);
 }
+
+TEST(Td3Agent, EachNetworkHasItsOwnAdamWithTheConfiguredSettings) {
+  Td3Config config = linearConfig();
+  config.actor_lr = 3e-4;
+  config.critic_lr = 1e-3;
+  Td3Agent agent(2, 1, config, 16);
+  ASSERT_EQ(agent.numCritics(), 2);
+  EXPECT_EQ(agent.actorOptimizer().config().lr, 3e-4);
+  EXPECT_EQ(agent.criticOptimizer(1).config().lr, 1e-3);
+  EXPECT_EQ(agent.criticOptimizer(0).config().beta2, 0.999);  // not rounded through float
+  EXPECT_NE(&agent.criticOptimizer(0), &agent.criticOptimizer(1));
+  EXPECT_EQ(agent.criticOptimizer(0).firstMoment().size(), agent.critic(0).numParams());
+}

@@ -28,11 +28,12 @@ struct Td3Config {
   int num_critics = 2;        ///< 2: clipped double-Q (TD3); 1: single critic (DDPG); k: min of k
   float gamma = 0.99f;        ///< discount per environment step, in [0, 1]
   float tau = 0.005f;         ///< Polyak rate of the target networks per target update, (0, 1]
-  float actor_lr = 1e-3f;     ///< Adam learning rate of the actor
-  float critic_lr = 1e-3f;    ///< Adam learning rate of each critic
-  float adam_beta1 = 0.9f;    ///< Adam first-moment decay (PyTorch default)
-  float adam_beta2 = 0.999f;  ///< Adam second-moment decay (PyTorch default)
-  float adam_eps = 1e-8f;     ///< Adam epsilon (PyTorch default)
+  double actor_lr = 1e-3;     ///< Adam learning rate of the actor
+  double critic_lr = 1e-3;    ///< Adam learning rate of each critic
+  double adam_beta1 = 0.9;    ///< Adam first-moment decay (PyTorch default)
+  double adam_beta2 = 0.999;  ///< Adam second-moment decay (PyTorch default)
+  double adam_eps = 1e-8;     ///< Adam epsilon (PyTorch default); Adam settings are double
+                              ///< like Python floats, see AdamConfig
   int batch_size = 256;       ///< transitions per gradient update
   int policy_delay = 2;       ///< critic updates per actor and target update (DDPG: 1)
   float target_noise = 0.2f;  ///< std of the target-policy smoothing noise (0: none)
