@@ -11,6 +11,9 @@ struct StepResult {
   double reward = 0.0;      ///< reward of the step
   bool terminated = false;  ///< a terminal state was reached: no bootstrapping past it
   bool truncated = false;   ///< a time limit ended the episode: the state is not terminal
+  // Episode outcome for navigation statistics (set on the last step of an episode).
+  bool success = false;    ///< the goal was reached
+  bool collision = false;  ///< the episode ended in a collision
 };
 
 /// \brief A gymnasium-like episodic environment with actions in [-1, 1]^actionDim().

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "hybridnav/learning/environment.hpp"
+
+namespace hybridnav::learning {
+
+/// \brief A training environment and a held-out evaluation copy of it.
+struct EnvironmentHandle {
+  std::unique_ptr<Environment> train;
+  std::unique_ptr<Environment> eval;  ///< same kind, evaluated on held-out seeds
+  /// \brief Observation/action spec as a JSON object (stored in policy files' metadata and
+  /// checked when a policy is loaded for another scene).
+  std::string spec_json;
+};
+
+/// \brief Builds the environment that the `env:` block of a training config describes.
+///
+/// `env_yaml` is that block as YAML text; `type` selects the environment: `pendulum`
+/// (Pendulum-v1) or `navigation` (NavEnv: scene generators, goal samplers, rewards,
+/// corruption, curriculum). Relative paths resolve against `base_dir`. Throws InputError
+/// naming the field on bad input.
+EnvironmentHandle makeEnvironment(const std::string& env_yaml,
+                                  const std::filesystem::path& base_dir);
+
+}  // namespace hybridnav::learning
