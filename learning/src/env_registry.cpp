@@ -1,31 +1,189 @@
+// The `env:` block of training configs: the one place that parses it.
 #include "hybridnav/learning/env_registry.hpp"
 
 #include <yaml-cpp/yaml.h>
 
+#include <set>
+
+#include "hybridnav/learning/nav_env.hpp"
 #include "hybridnav/learning/pendulum.hpp"
+#include "hybridnav/world/corruption.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::learning {
+namespace {
 
-EnvironmentHandle makeEnvironment(const std::string& env_yaml,
-                                  const std::filesystem::path& base_dir) {
-  (void)base_dir;
+using world::InputError;
+
+/// Offset between the training layouts' seed and the held-out evaluation layouts' seed.
+constexpr std::uint64_t kEvalSceneSeedOffset = 1'000'003;
+
+void requireKeys(const YAML::Node& node, const std::string& where,
+                 const std::set<std::string>& allowed) {
+  if (!node.IsMap()) throw InputError(where + " must be a mapping");
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (!allowed.count(key)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError(where + ": unknown key '" + key + "' (valid: " + list + ")");
+    }
+  }
+}
+
+template <class T>
+void read(const YAML::Node& node, const char* key, T& out, const std::string& where) {
+  if (!node[key]) return;
+  try {
+    out = node[key].as<T>();
+  } catch (const YAML::Exception&) {
+    throw InputError(where + "." + key + ": wrong type or value");
+  }
+}
+
+world::LoadedScene sceneEntry(const YAML::Node& node, const std::filesystem::path& base,
+                              const std::string& where) {
+  if (node.IsMap() && node["file"] && node.size() == 1) {
+    std::filesystem::path p = node["file"].as<std::string>();
+    if (p.is_relative()) p = base / p;
+    return world::loadSceneFile(p);
+  }
+  YAML::Emitter e;
+  e << node;
+  return world::parseScene(e.c_str(), base / (where + ".yaml"));
+}
+
+NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) {
+  requireKeys(env, "env",
+              {"type", "observation", "action", "reward", "goals", "max_steps", "scene_pool",
+               "scene_seed", "corruption", "curriculum", "stages"});
+  NavEnvConfig c;
+  if (const YAML::Node o = env["observation"]) {
+    requireKeys(o, "env.observation",
+                {"bins", "frames", "damaged", "next_waypoint", "last_action", "goal_scale"});
+    read(o, "bins", c.spec.bins, "env.observation");
+    read(o, "frames", c.spec.frames, "env.observation");
+    std::string damaged = "zero";
+    read(o, "damaged", damaged, "env.observation");
+    if (damaged != "zero" && damaged != "mask")
+      throw InputError("env.observation.damaged must be zero or mask, got '" + damaged + "'");
+    c.spec.damaged = damaged == "zero" ? DamagedBeams::Zero : DamagedBeams::Mask;
+    read(o, "next_waypoint", c.spec.next_waypoint, "env.observation");
+    read(o, "last_action", c.spec.last_action, "env.observation");
+    read(o, "goal_scale", c.spec.goal_scale, "env.observation");
+  }
+  if (const YAML::Node a = env["action"]) {
+    requireKeys(a, "env.action", {"v_max", "w_max", "reverse", "dt"});
+    read(a, "v_max", c.spec.v_max, "env.action");
+    read(a, "w_max", c.spec.w_max, "env.action");
+    read(a, "reverse", c.spec.reverse, "env.action");
+    read(a, "dt", c.spec.dt, "env.action");
+  }
+  if (const YAML::Node r = env["reward"]) {
+    requireKeys(r, "env.reward",
+                {"preset", "success", "collision", "timeout", "progress", "slack", "heading",
+                 "velocity", "turning", "obstacle", "obstacle_range"});
+    std::string preset = "progress";
+    read(r, "preset", preset, "env.reward");
+    c.reward = RewardConfig::preset(preset);
+    for (auto [key, field] :
+         {std::pair{"success", &c.reward.success}, std::pair{"collision", &c.reward.collision},
+          std::pair{"timeout", &c.reward.timeout}, std::pair{"progress", &c.reward.progress},
+          std::pair{"slack", &c.reward.slack}, std::pair{"heading", &c.reward.heading},
+          std::pair{"velocity", &c.reward.velocity}, std::pair{"turning", &c.reward.turning},
+          std::pair{"obstacle", &c.reward.obstacle},
+          std::pair{"obstacle_range", &c.reward.obstacle_range}})
+      read(r, key, *field, "env.reward");
+  }
+  if (const YAML::Node g = env["goals"]) {
+    requireKeys(g, "env.goals",
+                {"mode", "spacing", "switch_radius", "tolerance", "clearance_margin"});
+    std::string mode = "random_local";
+    read(g, "mode", mode, "env.goals");
+    if (mode != "random_local" && mode != "path_waypoints")
+      throw InputError("env.goals.mode must be random_local or path_waypoints, got '" + mode + "'");
+    c.goal_mode = mode == "random_local" ? GoalMode::RandomLocal : GoalMode::PathWaypoints;
+    read(g, "spacing", c.waypoint_spacing, "env.goals");
+    read(g, "switch_radius", c.waypoint_switch_radius, "env.goals");
+    read(g, "tolerance", c.goal_tolerance, "env.goals");
+    read(g, "clearance_margin", c.start_clearance_margin, "env.goals");
+  }
+  read(env, "max_steps", c.max_steps, "env");
+  read(env, "scene_pool", c.scene_pool, "env");
+  read(env, "scene_seed", c.scene_seed, "env");
+  if (const YAML::Node k = env["corruption"]) {
+    requireKeys(k, "env.corruption", {"probability", "specs"});
+    read(k, "probability", c.corruption_probability, "env.corruption");
+    read(k, "specs", c.corruptions, "env.corruption");
+    for (const auto& spec : c.corruptions) world::Corruption::parse(spec);  // fail early
+  }
+  if (const YAML::Node k = env["curriculum"]) {
+    requireKeys(k, "env.curriculum", {"advance_success_rate", "window"});
+    read(k, "advance_success_rate", c.advance_success_rate, "env.curriculum");
+    read(k, "window", c.advance_window, "env.curriculum");
+  }
+  const YAML::Node stages = env["stages"];
+  if (!stages || !stages.IsSequence() || stages.size() == 0)
+    throw InputError("env.stages: a list of stages with scenes is required");
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const std::string where = "env.stages[" + std::to_string(k) + "]";
+    requireKeys(stages[k], where, {"goal_min_distance", "goal_max_distance", "scenes"});
+    CurriculumStage s;
+    read(stages[k], "goal_min_distance", s.goal_min_distance, where);
+    read(stages[k], "goal_max_distance", s.goal_max_distance, where);
+    const YAML::Node scenes = stages[k]["scenes"];
+    if (!scenes || !scenes.IsSequence()) throw InputError(where + ".scenes must be a list");
+    for (std::size_t j = 0; j < scenes.size(); ++j)
+      s.scenes.push_back(sceneEntry(scenes[j], base, where + ".scenes[" + std::to_string(j) + "]"));
+    c.stages.push_back(std::move(s));
+  }
+  // The policy's sensor is the first scene's; every other scene must match it.
+  const world::LidarSpec& lidar = c.stages.front().scenes.front().scene.lidar;
+  c.spec.lidar_beams = lidar.beams;
+  c.spec.lidar_fov = lidar.fov;
+  c.spec.lidar_max_range = lidar.max_range;
+  c.validate();
+  return c;
+}
+
+}  // namespace
+
+NavEnvConfig parseNavEnvConfig(const std::string& env_yaml, const std::filesystem::path& base_dir) {
   YAML::Node node;
   try {
     node = YAML::Load(env_yaml);
   } catch (const YAML::Exception& e) {
-    throw world::InputError(std::string("env: malformed YAML: ") + e.what());
+    throw InputError(std::string("env: malformed YAML: ") + e.what());
+  }
+  return parseNav(node, base_dir);
+}
+
+EnvironmentHandle makeEnvironment(const std::string& env_yaml,
+                                  const std::filesystem::path& base_dir) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(env_yaml);
+  } catch (const YAML::Exception& e) {
+    throw InputError(std::string("env: malformed YAML: ") + e.what());
   }
   const std::string type = node["type"] ? node["type"].as<std::string>() : "";
+  EnvironmentHandle h;
   if (type == "pendulum") {
-    EnvironmentHandle h;
     h.train = std::make_unique<PendulumEnv>();
     h.eval = std::make_unique<PendulumEnv>();
     h.spec_json = R"({"env":"pendulum","observation_dim":3,"action_dim":1})";
     return h;
   }
-  throw world::InputError("env.type: unknown environment '" + type +
-                          "' (valid: pendulum, navigation)");
+  if (type == "navigation") {
+    NavEnvConfig config = parseNav(node, base_dir);
+    h.spec_json = config.spec.toJson();
+    NavEnvConfig eval = config;
+    eval.scene_seed += kEvalSceneSeedOffset;
+    h.train = std::make_unique<NavEnv>(std::move(config));
+    h.eval = std::make_unique<NavEnv>(std::move(eval));
+    return h;
+  }
+  throw InputError("env.type: unknown environment '" + type + "' (valid: pendulum, navigation)");
 }
 
 }  // namespace hybridnav::learning

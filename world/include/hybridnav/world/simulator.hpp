@@ -70,6 +70,8 @@ class Simulator {
   const Corruption& corruption() const { return corruption_; }
   /// \brief Sets the goal of the running episode (goal sampling for training).
   void setGoal(const Pose2D& goal) { scene_.goal = goal; }
+  /// \brief Replaces the sensor corruption; takes effect at the next reset().
+  void setCorruption(Corruption corruption) { corruption_ = std::move(corruption); }
 
  private:
   void scan();

@@ -1,0 +1,118 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hybridnav/learning/environment.hpp"
+#include "hybridnav/learning/observation.hpp"
+#include "hybridnav/world/scene.hpp"
+#include "hybridnav/world/scene_io.hpp"
+
+namespace hybridnav::learning {
+
+/// \brief Reward weights. The three presets are weight sets of one formula, per step:
+/// r = success [goal] + collision [contact] + timeout [time limit] + progress (d_prev - d)
+///     - slack - heading |bearing error in deg| + velocity v - turning |w|
+///     - obstacle max(0, obstacle_range - min range)
+/// where d is the distance to the goal along the remaining waypoints (m).
+struct RewardConfig {
+  double success = 10.0;
+  double collision = -10.0;
+  double timeout = 0.0;
+  double progress = 2.0;        ///< per metre of progress
+  double slack = 0.01;          ///< per step
+  double heading = 0.0;         ///< per degree of bearing error to the waypoint
+  double velocity = 0.0;        ///< per m/s of forward speed
+  double turning = 0.0;         ///< per rad/s of yaw rate
+  double obstacle = 0.0;        ///< per metre inside obstacle_range
+  double obstacle_range = 1.0;  ///< (m)
+  /// \brief `cimurs` (+100 goal, -100 collision, v/2 - |w|/2 - (1 - min range)/2 within 1 m;
+  /// Cimurs et al. 2022), `shaping` (+5, -5, 1.2 x progress, -0.04 x heading error in deg) or
+  /// `progress` (the defaults above). Throws InputError listing the names on another.
+  static RewardConfig preset(const std::string& name);
+  void validate() const;
+};
+
+/// \brief How goals are drawn each episode.
+enum class GoalMode {
+  RandomLocal,    ///< a random reachable goal at a distance range from a random start
+  PathWaypoints,  ///< a far goal; the policy tracks the waypoints of a Theta* path to it
+};
+
+/// \brief One stage of the curriculum: goal distances and the scenes to draw from.
+struct CurriculumStage {
+  double goal_min_distance = 1.0;          ///< (m)
+  double goal_max_distance = 4.0;          ///< (m); PathWaypoints: the minimum start-goal distance
+  std::vector<world::LoadedScene> scenes;  ///< generator scenes are re-drawn per pool entry
+};
+
+/// \brief Settings of NavEnv.
+struct NavEnvConfig {
+  NavSpec spec{};  ///< observation and action layout
+  RewardConfig reward{};
+  GoalMode goal_mode = GoalMode::RandomLocal;
+  std::vector<CurriculumStage> stages;   ///< at least one
+  double advance_success_rate = 0.8;     ///< running success that moves to the next stage
+  int advance_window = 100;              ///< episodes of the running success rate
+  int scene_pool = 8;                    ///< generated layouts per generator scene
+  int max_steps = 500;                   ///< episode length (truncation)
+  double goal_tolerance = 0.3;           ///< (m)
+  double start_clearance_margin = 0.1;   ///< start and goal keep radius + this free (m)
+  double waypoint_spacing = 1.0;         ///< PathWaypoints: handoff spacing (m)
+  double waypoint_switch_radius = 0.6;   ///< PathWaypoints (m)
+  double corruption_probability = 0.0;   ///< episodes with a damaged sensor
+  std::vector<std::string> corruptions;  ///< specs drawn uniformly for those episodes
+  std::uint64_t scene_seed = 1;          ///< seed of the generated layouts (eval: another)
+  void validate() const;
+};
+
+/// \brief The navigation environment over world::Simulator, gym style.
+///
+/// reset(seed) draws a scene from the current stage's pool, a start and a goal, and whether
+/// the sensor is damaged this episode; step(action) maps the tanh action to a twist, steps
+/// the simulator (collisions end the episode) and returns the observation of the current
+/// waypoint, the reward, terminated (goal or collision) and truncated (max_steps).
+class NavEnv final : public Environment {
+ public:
+  explicit NavEnv(NavEnvConfig config);
+  ~NavEnv() override;
+
+  int observationDim() const override { return config_.spec.observationDim(); }
+  int actionDim() const override { return 2; }
+  Eigen::VectorXf reset(std::uint64_t seed) override;
+  StepResult step(const Eigen::Ref<const Eigen::VectorXf>& action) override;
+
+  const NavEnvConfig& config() const { return config_; }
+  int stage() const { return stage_; }
+  /// \brief Whether the current episode's sensor is damaged.
+  bool corrupted() const { return corrupted_; }
+  const world::Pose2D& goal() const;
+  const world::Pose2D& pose() const;
+
+ private:
+  struct Pooled;
+  void buildPools();
+  double remainingDistance() const;
+  void recordOutcome(bool success);
+
+  NavEnvConfig config_;
+  std::vector<std::vector<std::unique_ptr<Pooled>>> pools_;  // per stage
+  int stage_ = 0;
+  std::vector<std::uint8_t> recent_;  // outcomes of the last episodes in the stage
+  Pooled* current_ = nullptr;
+  ObservationBuilder builder_;
+  std::vector<world::Pose2D> waypoints_;
+  std::size_t waypoint_ = 0;
+  Eigen::Vector2f last_action_ = Eigen::Vector2f::Zero();
+  double last_distance_ = 0.0;
+  int steps_ = 0;
+  bool corrupted_ = false;
+};
+
+/// \brief Parses the `env:` block of a training config (type: navigation) into a config.
+NavEnvConfig parseNavEnvConfig(const std::string& env_yaml, const std::filesystem::path& base_dir);
+
+}  // namespace hybridnav::learning

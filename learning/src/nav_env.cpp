@@ -1,0 +1,283 @@
+#include "hybridnav/learning/nav_env.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "hybridnav/planning/grid_planner.hpp"
+#include "hybridnav/planning/waypoint_handoff.hpp"
+#include "hybridnav/world/error.hpp"
+#include "hybridnav/world/generators.hpp"
+#include "hybridnav/world/random.hpp"
+#include "hybridnav/world/simulator.hpp"
+
+namespace hybridnav::learning {
+namespace {
+
+using world::InputError;
+using world::Pose2D;
+
+constexpr double kRadToDeg = 180.0 / world::kPi;
+
+}  // namespace
+
+RewardConfig RewardConfig::preset(const std::string& name) {
+  RewardConfig r;
+  if (name == "progress") return r;
+  if (name == "cimurs") {
+    r = RewardConfig{};
+    r.success = 100.0;
+    r.collision = -100.0;
+    r.progress = 0.0;
+    r.slack = 0.0;
+    r.velocity = 0.5;
+    r.turning = 0.5;
+    r.obstacle = 0.5;
+    r.obstacle_range = 1.0;
+    return r;
+  }
+  if (name == "shaping") {
+    r.success = 5.0;
+    r.collision = -5.0;
+    r.progress = 1.2;
+    r.slack = 0.0;
+    r.heading = 0.04;
+    return r;
+  }
+  throw InputError("reward.preset: unknown preset '" + name +
+                   "' (valid: cimurs, shaping, progress)");
+}
+
+void RewardConfig::validate() const {
+  for (double v : {success, collision, timeout, progress, slack, heading, velocity, turning,
+                   obstacle, obstacle_range})
+    if (!std::isfinite(v)) throw InputError("reward: every weight must be finite");
+  if (obstacle_range < 0.0) throw InputError("reward.obstacle_range must be >= 0");
+}
+
+void NavEnvConfig::validate() const {
+  spec.validate();
+  reward.validate();
+  if (stages.empty()) throw InputError("env.stages: at least one stage with scenes is needed");
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const auto& s = stages[k];
+    if (s.scenes.empty())
+      throw InputError("env.stages[" + std::to_string(k) + "].scenes must not be empty");
+    if (!(s.goal_min_distance > 0.0) || !(s.goal_max_distance >= s.goal_min_distance))
+      throw InputError("env.stages[" + std::to_string(k) +
+                       "]: need 0 < goal_min_distance <= goal_max_distance");
+  }
+  if (max_steps < 1) throw InputError("env.max_steps must be >= 1");
+  if (scene_pool < 1) throw InputError("env.scene_pool must be >= 1");
+  if (!(goal_tolerance > 0.0)) throw InputError("env.goal_tolerance must be positive");
+  if (!(corruption_probability >= 0.0 && corruption_probability <= 1.0))
+    throw InputError("env.corruption.probability must be in [0, 1]");
+  if (corruption_probability > 0.0 && corruptions.empty())
+    throw InputError("env.corruption: a probability without specs");
+  if (advance_window < 1) throw InputError("env.curriculum.window must be >= 1");
+}
+
+/// One layout with its simulator and the cells where the robot fits.
+struct NavEnv::Pooled {
+  world::Scene scene;
+  std::unique_ptr<world::Simulator> sim;
+  std::unique_ptr<planning::GridPlanner> planner;
+  std::vector<std::uint32_t> free_cells;  // cells whose centre keeps radius + margin free
+  std::vector<int> component;             // 8-connected component of each free cell, or -1
+};
+
+NavEnv::NavEnv(NavEnvConfig config) : config_(std::move(config)), builder_(config_.spec) {
+  config_.validate();
+  buildPools();
+}
+
+NavEnv::~NavEnv() = default;
+
+void NavEnv::buildPools() {
+  std::vector<world::Corruption> none;
+  world::Rng rng(config_.scene_seed);
+  for (const CurriculumStage& stage : config_.stages) {
+    std::vector<std::unique_ptr<Pooled>> pool;
+    for (const world::LoadedScene& source : stage.scenes) {
+      const auto* gen = std::get_if<world::GeneratorSource>(&source.map);
+      const int copies = gen ? config_.scene_pool : 1;
+      for (int c = 0; c < copies; ++c) {
+        auto p = std::make_unique<Pooled>();
+        p->scene = gen ? world::generateScene(gen->config, rng.fork(), source.scene.robot,
+                                              source.scene.lidar)
+                       : source.scene;
+        p->scene.name = source.scene.name;
+        config_.spec.requireSensor(p->scene.lidar);
+        p->scene.goal_tolerance = config_.goal_tolerance;
+        p->scene.time_limit = (config_.max_steps + 10) * config_.spec.dt;
+        world::SimulatorConfig sc;
+        sc.dt = config_.spec.dt;
+        sc.collision_mode = world::CollisionMode::EndEpisode;
+        p->sim = std::make_unique<world::Simulator>(p->scene, sc);
+        const world::OccupancyGrid& g = *p->scene.grid;
+        const world::OccupancyGrid fit = world::inflate(
+            g, p->scene.robot.footprint.boundingRadius() + config_.start_clearance_margin);
+        p->component.assign(g.cells().size(), -1);
+        int label = 0;
+        std::vector<std::uint32_t> stack;
+        for (int j = 0; j < g.height(); ++j)
+          for (int i = 0; i < g.width(); ++i) {
+            if (fit.at(i, j) != world::CellState::Free || p->component[g.index(i, j)] >= 0)
+              continue;
+            stack.assign(1, static_cast<std::uint32_t>(g.index(i, j)));
+            p->component[g.index(i, j)] = label;
+            while (!stack.empty()) {
+              const std::uint32_t k = stack.back();
+              stack.pop_back();
+              p->free_cells.push_back(k);
+              const int ci = static_cast<int>(k % g.width()), cj = static_cast<int>(k / g.width());
+              for (int dj = -1; dj <= 1; ++dj)
+                for (int di = -1; di <= 1; ++di) {
+                  const int ni = ci + di, nj = cj + dj;
+                  if (!g.inBounds(ni, nj) || fit.at(ni, nj) != world::CellState::Free) continue;
+                  const std::size_t nk = g.index(ni, nj);
+                  if (p->component[nk] >= 0) continue;
+                  p->component[nk] = label;
+                  stack.push_back(static_cast<std::uint32_t>(nk));
+                }
+            }
+            ++label;
+          }
+        if (p->free_cells.empty())
+          throw InputError("env: scene '" + p->scene.name + "' has no room for the robot");
+        if (config_.goal_mode == GoalMode::PathWaypoints)
+          p->planner = std::make_unique<planning::GridPlanner>(
+              p->scene.grid,
+              planning::GridPlannerConfig{.algorithm = planning::GridAlgorithm::ThetaStar});
+        pool.push_back(std::move(p));
+      }
+    }
+    pools_.push_back(std::move(pool));
+  }
+}
+
+const Pose2D& NavEnv::goal() const {
+  return waypoints_.back();
+}
+const Pose2D& NavEnv::pose() const {
+  return current_->sim->state().pose;
+}
+
+double NavEnv::remainingDistance() const {
+  double d = world::distance(pose().position(), waypoints_[waypoint_].position());
+  for (std::size_t k = waypoint_ + 1; k < waypoints_.size(); ++k)
+    d += world::distance(waypoints_[k - 1].position(), waypoints_[k].position());
+  return d;
+}
+
+Eigen::VectorXf NavEnv::reset(std::uint64_t seed) {
+  world::Rng rng(seed);
+  const CurriculumStage& stage = config_.stages[static_cast<std::size_t>(stage_)];
+  auto& pool = pools_[static_cast<std::size_t>(stage_)];
+  for (int attempt = 0;; ++attempt) {
+    if (attempt >= 200)
+      throw InputError("env: no start/goal pair found in the stage's scenes (goal distance " +
+                       std::to_string(stage.goal_min_distance) + "-" +
+                       std::to_string(stage.goal_max_distance) + " m)");
+    Pooled& p = *pool[rng.uniformIndex(pool.size())];
+    const world::OccupancyGrid& g = *p.scene.grid;
+    const std::uint32_t s = p.free_cells[rng.uniformIndex(p.free_cells.size())];
+    const world::Vec2 start =
+        g.cellCenter(static_cast<int>(s % g.width()), static_cast<int>(s / g.width()));
+    // A goal at the stage's distance, reachable from the start.
+    std::optional<world::Vec2> goal;
+    for (int k = 0; k < 50 && !goal; ++k) {
+      const double d = rng.uniform(stage.goal_min_distance, stage.goal_max_distance);
+      const double a = rng.uniform(-world::kPi, world::kPi);
+      const auto c = g.cellAt(start + world::Vec2{d * std::cos(a), d * std::sin(a)});
+      if (c && p.component[g.index(c->i, c->j)] == p.component[s]) goal = g.cellCenter(*c);
+    }
+    if (!goal) continue;
+    const Pose2D start_pose{start.x, start.y, rng.uniform(-world::kPi, world::kPi)};
+    const Pose2D goal_pose{goal->x, goal->y, 0.0};
+    std::vector<Pose2D> path{start_pose, goal_pose};
+    double spacing = 1e9;
+    if (config_.goal_mode == GoalMode::PathWaypoints) {
+      planning::PlanRequest request;
+      request.robot_radius = p.scene.robot.footprint.boundingRadius();
+      const planning::PlanResult plan = p.planner->plan(start_pose, goal_pose, request);
+      if (!plan.solved()) continue;
+      path = plan.path;
+      spacing = config_.waypoint_spacing;
+    }
+    current_ = &p;
+    waypoints_ =
+        planning::WaypointHandoff(path, {spacing, config_.waypoint_switch_radius}).waypoints();
+    waypoint_ = waypoints_.size() > 1 ? 1 : 0;
+    corrupted_ = !config_.corruptions.empty() && rng.bernoulli(config_.corruption_probability);
+    p.sim->setCorruption(
+        corrupted_ ? world::Corruption::parse(
+                         config_.corruptions[rng.uniformIndex(config_.corruptions.size())])
+                   : world::Corruption());
+    p.sim->setGoal(goal_pose);
+    p.sim->reset(rng.fork(), start_pose);
+    break;
+  }
+  builder_.reset();
+  last_action_.setZero();
+  steps_ = 0;
+  last_distance_ = remainingDistance();
+  const auto& st = current_->sim->state();
+  return builder_.build(st.scan, st.pose, waypoints_[waypoint_],
+                        waypoints_[std::min(waypoint_ + 1, waypoints_.size() - 1)], last_action_);
+}
+
+StepResult NavEnv::step(const Eigen::Ref<const Eigen::VectorXf>& action) {
+  if (!current_) throw InputError("NavEnv::step called before reset");
+  const world::Twist cmd = config_.spec.toTwist(action[0], action[1]);
+  const world::StepResult& st = current_->sim->step(cmd);
+  ++steps_;
+  // Advance past waypoints within the switch radius (the goal is the last one).
+  while (waypoint_ + 1 < waypoints_.size() &&
+         world::distance(st.pose.position(), waypoints_[waypoint_].position()) <
+             config_.waypoint_switch_radius)
+    ++waypoint_;
+  const double d = remainingDistance();
+  const Pose2D& target = waypoints_[waypoint_];
+  const world::Vec2 local = st.pose.inverseTransform(target.position());
+  const double bearing_deg = std::abs(std::atan2(local.y, local.x)) * kRadToDeg;
+  float min_range = static_cast<float>(config_.spec.lidar_max_range);
+  for (float r : st.clean_scan) min_range = std::min(min_range, r);
+
+  const RewardConfig& w = config_.reward;
+  StepResult out;
+  out.success = st.reached_goal;
+  out.collision = st.collided;
+  out.terminated = out.success || out.collision;
+  out.truncated = !out.terminated && steps_ >= config_.max_steps;
+  double r = w.progress * (last_distance_ - d) - w.slack - w.heading * bearing_deg +
+             w.velocity * st.twist.v - w.turning * std::abs(st.twist.w) -
+             w.obstacle * std::max(0.0, w.obstacle_range - static_cast<double>(min_range));
+  if (out.success) r += w.success;
+  if (out.collision) r += w.collision;
+  if (out.truncated) r += w.timeout;
+  out.reward = r;
+  last_distance_ = d;
+  last_action_ = action.head<2>().cwiseMax(-1.0f).cwiseMin(1.0f);
+  out.obs =
+      builder_.build(st.scan, st.pose, target,
+                     waypoints_[std::min(waypoint_ + 1, waypoints_.size() - 1)], last_action_);
+  if (out.terminated || out.truncated) recordOutcome(out.success);
+  return out;
+}
+
+void NavEnv::recordOutcome(bool success) {
+  recent_.push_back(success);
+  if (static_cast<int>(recent_.size()) > config_.advance_window) recent_.erase(recent_.begin());
+  if (stage_ + 1 >= static_cast<int>(config_.stages.size()) ||
+      static_cast<int>(recent_.size()) < config_.advance_window)
+    return;
+  const double rate =
+      static_cast<double>(std::count(recent_.begin(), recent_.end(), 1)) / recent_.size();
+  if (rate >= config_.advance_success_rate) {
+    ++stage_;
+    recent_.clear();
+  }
+}
+
+}  // namespace hybridnav::learning

@@ -1,0 +1,180 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "hybridnav/learning/env_registry.hpp"
+#include "hybridnav/learning/nav_env.hpp"
+#include "hybridnav/learning/observation.hpp"
+#include "hybridnav/learning/td3_controller.hpp"
+#include "hybridnav/world/error.hpp"
+#include "test_support.hpp"
+
+using namespace hybridnav;
+using learning::DamagedBeams;
+using learning::NavSpec;
+using learning::ObservationBuilder;
+
+namespace {
+
+NavSpec smallSpec(DamagedBeams damaged, int frames = 1) {
+  NavSpec s;
+  s.bins = 4;
+  s.frames = frames;
+  s.damaged = damaged;
+  s.lidar_beams = 8;
+  s.lidar_max_range = 10.0;
+  return s;
+}
+
+/// An empty 8 x 8 m room with a 360-beam LiDAR; goals 2-3 m away.
+std::string roomEnvYaml() {
+  return R"(type: navigation
+observation: {bins: 12, frames: 1, damaged: zero}
+max_steps: 200
+scene_pool: 2
+stages:
+  - goal_min_distance: 2.0
+    goal_max_distance: 3.0
+    scenes:
+      - generator: {type: random, seed: 3, width: 8, height: 8, resolution: 0.05, boxes: 0,
+                    circles: 0, min_start_goal_distance: 3}
+        robot: {footprint: circle, radius: 0.2}
+        lidar: {beams: 36, fov_deg: 360, min_range: 0.1, max_range: 6.0}
+)";
+}
+
+}  // namespace
+
+TEST(ObservationBuilder, BinsAreTheNormalisedMinimumPerBin) {
+  ObservationBuilder b(smallSpec(DamagedBeams::Zero));
+  const std::vector<float> scan = {1, 2, 3, 4, 5, 6, 10, 9};
+  const Eigen::VectorXf bins = b.bins(scan);
+  ASSERT_EQ(bins.size(), 4);
+  EXPECT_FLOAT_EQ(bins[0], 0.1f);
+  EXPECT_FLOAT_EQ(bins[1], 0.3f);
+  EXPECT_FLOAT_EQ(bins[2], 0.5f);
+  EXPECT_FLOAT_EQ(bins[3], 0.9f);
+}
+
+TEST(ObservationBuilder, DeadBeamsPassThroughOrAreMasked) {
+  const std::vector<float> scan = {0, 2, 3, 4, 0, 0, 10, 9};
+  const Eigen::VectorXf zero = ObservationBuilder(smallSpec(DamagedBeams::Zero)).bins(scan);
+  EXPECT_FLOAT_EQ(zero[0], 0.0f);  // a dead beam reads as 0
+  EXPECT_FLOAT_EQ(zero[2], 0.0f);
+  const Eigen::VectorXf mask = ObservationBuilder(smallSpec(DamagedBeams::Mask)).bins(scan);
+  ASSERT_EQ(mask.size(), 8);
+  EXPECT_FLOAT_EQ(mask[0], 0.2f);      // minimum over the live beam
+  EXPECT_FLOAT_EQ(mask[2], 1.0f);      // no live beam: max range
+  EXPECT_FLOAT_EQ(mask[4 + 0], 0.5f);  // validity: 1 of 2 beams live
+  EXPECT_FLOAT_EQ(mask[4 + 2], 0.0f);
+  EXPECT_FLOAT_EQ(mask[4 + 3], 1.0f);
+}
+
+TEST(ObservationBuilder, GoalInPolarFormAndFrameStack) {
+  NavSpec spec = smallSpec(DamagedBeams::Zero, 2);
+  ObservationBuilder b(spec);
+  const std::vector<float> far(8, 10.0f), near(8, 1.0f);
+  const world::Pose2D robot{1.0, 1.0, world::kPi / 2};
+  // A waypoint 2 m to the robot's left (world -x when facing +y).
+  Eigen::VectorXf o = b.build(far, robot, {-1.0, 1.0, 0.0}, {-1.0, 1.0, 0.0}, {0.5f, -0.5f});
+  ASSERT_EQ(o.size(), spec.observationDim());
+  ASSERT_EQ(o.size(), 2 * 4 + 3 + 2);
+  EXPECT_FLOAT_EQ(o[8], 2.0f / 5.0f);
+  EXPECT_NEAR(o[9], 0.0f, 1e-6);
+  EXPECT_NEAR(o[10], 1.0f, 1e-6);
+  EXPECT_FLOAT_EQ(o[11], 0.5f);
+  EXPECT_FLOAT_EQ(o[0], 1.0f);  // first build fills both frames
+  EXPECT_FLOAT_EQ(o[4], 1.0f);
+  o = b.build(near, robot, {-1.0, 1.0, 0.0}, {-1.0, 1.0, 0.0}, {0.5f, -0.5f});
+  EXPECT_FLOAT_EQ(o[0], 1.0f);  // older frame first
+  EXPECT_FLOAT_EQ(o[4], 0.1f);
+}
+
+TEST(NavSpec, JsonRoundTripAndSensorCheck) {
+  NavSpec s = smallSpec(DamagedBeams::Mask, 3);
+  s.next_waypoint = true;
+  s.v_max = 0.7;
+  const NavSpec back = NavSpec::fromJson(s.toJson());
+  EXPECT_EQ(back.toJson(), s.toJson());
+  world::LidarSpec lidar;
+  lidar.beams = 8;
+  lidar.max_range = 10.0;
+  EXPECT_NO_THROW(s.requireSensor(lidar));
+  lidar.beams = 360;
+  try {
+    s.requireSensor(lidar);
+    FAIL() << "no error";
+  } catch (const world::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lidar.beams"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(NavSpec::fromJson("{\"bins\": 3}"), world::InputError);
+}
+
+TEST(NavEnv, ResetIsSeededAndDrivingAtTheGoalSucceeds) {
+  auto env = learning::makeEnvironment(roomEnvYaml(), test::sourcePath("data/configs"));
+  learning::Environment& e = *env.train;
+  const Eigen::VectorXf a = e.reset(5), b = e.reset(5), c = e.reset(6);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  // A proportional steering law toward the goal in the empty room reaches it.
+  int successes = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    Eigen::VectorXf obs = e.reset(seed);
+    const int goal = 12;  // goal block after the 12 scan bins
+    double total = 0.0;
+    for (int k = 0; k < 200; ++k) {
+      const float bearing = std::atan2(obs[goal + 2], obs[goal + 1]);
+      Eigen::Vector2f action(std::abs(bearing) < 0.5f ? 1.0f : -1.0f,
+                             std::clamp(2.0f * bearing, -1.0f, 1.0f));
+      const learning::StepResult r = e.step(action);
+      total += r.reward;
+      obs = r.obs;
+      if (r.terminated || r.truncated) {
+        successes += r.success;
+        EXPECT_FALSE(r.collision);
+        if (r.success) {
+          EXPECT_GT(total, 10.0);  // success bonus plus progress
+        }
+        break;
+      }
+    }
+  }
+  EXPECT_EQ(successes, 10);
+}
+
+TEST(NavEnv, CollisionEndsTheEpisodeWithThePenalty) {
+  auto env = learning::makeEnvironment(roomEnvYaml(), test::sourcePath("data/configs"));
+  learning::Environment& e = *env.train;
+  e.reset(1);
+  // Full speed straight ahead, never turning, must hit a wall of the 8 m room.
+  learning::StepResult r;
+  for (int k = 0; k < 200; ++k) {
+    r = e.step(Eigen::Vector2f(1.0f, 0.0f));
+    if (r.terminated || r.truncated) break;
+  }
+  if (!r.success) {
+    EXPECT_TRUE(r.collision);
+    EXPECT_TRUE(r.terminated);
+    EXPECT_LT(r.reward, -5.0);
+  }
+}
+
+TEST(NavEnv, BadConfigNamesTheField) {
+  try {
+    learning::makeEnvironment("type: navigation\nobservation: {binz: 3}\nstages: []\n", ".");
+    FAIL() << "no error";
+  } catch (const world::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("binz"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(learning::makeEnvironment("type: navigation\nstages: []\n", "."), world::InputError);
+  EXPECT_THROW(learning::makeEnvironment("type: teleport\n", "."), world::InputError);
+}
+
+TEST(Td3Controller, RejectsAnActorOfTheWrongSize) {
+  world::Rng rng(1);
+  NavSpec spec = smallSpec(DamagedBeams::Zero);
+  learning::Mlp wrong(spec.observationDim() + 1,
+                      learning::mlpLayers({8}, 2, learning::Relu{}, learning::Tanh{}), rng);
+  EXPECT_THROW(learning::Td3Controller(wrong, spec), world::InputError);
+}
