@@ -17,5 +17,6 @@ if(ompl_FOUND AND NOT TARGET ompl::ompl)
 endif()
 
 find_package(NLopt QUIET)
+find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO IMPORTED_TARGET cairo)

@@ -1,0 +1,227 @@
+#include "hybridnav/bench/plan_benchmark.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <string>
+
+#include "hybridnav/planning/planner_registry.hpp"
+#include "hybridnav/world/error.hpp"
+
+namespace hybridnav::bench {
+namespace {
+
+using world::InputError;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kRatioTolerance = 1e-6;  // .scen lengths have 8 decimals
+constexpr double kZeroLength = 1e-9;      // (m)
+
+std::string hostName() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0 || buf[0] == '\0') return "unknown";
+  return buf;
+}
+
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model;
+  int count = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("processor", 0) == 0) ++count;
+    if (model.empty() && line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) model = line.substr(line.find_first_not_of(" \t", colon + 1));
+    }
+  }
+  if (model.empty()) model = "unknown CPU";
+  return count > 0 ? model + " (" + std::to_string(count) + " logical CPUs)" : model;
+}
+
+std::string localDate() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", &tm);
+  return buf;
+}
+
+std::string validNames() {
+  std::string out;
+  for (const auto& n : planning::plannerNames()) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+std::string formatNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+const std::vector<planning::PlanStatus>& allPlanStatuses() {
+  using S = planning::PlanStatus;
+  static const std::vector<S> kAll{S::Exact,        S::Approximate, S::StartOccupied,
+                                   S::GoalOccupied, S::OutOfBounds, S::NoPath,
+                                   S::Timeout,      S::Cancelled};
+  return kAll;
+}
+
+void PlanBenchConfig::validate() const {
+  if (planners.empty()) throw InputError("planners: give at least one planner");
+  const auto names = planning::plannerNames();
+  std::set<std::string> seen;
+  for (const auto& p : planners) {
+    if (std::find(names.begin(), names.end(), p) == names.end())
+      throw InputError("planners: unknown planner '" + p + "' (valid planners: " + validNames() +
+                       ")");
+    if (!seen.insert(p).second) throw InputError("planners: '" + p + "' is listed twice");
+  }
+  if (!(time_limit > 0.0) || !std::isfinite(time_limit))
+    throw InputError("time_limit: must be positive and finite, got " + std::to_string(time_limit));
+  if (!(clearance_margin >= 0.0) || !std::isfinite(clearance_margin))
+    throw InputError("clearance_margin: must be >= 0 and finite, got " +
+                     std::to_string(clearance_margin));
+  if (!(endpoint_tolerance >= 0.0) || !std::isfinite(endpoint_tolerance))
+    throw InputError("endpoint_tolerance: must be >= 0 and finite, got " +
+                     std::to_string(endpoint_tolerance));
+}
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return kNaN;
+  q = std::clamp(q, 0.0, 1.0);
+  std::sort(values.begin(), values.end());
+  const double h = static_cast<double>(values.size() - 1) * q;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+double median(std::vector<double> values) {
+  return quantile(std::move(values), 0.5);
+}
+
+std::vector<PlannerSummary> summarizeRuns(const std::vector<std::string>& planners,
+                                          const std::vector<PlanRun>& runs) {
+  std::vector<PlannerSummary> out;
+  for (std::size_t p = 0; p < planners.size(); ++p) {
+    PlannerSummary s;
+    s.planner = planners[p];
+    s.status_counts.assign(allPlanStatuses().size(), 0);
+    std::vector<double> times, ratios;
+    for (const PlanRun& r : runs) {
+      if (r.planner != p) continue;
+      ++s.runs;
+      times.push_back(r.time_s);
+      ++s.status_counts.at(static_cast<std::size_t>(r.status));
+      if (!r.success) continue;
+      ++s.successes;
+      if (r.ratio) ratios.push_back(*r.ratio);
+    }
+    s.success_rate = s.runs ? static_cast<double>(s.successes) / s.runs : kNaN;
+    s.median_time_s = median(times);
+    s.p95_time_s = quantile(times, 0.95);
+    s.median_ratio = median(ratios);
+    s.worst_ratio = ratios.empty() ? kNaN : *std::max_element(ratios.begin(), ratios.end());
+    const auto frac = [&](auto pred) {
+      return ratios.empty()
+                 ? kNaN
+                 : static_cast<double>(std::count_if(ratios.begin(), ratios.end(), pred)) /
+                       ratios.size();
+    };
+    s.below_one = frac([](double x) { return x < 1.0 - kRatioTolerance; });
+    s.at_most_one = frac([](double x) { return x <= 1.0 + kRatioTolerance; });
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+PlanBenchResult runPlanBenchmark(const ScenarioSet& set, const PlanBenchConfig& config,
+                                 const PlanProgress& progress) {
+  config.validate();
+  if (set.scenarios.empty()) throw InputError("plan benchmark '" + set.name + "': no scenarios");
+  for (const auto& m : set.maps)
+    if (!m.grid || !m.collision_free)
+      throw InputError("plan benchmark '" + set.name + "': map '" + m.name +
+                       "' has no grid or no path check");
+  for (const auto& s : set.scenarios)
+    if (s.map >= set.maps.size())
+      throw InputError("plan benchmark '" + set.name + "': scenario " + std::to_string(s.id) +
+                       " refers to a missing map");
+
+  const auto t0 = Clock::now();
+  PlanBenchResult result;
+  result.experiment = set.name;
+  result.config = config;
+  result.robot_radius = set.robot_radius;
+  result.scenarios = set.scenarios;
+  for (const auto& m : set.maps) result.map_names.push_back(m.name);
+  result.host = hostName();
+  result.cpu = cpuModel();
+  result.date = localDate();
+  std::string planners;
+  for (const auto& p : config.planners) planners += (planners.empty() ? "" : ", ") + p;
+  result.setup = set.description + "planners: " + planners + "; time limit " +
+                 formatNumber(config.time_limit) + " s per query; robot radius " +
+                 formatNumber(set.robot_radius) + " m, clearance margin " +
+                 formatNumber(config.clearance_margin) +
+                 " m; success = an exact or approximate status and a collision-free path from "
+                 "start to goal (within " +
+                 formatNumber(config.endpoint_tolerance) + " m)\n";
+
+  const std::size_t n = set.scenarios.size(), total = n * config.planners.size();
+  result.runs.resize(total);
+  planning::PlannerOptions options;
+  options.seed = config.seed;
+  planning::PlanRequest request;
+  request.time_limit = config.time_limit;
+  request.robot_radius = set.robot_radius;
+  request.clearance_margin = config.clearance_margin;
+  std::size_t done = 0;
+  for (std::size_t m = 0; m < set.maps.size(); ++m) {
+    const BenchMap& map = set.maps[m];
+    for (std::size_t p = 0; p < config.planners.size(); ++p) {
+      std::unique_ptr<planning::GlobalPlanner> planner;
+      for (std::size_t s = 0; s < n; ++s) {
+        const PlanScenario& sc = set.scenarios[s];
+        if (sc.map != m) continue;
+        if (!planner) planner = planning::makePlanner(config.planners[p], map.grid, options);
+        const planning::PlanResult r = planner->plan(sc.start, sc.goal, request);
+        PlanRun& run = result.runs[p * n + s];
+        run.planner = p;
+        run.scenario = s;
+        run.status = r.status;
+        run.time_s = r.solve_time_s;
+        run.waypoints = r.path.size();
+        if (!r.path.empty()) {
+          run.length = planning::pathLength(r.path);
+          run.valid = world::distance(r.path.front().position(), sc.start.position()) <=
+                          config.endpoint_tolerance &&
+                      world::distance(r.path.back().position(), sc.goal.position()) <=
+                          config.endpoint_tolerance &&
+                      map.collision_free(r.path);
+        }
+        run.success = r.solved() && run.valid;
+        if (run.success)
+          run.ratio = sc.reference_length > 0.0    ? *run.length / sc.reference_length
+                      : *run.length <= kZeroLength ? 1.0
+                                                   : std::numeric_limits<double>::infinity();
+        if (progress) progress(++done, total);
+      }
+    }
+  }
+  result.summaries = summarizeRuns(config.planners, result.runs);
+  result.total_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace hybridnav::bench
