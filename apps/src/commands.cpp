@@ -8,6 +8,9 @@ std::vector<Command> allCommands() {
        runScene},
       {"render", "picture of a scene with one LiDAR scan (PNG and/or SVG)", runRender},
       {"sim-bench", "simulator and LiDAR throughput against OctoMap castRay", runSimBench},
+      {"plan", "one global plan on a scene or map: status, length, time, picture", runPlan},
+      {"plan-bench", "planners x MovingAI or BARN scenarios: success, time, length ratio",
+       runPlanBench},
   };
 }
 

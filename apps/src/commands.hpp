@@ -12,5 +12,7 @@ std::vector<Command> allCommands();
 int runScene(int argc, char** argv);
 int runRender(int argc, char** argv);
 int runSimBench(int argc, char** argv);
+int runPlan(int argc, char** argv);
+int runPlanBench(int argc, char** argv);
 
 }  // namespace hybridnav::cli

@@ -1,0 +1,434 @@
+// `hybridnav plan` (one query, printed and drawn) and `hybridnav plan-bench` (planners x
+// scenarios on MovingAI or BARN, with OMPL-format results).
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "commands.hpp"
+#include "hybridnav/bench/canvas.hpp"
+#include "hybridnav/bench/ompl_results.hpp"
+#include "hybridnav/bench/plan_benchmark.hpp"
+#include "hybridnav/planning/planner_registry.hpp"
+#include "hybridnav/world/barn.hpp"
+#include "hybridnav/world/collision.hpp"
+#include "hybridnav/world/map_io.hpp"
+#include "hybridnav/world/scene_io.hpp"
+#include "json.hpp"
+#include "table.hpp"
+
+namespace hybridnav::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<std::string> splitList(const std::string& text, const std::string& option) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    out.push_back(text.substr(start, comma - start));
+    if (out.back().empty())
+      throw UsageError("option --" + option + ": empty item in '" + text + "'");
+    start = comma + 1;
+  }
+  return out;
+}
+
+/// Parses "x,y" or "x,y,yaw" (finite numbers, nothing else).
+world::Pose2D parsePose(const std::string& text, const std::string& option) {
+  const auto bad = [&]() {
+    return UsageError("option --" + option + ": expected x,y[,yaw] with finite numbers, got '" +
+                      text + "'");
+  };
+  std::vector<double> v;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const char* first = text.data() + start;
+    const char* last = text.data() + comma;
+    if (first < last && *first == '+') ++first;
+    double x = 0.0;
+    const auto [end, ec] = std::from_chars(first, last, x);
+    if (first == last || ec != std::errc() || end != last || !std::isfinite(x)) throw bad();
+    v.push_back(x);
+    start = comma + 1;
+  }
+  if (v.size() != 2 && v.size() != 3) throw bad();
+  return {v[0], v[1], v.size() == 3 ? world::wrapAngle(v[2]) : 0.0};
+}
+
+double positiveOption(const Args& args, const std::string& name) {
+  const double v = args.getDouble(name);
+  if (!(v > 0.0)) throw UsageError("option --" + name + " must be positive, got " + args.get(name));
+  return v;
+}
+
+double nonNegativeOption(const Args& args, const std::string& name) {
+  const double v = args.getDouble(name);
+  if (!(v >= 0.0)) throw UsageError("option --" + name + " must be >= 0, got " + args.get(name));
+  return v;
+}
+
+Json numberOrNull(double v) {
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
+
+std::string percent(double fraction) {
+  return std::isfinite(fraction) ? fmt("%.1f %%", 100.0 * fraction) : "-";
+}
+
+std::string ratioText(double r) {
+  return std::isfinite(r) ? fmt("%.4f", r) : "-";
+}
+
+std::string millis(double s) {
+  return std::isfinite(s) ? fmt("%.2f ms", 1e3 * s) : "-";
+}
+
+/// Prints "done/total, rate, ETA" on stderr at most once a second.
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool enabled) : enabled_(enabled), t0_(Clock::now()), last_(t0_) {}
+  void operator()(std::size_t done, std::size_t total) {
+    if (!enabled_) return;
+    const auto now = Clock::now();
+    if (done < total && now - last_ < std::chrono::seconds(1)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - t0_).count();
+    const double rate = elapsed > 0.0 ? done / elapsed : 0.0;
+    if (done < total) {
+      std::cerr << fmt("plan-bench: %zu/%zu queries (%.1f %%), %.1f queries/s, ETA %.0f s\n", done,
+                       total, 100.0 * done / total, rate, rate > 0.0 ? (total - done) / rate : 0.0);
+    } else {
+      std::cerr << fmt("plan-bench: %zu queries in %.1f s (%.1f queries/s)\n", total, elapsed,
+                       rate);
+    }
+  }
+
+ private:
+  bool enabled_;
+  Clock::time_point t0_, last_;
+};
+
+Json summaryJson(const bench::PlannerSummary& s, std::size_t invalid) {
+  Json statuses = Json::object();
+  const auto& all = bench::allPlanStatuses();
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (s.status_counts[k])
+      statuses.set(std::string(planning::toString(all[k])), s.status_counts[k]);
+  return Json::object()
+      .set("planner", s.planner)
+      .set("runs", s.runs)
+      .set("successes", s.successes)
+      .set("success_rate", numberOrNull(s.success_rate))
+      .set("median_time_s", numberOrNull(s.median_time_s))
+      .set("p95_time_s", numberOrNull(s.p95_time_s))
+      .set("median_ratio", numberOrNull(s.median_ratio))
+      .set("worst_ratio", numberOrNull(s.worst_ratio))
+      .set("below_one", numberOrNull(s.below_one))
+      .set("at_most_one", numberOrNull(s.at_most_one))
+      .set("statuses", statuses)
+      .set("invalid_paths", invalid);
+}
+
+constexpr const char* kPlanBenchUsage =
+    "usage: hybridnav plan-bench --movingai MAP [--scen SCEN] [--buckets A-B] [--limit N]\n"
+    "                            [--sample spread|top] [options]\n"
+    "       hybridnav plan-bench --barn DIR [--worlds test|all|N,M,A-B] [--radius 0.25] "
+    "[options]\n\n"
+    "Runs every planner once on every scenario and checks each path against the true world.\n"
+    "MovingAI: point robot in cell units (resolution 1, radius 0), scenario (x, y) at the\n"
+    "centre of cell (x, H-1-y), reference = the .scen optimal_length; the path must not cross\n"
+    "a blocked cell. BARN: the 0.05 m rasterised grid for planning, the exact cylinders and\n"
+    "walls for the swept check, reference = the world's L; test = worlds with index % 6 == 0.\n"
+    "Success = an exact or approximate status and a collision-free path from start to goal.\n"
+    "Times are summarised over all runs, length ratios over successes; median and p95 are\n"
+    "linearly interpolated quantiles (numpy's default). --limit keeps N scenarios after the\n"
+    "bucket filter: spread = evenly through the file (every bucket keeps its share), top =\n"
+    "the last N (highest buckets). --db writes an OMPL benchmark database (Planner Arena),\n"
+    "--log OMPL's benchmark log; both are replaced atomically.\n\n";
+
+}  // namespace
+
+int runPlanBench(int argc, char** argv) {
+  Args args;
+  args.option("movingai", "MovingAI .map file")
+      .option("scen", "MovingAI .scen file (default: MAP.scen)")
+      .option("buckets", "MovingAI bucket filter: A-B, A-, -B or A")
+      .option("limit", "keep at most N MovingAI scenarios")
+      .option("sample", "which scenarios --limit keeps: spread or top", "spread")
+      .option("barn", "BARN data folder (grid_files/, path_files/)")
+      .option("worlds", "BARN worlds: test, all or N,M,A-B", "test")
+      .option("radius", "BARN robot radius (m)", "0.25")
+      .option("planners", "comma-separated planner names", "astar,thetastar")
+      .option("time-limit", "budget of each query (s)", "1")
+      .option("margin", "clearance margin beyond the radius (m)", "0")
+      .option("seed", "seed of sampling-based planners", "1")
+      .option("db", "write an OMPL benchmark database (SQLite)")
+      .option("log", "write an OMPL benchmark log")
+      .flag("json", "print one JSON object")
+      .flag("quiet", "no progress on stderr")
+      .flag("help", "show this help");
+  args.parse(argc, argv, 1);
+  if (args.has("help")) {
+    std::cout << kPlanBenchUsage << args.help() << "\nplanners: " << [] {
+      std::string s;
+      for (const auto& n : planning::plannerNames()) s += (s.empty() ? "" : ", ") + n;
+      return s;
+    }() << '\n';
+    return 0;
+  }
+  if (args.has("movingai") == args.has("barn"))
+    throw UsageError("give exactly one of --movingai MAP and --barn DIR");
+  const bool movingai = args.has("movingai");
+  for (const char* o : {"scen", "buckets", "limit", "sample"})
+    if (!movingai && args.has(o))
+      throw UsageError(std::string("option --") + o + " needs --movingai");
+  for (const char* o : {"worlds", "radius"})
+    if (movingai && args.has(o)) throw UsageError(std::string("option --") + o + " needs --barn");
+
+  bench::PlanBenchConfig config;
+  config.planners = splitList(args.get("planners"), "planners");
+  config.time_limit = positiveOption(args, "time-limit");
+  config.clearance_margin = nonNegativeOption(args, "margin");
+  const long seed = args.getInt("seed");
+  if (seed < 0 || seed > 0xffffffffL) throw UsageError("option --seed must be in [0, 2^32)");
+  config.seed = static_cast<std::uint32_t>(seed);
+  config.validate();
+
+  bench::ScenarioSet set;
+  if (movingai) {
+    bench::MovingAiSelection sel;
+    if (args.has("buckets"))
+      sel.buckets = bench::parseBucketRange(args.get("buckets"), "--buckets");
+    if (args.has("limit")) {
+      const long n = args.getInt("limit");
+      if (n < 1) throw UsageError("option --limit must be >= 1");
+      sel.limit = static_cast<std::size_t>(n);
+    }
+    const std::string sample = args.get("sample");
+    if (sample != "spread" && sample != "top")
+      throw UsageError("option --sample: expected spread or top, got '" + sample + "'");
+    sel.sampling = sample == "top" ? bench::Sampling::Top : bench::Sampling::Spread;
+    const std::string map = args.get("movingai");
+    set =
+        bench::loadMovingAiScenarios(map, args.has("scen") ? args.get("scen") : map + ".scen", sel);
+  } else {
+    const auto worlds = bench::parseBarnWorlds(args.get("worlds"), "--worlds");
+    set = bench::loadBarnScenarios(args.get("barn"), worlds, positiveOption(args, "radius"));
+  }
+
+  ProgressLine progress(!args.has("quiet"));
+  const bench::PlanBenchResult result =
+      bench::runPlanBenchmark(set, config, [&](std::size_t d, std::size_t t) { progress(d, t); });
+  if (args.has("db")) bench::writeOmplDatabase(result, args.get("db"));
+  if (args.has("log")) bench::writeOmplLog(result, args.get("log"));
+
+  std::vector<std::size_t> invalid(config.planners.size(), 0);
+  for (const auto& r : result.runs)
+    if (r.length && !r.valid) ++invalid[r.planner];
+
+  if (args.has("json")) {
+    Json planners = Json::array();
+    for (std::size_t p = 0; p < result.summaries.size(); ++p)
+      planners.push(summaryJson(result.summaries[p], invalid[p]));
+    Json out = Json::object()
+                   .set("experiment", result.experiment)
+                   .set("scenarios", result.scenarios.size())
+                   .set("robot_radius", result.robot_radius)
+                   .set("time_limit", config.time_limit)
+                   .set("total_time_s", result.total_time_s)
+                   .set("planners", planners);
+    if (args.has("db")) out.set("db", args.get("db"));
+    if (args.has("log")) out.set("log", args.get("log"));
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  std::cout << "experiment " << result.experiment << ": " << result.scenarios.size()
+            << " scenarios x " << config.planners.size() << " planners, time limit "
+            << fmt("%g", config.time_limit) << " s, robot radius " << fmt("%g", result.robot_radius)
+            << (movingai ? " (cells)" : " m") << ", " << fmt("%.1f", result.total_time_s) << " s\n";
+  Table t({"planner", "runs", "success", "median time", "p95 time", "median ratio", "worst ratio",
+           "< 1.00x", "<= 1.00x"});
+  for (const auto& s : result.summaries)
+    t.add({s.planner, std::to_string(s.runs), percent(s.success_rate), millis(s.median_time_s),
+           millis(s.p95_time_s), ratioText(s.median_ratio), ratioText(s.worst_ratio),
+           percent(s.below_one), percent(s.at_most_one)});
+  t.print();
+  const auto& all = bench::allPlanStatuses();
+  for (std::size_t p = 0; p < result.summaries.size(); ++p) {
+    const auto& s = result.summaries[p];
+    if (s.successes == s.runs) continue;
+    std::string line = s.planner + " failures:";
+    for (std::size_t k = 1; k < all.size(); ++k)
+      if (s.status_counts[k])
+        line += fmt(" %zu ", s.status_counts[k]) + std::string(planning::toString(all[k]));
+    if (invalid[p]) line += fmt(" %zu invalid paths", invalid[p]);
+    std::cout << line << '\n';
+  }
+  if (args.has("db")) std::cout << "wrote " << args.get("db") << " (OMPL benchmark database)\n";
+  if (args.has("log")) std::cout << "wrote " << args.get("log") << " (OMPL benchmark log)\n";
+  return 0;
+}
+
+int runPlan(int argc, char** argv) {
+  Args args;
+  args.option("scene", "scene YAML (start and goal from it unless given)")
+      .option("map", "bare map: map_server yaml, MovingAI .map or BARN .npy")
+      .option("barn", "BARN data folder: plan on world --world with its start, goal and L")
+      .option("world", "BARN world index (with --barn)", "0")
+      .option("start", "start x,y[,yaw] (m, rad)")
+      .option("goal", "goal x,y[,yaw] (m, rad)")
+      .option("planner", "planner name", "astar")
+      .option("radius", "robot radius (m; default: the scene robot's bounding radius, 0 on a map)")
+      .option("margin", "clearance margin beyond the radius (m)", "0")
+      .option("time-limit", "planning budget (s)", "1")
+      .option("seed", "seed of sampling-based planners", "1")
+      .option("png", "draw map, path, start and goal to this PNG")
+      .option("scale", "pixels per metre of the PNG", "40")
+      .flag("json", "print one JSON object")
+      .flag("help", "show this help");
+  args.parse(argc, argv, 1);
+  if (args.has("help")) {
+    std::cout << "usage: hybridnav plan (--scene FILE | --map FILE --start x,y[,yaw] --goal "
+                 "x,y[,yaw])\n"
+                 "                      [--planner NAME] [--radius R] [--margin M] "
+                 "[--time-limit S] [--png OUT] [--json]\n\n"
+                 "One planning query: status, length, time and waypoints, the path checked\n"
+                 "against the scene (grid and shapes) for the radius, and a picture.\n\n"
+              << args.help();
+    return 0;
+  }
+  if (args.has("scene") == args.has("map"))
+    throw UsageError("give exactly one of --scene and --map");
+  const std::optional<world::Pose2D> start =
+      args.has("start") ? std::optional(parsePose(args.get("start"), "start")) : std::nullopt;
+  const std::optional<world::Pose2D> goal =
+      args.has("goal") ? std::optional(parsePose(args.get("goal"), "goal")) : std::nullopt;
+  const double margin = nonNegativeOption(args, "margin");
+  const double time_limit = positiveOption(args, "time-limit");
+  const double scale = positiveOption(args, "scale");
+  const long seed = args.getInt("seed");
+  if (seed < 0 || seed > 0xffffffffL) throw UsageError("option --seed must be in [0, 2^32)");
+
+  world::Scene scene;
+  bool from_scene = false;
+  const std::string file = args.has("scene") ? args.get("scene")
+                           : args.has("map") ? args.get("map")
+                                             : args.get("barn");
+  if (args.has("barn")) {
+    const long index = args.getInt("world");
+    if (index < 0 || index > 100000) throw UsageError("option --world must be a world index >= 0");
+    scene = world::loadBarnScene(file, static_cast<int>(index));
+    from_scene = true;
+  } else if (args.has("scene")) {
+    auto loaded = world::loadSceneOrMap(file);
+    if (auto* s = std::get_if<world::Scene>(&loaded)) {
+      scene = std::move(*s);
+      from_scene = true;
+    } else {
+      scene.grid = std::make_shared<world::OccupancyGrid>(std::get<world::OccupancyGrid>(loaded));
+    }
+  } else {
+    scene.grid = std::make_shared<world::OccupancyGrid>(world::loadMap(file));
+  }
+  if (!from_scene) {
+    scene.name = std::filesystem::path(file).filename().string();
+    if (!start || !goal)
+      throw UsageError("a bare map needs --start x,y[,yaw] and --goal x,y[,yaw]");
+  }
+  if (start) scene.start = *start;
+  if (goal) scene.goal = *goal;
+  const double radius = args.has("radius") ? nonNegativeOption(args, "radius")
+                        : from_scene       ? scene.robot.footprint.boundingRadius()
+                                           : 0.0;
+
+  planning::PlannerOptions options;
+  options.seed = static_cast<std::uint32_t>(seed);
+  auto planner = planning::makePlanner(args.get("planner"), scene.grid, options);
+  planning::PlanRequest request;
+  request.time_limit = time_limit;
+  request.robot_radius = radius;
+  request.clearance_margin = margin;
+  const planning::PlanResult result = planner->plan(scene.start, scene.goal, request);
+
+  const bench::PathCheck check =
+      radius == 0.0 && scene.shapes.empty()
+          ? bench::pointOnGridCheck(scene.grid)
+          : bench::sweptFootprintCheck(bench::truthWorld(*scene.grid, scene.shapes, radius,
+                                                         /*shapes_only=*/args.has("barn")));
+  const bool valid = !result.path.empty() && check(result.path);
+  const double length = planning::pathLength(result.path);
+  std::vector<world::Vec2> points;
+  for (const auto& p : result.path) points.push_back(p.position());
+
+  if (args.has("png")) {
+    bench::SceneCanvas canvas(scene, scale);
+    canvas.drawMap();
+    if (!points.empty()) {
+      canvas.drawPolyline(points, {0.1, 0.3, 0.9}, 2.5);
+      canvas.drawPoints(points, {0.1, 0.3, 0.9}, 3.0);
+    }
+    canvas.drawStartGoal();
+    if (radius > 0.0)
+      canvas.drawRobot(scene.start, {world::Footprint::Kind::Circle, radius}, {0.1, 0.6, 0.1});
+    canvas.drawCaption(scene.name + ": " + planner->name() + " " +
+                       std::string(planning::toString(result.status)) +
+                       (result.path.empty() ? "" : fmt(", %.3f m", length)));
+    canvas.writePng(args.get("png"));
+  }
+
+  if (args.has("json")) {
+    Json path = Json::array();
+    for (const auto& p : result.path) path.push(Json::array().push(p.x).push(p.y).push(p.theta));
+    Json out =
+        Json::object()
+            .set("scene", scene.name)
+            .set("planner", planner->name())
+            .set("status", std::string(planning::toString(result.status)))
+            .set("solved", result.solved())
+            .set("valid", valid)
+            .set("length", result.path.empty() ? Json(nullptr) : Json(length))
+            .set("cost", result.path.empty() ? Json(nullptr) : Json(result.cost))
+            .set("time_s", result.solve_time_s)
+            .set("waypoints", result.path.size())
+            .set("robot_radius", radius)
+            .set("start",
+                 Json::array().push(scene.start.x).push(scene.start.y).push(scene.start.theta))
+            .set("goal",
+                 Json::array().push(scene.goal.x).push(scene.goal.y).push(scene.goal.theta));
+    if (scene.reference_length) out.set("reference_length", *scene.reference_length);
+    if (args.has("png")) out.set("png", args.get("png"));
+    out.set("path", path);
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  std::cout << "scene      " << scene.name << '\n'
+            << "planner    " << planner->name() << '\n'
+            << "status     " << planning::toString(result.status) << '\n';
+  if (!result.path.empty()) {
+    std::cout << "length     " << fmt("%.4f m", length);
+    if (scene.reference_length)
+      std::cout << fmt(" (reference %.4f m, ratio %.4f)", *scene.reference_length,
+                       length / *scene.reference_length);
+    std::cout << '\n';
+  }
+  std::cout << "time       " << fmt("%.3f ms", 1e3 * result.solve_time_s) << '\n'
+            << "waypoints  " << result.path.size() << '\n'
+            << "valid      "
+            << (result.path.empty() ? "no path"
+                : valid             ? fmt("yes: collision-free for radius %g m", radius)
+                                    : fmt("NO: collides for radius %g m", radius))
+            << '\n';
+  if (args.has("png")) std::cout << "wrote      " << args.get("png") << '\n';
+  return 0;
+}
+
+}  // namespace hybridnav::cli
