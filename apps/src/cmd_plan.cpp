@@ -298,7 +298,7 @@ int runPlan(int argc, char** argv) {
   args.parse(argc, argv, 1);
   if (args.has("help")) {
     std::cout << "usage: hybridnav plan (--scene FILE | --map FILE --start x,y[,yaw] --goal "
-                 "x,y[,yaw])\n"
+                 "x,y[,yaw] | --barn DIR --world N)\n"
                  "                      [--planner NAME] [--radius R] [--margin M] "
                  "[--time-limit S] [--png OUT] [--json]\n\n"
                  "One planning query: status, length, time and waypoints, the path checked\n"
@@ -306,8 +306,9 @@ int runPlan(int argc, char** argv) {
               << args.help();
     return 0;
   }
-  if (args.has("scene") == args.has("map"))
-    throw UsageError("give exactly one of --scene and --map");
+  if (int(args.has("scene")) + int(args.has("map")) + int(args.has("barn")) != 1)
+    throw UsageError("give exactly one of --scene, --map and --barn");
+  if (args.has("world") && !args.has("barn")) throw UsageError("option --world needs --barn");
   const std::optional<world::Pose2D> start =
       args.has("start") ? std::optional(parsePose(args.get("start"), "start")) : std::nullopt;
   const std::optional<world::Pose2D> goal =

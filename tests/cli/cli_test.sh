@@ -96,5 +96,64 @@ grep -q '^start:' "$tmp/nan.yaml" || printf 'start: [.nan, 1.0, 0.0]\n' >>"$tmp/
 expect_bad_input nan-pose scene --scene "$tmp/nan.yaml"
 expect_bad_input bad-number sim-bench --beams many
 
+# --- plan: one query on a shipped scene (printed and drawn) and on a bare MovingAI map
+if "$hn" plan --scene "$scene" --png "$tmp/plan.png" >"$tmp/plan.txt" 2>"$tmp/err"; then
+  expect_contains plan "$tmp/plan.txt" "status     exact"
+  expect_contains plan "$tmp/plan.txt" "valid      yes"
+  [ "$(head -c 8 "$tmp/plan.png" | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ] && ok || bad "plan png magic"
+else
+  bad "plan: $(cat "$tmp/err")"
+fi
+arena="$data/movingai/arena/arena.map"
+if [ -f "$arena" ]; then
+  # Scenario (44, 30) -> (43, 28) of arena.map.scen (optimal 2.41421356): cells (44, 18) and
+  # (43, 20) of the 49-row grid, centres in metres at 1 m per cell.
+  "$hn" plan --map "$arena" --start 44.5,18.5 --goal 43.5,20.5,0.5 --json \
+    >"$tmp/plan.json" 2>"$tmp/err" || bad "plan --map: $(cat "$tmp/err")"
+  expect_contains plan-map "$tmp/plan.json" '"status":"exact"'
+  expect_contains plan-map "$tmp/plan.json" '"valid":true'
+  expect_contains plan-map "$tmp/plan.json" '"length":2.414213562'
+  # plan-bench: every A* ratio is 1 on a sample; OMPL-format database and log
+  "$hn" plan-bench --movingai "$arena" --limit 20 --planners astar,thetastar --json \
+    --db "$tmp/arena.db" --log "$tmp/arena.log" >"$tmp/pb.json" 2>"$tmp/err" ||
+    bad "plan-bench movingai: $(cat "$tmp/err")"
+  expect_contains plan-bench "$tmp/pb.json" '"planner":"astar","runs":20,"successes":20'
+  expect_contains plan-bench "$tmp/pb.json" '"median_ratio":1,'
+  [ "$(head -c 15 "$tmp/arena.db")" = "SQLite format 3" ] && ok || bad "plan-bench db magic"
+  expect_contains plan-bench-log "$tmp/arena.log" "^Experiment movingai_arena"
+  expect_contains plan-bench-log "$tmp/arena.log" "^2 planners"
+  ls -a "$tmp" | grep -q 'tmp[0-9]' && bad "plan-bench left a temp file" || ok
+  "$hn" plan-bench --movingai "$arena" --buckets 12- --quiet >"$tmp/pb.txt" 2>"$tmp/err" ||
+    bad "plan-bench buckets: $(cat "$tmp/err")"
+  expect_contains plan-bench-table "$tmp/pb.txt" "10 scenarios x 2 planners"
+  [ -s "$tmp/err" ] && bad "plan-bench --quiet wrote to stderr" || ok
+else
+  echo "skip: no MovingAI data at $data/movingai"
+fi
+if [ -f "$data/barn/grid_files/grid_0.npy" ]; then
+  "$hn" plan-bench --barn "$data/barn" --worlds 0,6 --planners astar --json >"$tmp/barn_pb.json" \
+    2>"$tmp/err" || bad "plan-bench barn: $(cat "$tmp/err")"
+  expect_contains plan-bench-barn "$tmp/barn_pb.json" '"scenarios":2'
+  expect_contains plan-bench-barn "$tmp/barn_pb.json" '"robot_radius":0.25'
+  "$hn" plan --barn "$data/barn" --world 6 --json >"$tmp/barn_plan.json" 2>"$tmp/err" ||
+    bad "plan barn: $(cat "$tmp/err")"
+  expect_contains plan-barn "$tmp/barn_plan.json" '"reference_length"'
+fi
+
+# --- plan / plan-bench bad input: one line, exit code 2
+expect_bad_input unknown-planner plan --scene "$scene" --planner rrt_magic
+grep -q "astar" "$tmp/err" && grep -q "thetastar" "$tmp/err" && ok || bad "unknown planner: valid names not listed: $(cat "$tmp/err")"
+expect_bad_input unknown-bench-planner plan-bench --movingai "$arena" --planners astar,rrt_magic
+grep -q "thetastar" "$tmp/err" && ok || bad "unknown bench planner: valid names not listed"
+expect_bad_input bad-start-junk plan --map "$arena" --start 1,abc --goal 2,2
+grep -q -- "--start" "$tmp/err" && ok || bad "bad --start: option not named: $(cat "$tmp/err")"
+expect_bad_input bad-start-nan plan --map "$arena" --start nan,1 --goal 2,2
+expect_bad_input bad-goal-count plan --map "$arena" --start 1,1 --goal 2
+expect_bad_input map-without-goal plan --map "$arena" --start 1,1
+expect_bad_input no-bench-source plan-bench --planners astar
+expect_bad_input bad-buckets plan-bench --movingai "$arena" --buckets 9-3
+expect_bad_input bad-worlds plan-bench --barn "$data/barn" --worlds 1,x
+expect_bad_input missing-map plan-bench --movingai "$tmp/none.map"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
