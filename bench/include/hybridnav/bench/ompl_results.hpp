@@ -21,7 +21,7 @@ namespace hybridnav::bench {
 ///   correct solution BOOLEAN       the path is collision-free from start to goal
 ///   length ratio REAL              solution length / reference length (NULL unless solved)
 ///   reference length REAL          the scenario's reference length (m)
-///   scenario INTEGER               .scen line (0-based) or BARN world index
+///   scenario INTEGER               scenario index in the .scen file (0-based) or BARN world
 ///   solution length REAL           length of the returned path (m; NULL without a path)
 ///   solution segments INTEGER      waypoints - 1 (NULL without a path)
 ///   solved BOOLEAN                 success: exact or approximate status and a correct path

@@ -50,7 +50,7 @@ struct BenchMap {
 /// \brief One planning query with its reference (optimal or published) length.
 struct PlanScenario {
   std::size_t map = 0;            ///< index into ScenarioSet::maps
-  int id = 0;                     ///< line of the .scen file (0-based) or BARN world index
+  int id = 0;                     ///< scenario index in the .scen file (0-based) or BARN world
   int bucket = -1;                ///< MovingAI bucket; -1 when the source has none
   world::Pose2D start{};          ///< (m)
   world::Pose2D goal{};           ///< (m)
