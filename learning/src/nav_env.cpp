@@ -18,6 +18,7 @@ using world::InputError;
 using world::Pose2D;
 
 constexpr double kRadToDeg = 180.0 / world::kPi;
+constexpr double kMaxDetour = 1.5;  // local goals: path length at most this x straight line
 
 }  // namespace
 
@@ -145,10 +146,9 @@ void NavEnv::buildPools() {
           }
         if (p->free_cells.empty())
           throw InputError("env: scene '" + p->scene.name + "' has no room for the robot");
-        if (config_.goal_mode == GoalMode::PathWaypoints)
-          p->planner = std::make_unique<planning::GridPlanner>(
-              p->scene.grid,
-              planning::GridPlannerConfig{.algorithm = planning::GridAlgorithm::ThetaStar});
+        p->planner = std::make_unique<planning::GridPlanner>(
+            p->scene.grid,
+            planning::GridPlannerConfig{.algorithm = planning::GridAlgorithm::ThetaStar});
         pool.push_back(std::move(p));
       }
     }
@@ -197,13 +197,15 @@ Eigen::VectorXf NavEnv::reset(std::uint64_t seed) {
     const Pose2D goal_pose{goal->x, goal->y, 0.0};
     std::vector<Pose2D> path{start_pose, goal_pose};
     double spacing = 1e9;
+    planning::PlanRequest request;
+    request.robot_radius = p.scene.robot.footprint.boundingRadius();
+    const planning::PlanResult plan = p.planner->plan(start_pose, goal_pose, request);
+    if (!plan.solved()) continue;
     if (config_.goal_mode == GoalMode::PathWaypoints) {
-      planning::PlanRequest request;
-      request.robot_radius = p.scene.robot.footprint.boundingRadius();
-      const planning::PlanResult plan = p.planner->plan(start_pose, goal_pose, request);
-      if (!plan.solved()) continue;
       path = plan.path;
       spacing = config_.waypoint_spacing;
+    } else if (plan.cost > kMaxDetour * distance(start, *goal) + 0.5) {
+      continue;  // a local goal is one the robot can reach without a long detour
     }
     current_ = &p;
     waypoints_ =

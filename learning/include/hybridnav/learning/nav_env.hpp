@@ -38,7 +38,8 @@ struct RewardConfig {
 
 /// \brief How goals are drawn each episode.
 enum class GoalMode {
-  RandomLocal,    ///< a random reachable goal at a distance range from a random start
+  RandomLocal,    ///< a random goal at a distance range from a random start, reachable by a
+                  ///< path at most 1.5 x the straight line
   PathWaypoints,  ///< a far goal; the policy tracks the waypoints of a Theta* path to it
 };
 
