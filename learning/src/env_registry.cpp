@@ -59,8 +59,9 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
                "scene_seed", "corruption", "curriculum", "stages"});
   NavEnvConfig c;
   if (const YAML::Node o = env["observation"]) {
-    requireKeys(o, "env.observation",
-                {"bins", "frames", "damaged", "next_waypoint", "last_action", "goal_scale"});
+    requireKeys(
+        o, "env.observation",
+        {"bins", "frames", "damaged", "next_waypoint", "last_action", "range_scale", "goal_scale"});
     read(o, "bins", c.spec.bins, "env.observation");
     read(o, "frames", c.spec.frames, "env.observation");
     std::string damaged = "zero";
@@ -70,6 +71,7 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
     c.spec.damaged = damaged == "zero" ? DamagedBeams::Zero : DamagedBeams::Mask;
     read(o, "next_waypoint", c.spec.next_waypoint, "env.observation");
     read(o, "last_action", c.spec.last_action, "env.observation");
+    read(o, "range_scale", c.spec.range_scale, "env.observation");
     read(o, "goal_scale", c.spec.goal_scale, "env.observation");
   }
   if (const YAML::Node a = env["action"]) {

@@ -51,6 +51,7 @@ void NavSpec::validate() const {
                      std::to_string(lidar_beams) + " beams");
   for (auto [v, f] : {std::pair{goal_scale, "observation.goal_scale"},
                       std::pair{lidar_max_range, "lidar.max_range"},
+                      std::pair{range_scale, "observation.range_scale"},
                       std::pair{v_max, "action.v_max"}, std::pair{w_max, "action.w_max"},
                       std::pair{dt, "action.dt"}, std::pair{lidar_fov, "lidar.fov"}})
     if (!(v > 0.0) || !std::isfinite(v))
@@ -66,13 +67,14 @@ std::string NavSpec::toJson() const {
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "{\"bins\":%d,\"frames\":%d,\"damaged\":\"%s\",\"next_waypoint\":%s,"
-                "\"last_action\":%s,\"goal_scale\":%.17g,\"lidar_beams\":%d,\"lidar_fov\":%.17g,"
+                "\"last_action\":%s,\"range_scale\":%.17g,\"goal_scale\":%.17g,\"lidar_beams\":%d,"
+                "\"lidar_fov\":%.17g,"
                 "\"lidar_max_range\":%.17g,\"v_max\":%.17g,\"w_max\":%.17g,\"reverse\":%s,"
                 "\"dt\":%.17g,\"observation_dim\":%d,\"action_dim\":2}",
                 bins, frames, damaged == DamagedBeams::Zero ? "zero" : "mask",
-                next_waypoint ? "true" : "false", last_action ? "true" : "false", goal_scale,
-                lidar_beams, lidar_fov, lidar_max_range, v_max, w_max, reverse ? "true" : "false",
-                dt, observationDim());
+                next_waypoint ? "true" : "false", last_action ? "true" : "false", range_scale,
+                goal_scale, lidar_beams, lidar_fov, lidar_max_range, v_max, w_max,
+                reverse ? "true" : "false", dt, observationDim());
   return buf;
 }
 
@@ -101,6 +103,7 @@ NavSpec NavSpec::fromJson(const std::string& json) {
   s.damaged = d == "zero" ? DamagedBeams::Zero : DamagedBeams::Mask;
   s.next_waypoint = flag("next_waypoint");
   s.last_action = flag("last_action");
+  s.range_scale = num("range_scale");
   s.goal_scale = num("goal_scale");
   s.lidar_beams = static_cast<int>(num("lidar_beams"));
   s.lidar_fov = num("lidar_fov");
@@ -137,7 +140,7 @@ Eigen::VectorXf ObservationBuilder::bins(std::span<const float> scan) const {
   const int n = spec_.bins, beams = static_cast<int>(scan.size());
   const bool mask = spec_.damaged == DamagedBeams::Mask;
   Eigen::VectorXf out(mask ? 2 * n : n);
-  const float inv = static_cast<float>(1.0 / spec_.lidar_max_range);
+  const float inv = static_cast<float>(1.0 / spec_.range_scale);
   for (int b = 0; b < n; ++b) {
     const int k0 = b * beams / n, k1 = (b + 1) * beams / n;
     float lo = 1.0f;

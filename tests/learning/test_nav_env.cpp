@@ -24,6 +24,7 @@ NavSpec smallSpec(DamagedBeams damaged, int frames = 1) {
   s.damaged = damaged;
   s.lidar_beams = 8;
   s.lidar_max_range = 10.0;
+  s.range_scale = 10.0;
   return s;
 }
 

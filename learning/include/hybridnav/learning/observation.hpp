@@ -21,7 +21,8 @@ enum class DamagedBeams {
 ///
 /// Observation = [scan block | goal block | next-waypoint block | last action], the scan
 /// block being `frames` stacked frames (oldest first) of `bins` values each (x2 with the
-/// validity channel), every value the minimum range in its bin over max_range, in [0, 1].
+/// validity channel), every value the minimum range in its bin, capped at range_scale and
+/// divided by it, in [0, 1] (close obstacles matter most, so the scale is short).
 /// Goal block: distance to the current waypoint / goal_scale, cos and sin of its bearing.
 struct NavSpec {
   int bins = 20;   ///< scan bins over the field of view
@@ -29,6 +30,7 @@ struct NavSpec {
   DamagedBeams damaged = DamagedBeams::Zero;
   bool next_waypoint = false;           ///< include the waypoint after the current one
   bool last_action = true;              ///< include the previous action (2 values in [-1, 1])
+  double range_scale = 4.0;             ///< bins read min(range, range_scale) / range_scale (m)
   double goal_scale = 5.0;              ///< distance normalisation (m)
   int lidar_beams = 360;                ///< the sensor the policy was trained with
   double lidar_fov = 2.0 * world::kPi;  ///< (rad)
