@@ -45,6 +45,9 @@ void NavigatorConfig::validate() const {
   requirePositive(replan_interval, "replan_interval");
   if (!(clearance_margin >= 0.0))
     throw world::InputError("navigator.clearance_margin must be >= 0");
+  if (mapping_interval < 1)
+    throw world::InputError("navigator.mapping_interval must be >= 1, got " +
+                            std::to_string(mapping_interval));
   if (recovery_backup_time < 0.0 || recovery_rotate_time < 0.0)
     throw world::InputError("navigator: recovery times must be >= 0");
 }
@@ -156,7 +159,7 @@ NavigationResult Navigator::run(world::Simulator& sim, std::uint64_t seed) {
     if (state->done) break;
 
     bool replan = false;
-    if (online) {
+    if (online && step % config_.mapping_interval == 0) {
       belief->insertScan(state->pose, scene.lidar, state->scan);
       if (const auto box = belief->takeChanges()) {
         const world::OccupancyGrid& grid = belief->grid();

@@ -32,6 +32,7 @@ struct NavigatorConfig {
   double recovery_rotate_time = 1.5;   ///< recovery: then rotate for this long (s)
   double replan_interval = 2.0;        ///< with no valid plan, retry after this long (s)
   int max_replans = 100;               ///< stop replanning after this many (the run goes on)
+  int mapping_interval = 3;            ///< unknown map: integrate every this many scans
   int scan_snapshots = 4;              ///< scans kept for pictures (evenly in time)
   void validate() const;
 };
