@@ -21,7 +21,8 @@ td3:
   gradient_steps: 1
 env:
   type: navigation
-  observation: {bins: 20, frames: 1, damaged: zero, last_action: true, goal_scale: 5}
+  observation: {bins: 20, frames: 1, damaged: mask, last_action: true, range_scale: 4,
+                goal_scale: 5}
   action: {v_max: 0.5, w_max: 1.0, dt: 0.1}
   reward: {preset: progress}
   goals: {mode: random_local, tolerance: 0.3, clearance_margin: 0.1}
@@ -30,7 +31,12 @@ env:
   scene_seed: 11
   corruption: {probability: 0.5, specs: ["sectors:fraction=25%,k=2", "sectors:fraction=25%,k=3",
                                          "sectors:fraction=25%,k=1"]}
+  curriculum: {advance_success_rate: 0.7, window: 100}
   stages:
+    - goal_min_distance: 1.0
+      goal_max_distance: 2.5
+      scenes:
+        - file: ../scenes/random_01.yaml
     - goal_min_distance: 1.0
       goal_max_distance: 4.0
       scenes:

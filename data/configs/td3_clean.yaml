@@ -1,0 +1,43 @@
+# The clean-trained twin of td3_local.yaml: the same task and budget, never a damaged sensor.
+# The robustness comparison of the imperfect-sensor study evaluates both on damaged scans.
+td3:
+  actor_hidden: [256, 256]
+  critic_hidden: [256, 256]
+  gamma: 0.99
+  tau: 0.005
+  actor_lr: 0.001
+  critic_lr: 0.001
+  batch_size: 128
+  policy_delay: 2
+  target_noise: 0.2
+  target_noise_clip: 0.5
+  exploration_noise: 0.3
+  exploration_noise_final: 0.1
+  exploration_decay_steps: 60000
+  buffer_size: 200000
+  warmup_steps: 5000
+  train_freq: 1
+  gradient_steps: 1
+env:
+  type: navigation
+  observation: {bins: 20, frames: 1, damaged: mask, last_action: true, range_scale: 4,
+                goal_scale: 5}
+  action: {v_max: 0.5, w_max: 1.0, dt: 0.1}
+  reward: {preset: progress}
+  goals: {mode: random_local, tolerance: 0.3, clearance_margin: 0.1}
+  max_steps: 300
+  scene_pool: 6
+  scene_seed: 11
+  curriculum: {advance_success_rate: 0.7, window: 100}
+  stages:
+    - goal_min_distance: 1.0
+      goal_max_distance: 2.5
+      scenes:
+        - file: ../scenes/random_01.yaml
+    - goal_min_distance: 1.0
+      goal_max_distance: 4.0
+      scenes:
+        - file: ../scenes/random_01.yaml
+        - file: ../scenes/office_01.yaml
+        - file: ../scenes/warehouse_01.yaml
+        - file: ../scenes/maze_01.yaml
