@@ -181,6 +181,8 @@ EnvironmentHandle makeEnvironment(const std::string& env_yaml,
     h.spec_json = config.spec.toJson();
     NavEnvConfig eval = config;
     eval.scene_seed += kEvalSceneSeedOffset;
+    eval.start_stage = static_cast<int>(eval.stages.size()) - 1;  // the full task, held
+    eval.advance = false;
     h.train = std::make_unique<NavEnv>(std::move(config));
     h.eval = std::make_unique<NavEnv>(std::move(eval));
     return h;

@@ -76,6 +76,8 @@ void NavEnvConfig::validate() const {
   if (corruption_probability > 0.0 && corruptions.empty())
     throw InputError("env.corruption: a probability without specs");
   if (advance_window < 1) throw InputError("env.curriculum.window must be >= 1");
+  if (start_stage < 0 || start_stage >= static_cast<int>(stages.size()))
+    throw InputError("env: start_stage " + std::to_string(start_stage) + " is not a stage");
 }
 
 /// One layout with its simulator and the cells where the robot fits.
@@ -89,6 +91,7 @@ struct NavEnv::Pooled {
 
 NavEnv::NavEnv(NavEnvConfig config) : config_(std::move(config)), builder_(config_.spec) {
   config_.validate();
+  stage_ = config_.start_stage;
   buildPools();
 }
 
@@ -271,7 +274,7 @@ StepResult NavEnv::step(const Eigen::Ref<const Eigen::VectorXf>& action) {
 void NavEnv::recordOutcome(bool success) {
   recent_.push_back(success);
   if (static_cast<int>(recent_.size()) > config_.advance_window) recent_.erase(recent_.begin());
-  if (stage_ + 1 >= static_cast<int>(config_.stages.size()) ||
+  if (!config_.advance || stage_ + 1 >= static_cast<int>(config_.stages.size()) ||
       static_cast<int>(recent_.size()) < config_.advance_window)
     return;
   const double rate =

@@ -58,6 +58,8 @@ struct NavEnvConfig {
   std::vector<CurriculumStage> stages;   ///< at least one
   double advance_success_rate = 0.8;     ///< running success that moves to the next stage
   int advance_window = 100;              ///< episodes of the running success rate
+  int start_stage = 0;                   ///< stage of the first episode
+  bool advance = true;                   ///< false holds the stage (evaluation)
   int scene_pool = 8;                    ///< generated layouts per generator scene
   int max_steps = 500;                   ///< episode length (truncation)
   double goal_tolerance = 0.3;           ///< (m)
