@@ -29,3 +29,4 @@ add_test(NAME install.find_package_consumer
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(install.find_package_consumer PROPERTIES LABELS install TIMEOUT 300)
 hybridnav_add_test_suite(mapping LIBS hybridnav::mapping)
+hybridnav_add_test_suite(planning LIBS hybridnav::planning)
