@@ -511,7 +511,7 @@ std::string OmplPlanner::name() const {
   return c.planner + "-" + std::string(toString(c.space));
 }
 
-void OmplPlanner::updateMap(const world::OccupancyGrid& belief) {
+bool OmplPlanner::updateMap(const world::OccupancyGrid& belief) {
   if (impl_->field.sameGeometry(belief)) {
     impl_->field.update(belief);
   } else {
@@ -520,6 +520,7 @@ void OmplPlanner::updateMap(const world::OccupancyGrid& belief) {
     impl_->field =
         ClearanceField(belief, impl_->config.unknown_is_free, impl_->config.max_clearance);
   }
+  return true;
 }
 
 bool OmplPlanner::pathValid(const std::vector<world::Pose2D>& path, double radius) const {

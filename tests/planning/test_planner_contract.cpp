@@ -11,9 +11,9 @@
 //   grid planners inflate at cell centres, so their paths may come within half a cell diagonal
 //   (0.71 cells) of that clearance; OmplPlanner certifies motions to within 0.005 cells.
 //
-// The footprint check uses an exact distance from densely sampled path points to every occupied
-// cell square, independent of DistanceMap and of the planners. When world::CollisionWorld (FCL)
-// lands on main, the same check can run through CollisionWorld's disc-footprint clearance.
+// The footprint check sweeps a disc of radius robot_radius + clearance_margin - tolerance along
+// every segment through world::CollisionWorld (FCL broadphase, FCL GJK narrowphase),
+// independent of the planners' own clearance computations.
 
 #include <gtest/gtest.h>
 
@@ -23,6 +23,7 @@
 
 #include "hybridnav/planning/grid_planner.hpp"
 #include "hybridnav/planning/ompl_planner.hpp"
+#include "hybridnav/world/collision.hpp"
 #include "planner_test_maps.hpp"
 
 using namespace hybridnav;
@@ -78,7 +79,9 @@ struct InformedRrtStarR2 {
 };
 struct RrtConnectSe2 {
   static OmplPlannerConfig config() {
-    return {.planner = "RRTConnect", .space = StateSpaceKind::SE2};
+    // Without smoothing (whose clearance buffer hides the margin): the simplified path hugs the
+    // obstacles at exactly the required clearance.
+    return {.planner = "RRTConnect", .space = StateSpaceKind::SE2, .smooth = false};
   }
   static constexpr double kTimeLimit = 1.0;
 };
@@ -106,8 +109,18 @@ class PlannerContract : public ::testing::Test {
     EXPECT_NEAR(r.path.back().x, e.x, 1e-9);
     EXPECT_NEAR(r.path.back().y, e.y, 1e-9);
     EXPECT_NEAR(r.cost, planning::pathLength(r.path), 1e-9);
-    const double tolerance = Factory::kToleranceCells * g.resolution() + 0.002 * g.resolution();
-    EXPECT_GE(test::pathClearance(g, r.path), required - tolerance);
+    // A disc shrunk by the planner's tolerance must sweep the whole path without contact.
+    world::Footprint disc;
+    disc.radius = required - Factory::kToleranceCells * g.resolution();
+    world::CollisionConfig fcl;
+    fcl.outside_is_occupied = false;
+    fcl.narrowphase = world::Narrowphase::FclGjk;
+    const world::CollisionWorld collision(g, {}, disc, fcl);
+    for (std::size_t k = 1; k < r.path.size(); ++k) {
+      const auto contact = collision.sweep(r.path[k - 1], r.path[k]);
+      EXPECT_FALSE(contact.has_value()) << "segment " << k << " touches at fraction " << *contact;
+      if (contact) break;
+    }
   }
 
   void expectNotFound(const PlanResult& r) {

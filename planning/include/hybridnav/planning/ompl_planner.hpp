@@ -132,8 +132,8 @@ class OmplPlanner final : public GlobalPlanner {
   std::string name() const override;
 
   /// \brief Refreshes the belief after the online map changed. A grid of the same size and origin
-  /// updates the distances only near changed cells; any other grid replaces the map.
-  void updateMap(const world::OccupancyGrid& belief);
+  /// updates the distances only near changed cells; any other grid replaces the map. Returns true.
+  bool updateMap(const world::OccupancyGrid& belief) override;
   /// \brief Whether every point of the polyline keeps `radius` (robot radius + margin, m) of
   /// clearance under the current map and stays inside it.
   bool pathValid(const std::vector<world::Pose2D>& path, double radius) const;
