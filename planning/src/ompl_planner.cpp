@@ -66,6 +66,8 @@ using world::Vec2;
 
 namespace {
 
+constexpr double kAutoRangeCells = 15.0;  // automatic extension range (cells)
+
 // ---------------------------------------------------------------------------------------------
 // Planners by name.
 
@@ -658,8 +660,14 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   pdef->setOptimizationObjective(objective);
 
   ob::PlannerPtr planner = findPlanner(config.planner)(si);
-  if (config.range > 0.0 && planner->params().hasParam("range"))
-    planner->params().setParam("range", std::to_string(config.range));
+  if (planner->params().hasParam("range")) {
+    // OMPL's default (a fifth of the space's extent) makes all-or-nothing extensions fail almost
+    // always in cluttered grids.
+    const double range = config.range > 0.0 ? config.range
+                                            : std::min(0.2 * space->getMaximumExtent(),
+                                                       kAutoRangeCells * field.resolution());
+    planner->params().setParam("range", std::to_string(range));
+  }
   if (auto* sst = dynamic_cast<og::SST*>(planner.get())) {
     // SST's defaults (5 and 3) are absolute; scale them with the map.
     const double selection = 0.02 * space->getMaximumExtent();
@@ -705,7 +713,9 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   const auto t_post = Clock::now();
   if (config.simplify) {
     og::PathSimplifier simplifier(si, pdef->getGoal(), objective);
-    const double left = std::max(0.0, seconds(deadline - Clock::now()));
+    // At most 40 % of what is left, the rest for smoothing.
+    const double left =
+        std::max(0.0, seconds(deadline - Clock::now())) * (config.smooth ? 0.4 : 1.0);
     const ob::PlannerTerminationCondition post_ptc = ob::plannerOrTerminationCondition(
         ob::timedPlannerTerminationCondition(left), ob::PlannerTerminationCondition(cancelPolled));
     if (config.objective == ObjectiveKind::PathLength) {
@@ -727,6 +737,12 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
     std::vector<Vec2> points = positions(path);
     // The simplifier keeps the exact endpoints; guard against a goal reached within tolerance.
     if (exact) points.back() = goal.position();
+    if (config.simplify && config.objective == ObjectiveKind::PathLength) {
+      const double step = checkStep();
+      points = detail::pullTaut(points, field.resolution(), [&](Vec2 a, Vec2 b) {
+        return field.segmentValid(a, b, required, minStep(), step);
+      });
+    }
     stats.simplified_length = polylineLength(points);
     if (config.smooth && points.size() > 2) {
       detail::SmoothingSettings s;

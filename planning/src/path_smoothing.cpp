@@ -88,10 +88,18 @@ struct Problem {
       f += penalty(points[k], g);
       grad[k] = grad[k] + g;
     }
+    // Along each segment at most `target` apart, so that no segment can cut an obstacle corner
+    // between two samples that both look clear.
+    const double sample = std::max(0.5 * settings->target_clearance, 0.1 * field->resolution());
     for (std::size_t k = 0; k + 1 < n; ++k) {
-      f += penalty(0.5 * (points[k] + points[k + 1]), g);
-      grad[k] = grad[k] + 0.5 * g;
-      grad[k + 1] = grad[k + 1] + 0.5 * g;
+      const int pieces = std::max(
+          2, static_cast<int>(std::ceil(world::distance(points[k], points[k + 1]) / sample)));
+      for (int m = 1; m < pieces; ++m) {
+        const double t = static_cast<double>(m) / pieces;
+        f += penalty(points[k] + t * (points[k + 1] - points[k]), g);
+        grad[k] = grad[k] + (1.0 - t) * g;
+        grad[k + 1] = grad[k + 1] + t * g;
+      }
     }
     if (settings->objective_clearance_weight > 0.0)
       for (std::size_t k = 0; k + 1 < n; ++k) {
@@ -145,6 +153,40 @@ std::vector<Vec2> densify(const std::vector<Vec2>& path, double spacing) {
     const int pieces = std::max(1, static_cast<int>(std::ceil(world::distance(a, b) / spacing)));
     for (int m = 1; m < pieces; ++m) out.push_back(a + (static_cast<double>(m) / pieces) * (b - a));
     out.push_back(b);
+  }
+  return out;
+}
+
+std::vector<Vec2> pullTaut(const std::vector<Vec2>& path, double spacing,
+                           const std::function<bool(Vec2, Vec2)>& visible) {
+  const std::vector<Vec2> dense = densify(path, spacing);
+  if (dense.size() < 3) return dense;
+  const std::size_t last = dense.size() - 1;
+  std::vector<Vec2> out{dense.front()};
+  std::size_t i = 0;
+  while (i < last) {
+    std::size_t good = i + 1, step = 1;
+    std::size_t bad = last + 1;  // first index known not visible (last + 1: none)
+    while (good + step <= last) {
+      if (!visible(dense[i], dense[good + step])) {
+        bad = good + step;
+        break;
+      }
+      good += step;
+      step *= 2;
+    }
+    if (bad == last + 1 && good < last) {
+      if (visible(dense[i], dense[last]))
+        good = last;
+      else
+        bad = last;
+    }
+    while (bad - good > 1) {
+      const std::size_t mid = good + (bad - good) / 2;
+      (visible(dense[i], dense[mid]) ? good : bad) = mid;
+    }
+    out.push_back(dense[good]);
+    i = good;
   }
   return out;
 }

@@ -31,6 +31,13 @@ struct SmoothingOutcome {
 /// estimate, trapezoid rule at about one cell (1).
 double clearanceIntegral(const std::vector<world::Vec2>& path, const ClearanceField& field);
 
+/// Greedy line-of-sight shortcuts ("string pulling"): on the path densified at `spacing`, jumps
+/// from each kept vertex to the farthest vertex it can see, found by doubling then bisection
+/// (visibility is not monotone along a path, so this is a heuristic; every kept segment is
+/// checked). Endpoints unchanged.
+std::vector<world::Vec2> pullTaut(const std::vector<world::Vec2>& path, double spacing,
+                                  const std::function<bool(world::Vec2, world::Vec2)>& visible);
+
 /// Inserts vertices so that no segment is longer than `spacing`.
 std::vector<world::Vec2> densify(const std::vector<world::Vec2>& path, double spacing);
 

@@ -46,7 +46,7 @@ struct OmplPlannerConfig {
   bool unknown_is_free = false;   ///< whether unknown cells may be crossed
   double collision_check_resolution =
       0.0;                 ///< longest step between checks along a motion (m); 0 = half a cell
-  double range = 0.0;      ///< planner extension range (m); 0 = OMPL's default
+  double range = 0.0;      ///< extension range (m); 0 = 15 cells, or OMPL's extent / 5 if shorter
   std::uint32_t seed = 1;  ///< seed of the sampling; the k-th plan() of a planner is reproducible
   bool allow_approximate = false;  ///< report paths that end short of the goal as Approximate
   double postprocess_fraction =
@@ -61,7 +61,7 @@ struct OmplPlannerConfig {
       0.25;  ///< clearance the optimiser keeps beyond radius + margin (cells)
   double smooth_max_length_increase =
       0.01;  ///< smoothed path kept only if length <= (1 + this) * simplified
-  int smooth_max_evaluations = 300;  ///< objective evaluations of the optimiser
+  int smooth_max_evaluations = 1000;  ///< objective evaluations of the optimiser
   double curve_spacing =
       0.0;  ///< spacing of output poses along Dubins / Reeds-Shepp curves (m); 0 = one cell
   double max_clearance = 5.0;  ///< clearance is computed exactly up to here, then capped (m)
@@ -73,7 +73,7 @@ struct OmplPlanStats {
   std::string ompl_status;         ///< OMPL's PlannerStatus as text ("Exact solution", ...)
   std::size_t raw_vertices = 0;    ///< vertices of the planner's own path
   double raw_length = 0.0;         ///< length of the planner's own path (m)
-  double simplified_length = 0.0;  ///< after PathSimplifier (= raw_length when simplify is off) (m)
+  double simplified_length = 0.0;  ///< after simplification (= raw_length when simplify is off) (m)
   double smoothed_length = 0.0;    ///< optimiser's path, accepted or not (m); 0 when not tried
   bool smoothing_tried = false;    ///< the optimiser ran
   bool smoothing_accepted = false;  ///< its path was valid and short enough, and is the result
@@ -99,7 +99,9 @@ struct OmplPlanStats {
 /// time limit: the objectives keep OMPL's default cost threshold (never satisfied).
 ///
 /// Post-processing: OMPL's PathSimplifier (for the clearance objective only its cost-aware
-/// shortcuts and perturbations). Then, in R2 and SE2, the path is densified and its interior
+/// shortcuts and perturbations), with at most 40 % of the remaining time when smoothing follows;
+/// in R2 and SE2 with the length objective, greedy line-of-sight shortcuts over the path densified
+/// at one cell. Then, in R2 and SE2, the path is densified and its interior
 /// positions optimised with NLopt L-BFGS: length + curvature weight * sum |second difference|^2 /
 /// h^3 + clearance weight * sum of squared shortfalls below radius + margin + buffer (+ the
 /// objective's clearance integral). The smoothed path replaces the simplified one only if it
