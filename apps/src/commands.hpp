@@ -12,6 +12,8 @@ std::vector<Command> allCommands();
 int runScene(int argc, char** argv);
 int runRender(int argc, char** argv);
 int runSimBench(int argc, char** argv);
+int runPlan(int argc, char** argv);
+int runPlanBench(int argc, char** argv);
 int runNavigate(int argc, char** argv);
 int runScore(int argc, char** argv);
 
