@@ -532,7 +532,7 @@ bool OmplPlanner::pathValid(const std::vector<world::Pose2D>& path, double radiu
   std::vector<Vec2> points;
   points.reserve(path.size());
   for (const auto& p : path) points.push_back(p.position());
-  return impl_->polylineValid(points, radius);
+  return impl_->polylineValid(points, std::max(radius, impl_->minStep()));
 }
 
 double OmplPlanner::clearance(world::Vec2 p) const {
@@ -571,7 +571,9 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
     result.solve_time_s = seconds(Clock::now() - t0);
     return result;
   };
-  const double required = request.robot_radius + request.clearance_margin;
+  // Motions are certified in steps of at least minStep(): requiring that much clearance keeps
+  // even a point robot strictly outside every blocked cell between two checks.
+  const double required = std::max(request.robot_radius + request.clearance_margin, minStep());
   if (!field.inBounds(start.position()) || !field.inBounds(goal.position()))
     return finish(PlanStatus::OutOfBounds);
   if (!field.valid(start.position(), required)) return finish(PlanStatus::StartOccupied);
