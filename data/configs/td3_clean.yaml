@@ -28,12 +28,7 @@ env:
   max_steps: 300
   scene_pool: 6
   scene_seed: 11
-  curriculum: {advance_success_rate: 0.7, window: 100}
   stages:
-    - goal_min_distance: 1.0
-      goal_max_distance: 2.5
-      scenes:
-        - file: ../scenes/random_01.yaml
     - goal_min_distance: 1.0
       goal_max_distance: 4.0
       scenes:

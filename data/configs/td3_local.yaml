@@ -31,12 +31,7 @@ env:
   scene_seed: 11
   corruption: {probability: 0.5, specs: ["sectors:fraction=25%,k=2", "sectors:fraction=25%,k=3",
                                          "sectors:fraction=25%,k=1"]}
-  curriculum: {advance_success_rate: 0.7, window: 100}
   stages:
-    - goal_min_distance: 1.0
-      goal_max_distance: 2.5
-      scenes:
-        - file: ../scenes/random_01.yaml
     - goal_min_distance: 1.0
       goal_max_distance: 4.0
       scenes:

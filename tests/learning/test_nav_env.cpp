@@ -179,3 +179,40 @@ TEST(Td3Controller, RejectsAnActorOfTheWrongSize) {
                       learning::mlpLayers({8}, 2, learning::Relu{}, learning::Tanh{}), rng);
   EXPECT_THROW(learning::Td3Controller(wrong, spec), world::InputError);
 }
+
+TEST(NavEnv, CurriculumAdvancesOnTheRunningSuccessRate) {
+  // Stage 0: goals 2-3 m; stage 1: goals 4-5 m. Five successes in a row move it on.
+  std::string yaml = roomEnvYaml();
+  yaml.replace(yaml.find("stages:"), 7,
+               "curriculum: {advance_success_rate: 0.8, window: 5}\nstages:");
+  yaml += R"(  - goal_min_distance: 4.0
+    goal_max_distance: 5.0
+    scenes:
+      - generator: {type: random, seed: 3, width: 8, height: 8, resolution: 0.05, boxes: 0,
+                    circles: 0, min_start_goal_distance: 3}
+        robot: {footprint: circle, radius: 0.2}
+        lidar: {beams: 36, fov_deg: 360, min_range: 0.1, max_range: 6.0}
+)";
+  auto env = learning::makeEnvironment(yaml, test::sourcePath("data/configs"));
+  auto& nav = dynamic_cast<learning::NavEnv&>(*env.train);
+  EXPECT_EQ(dynamic_cast<learning::NavEnv&>(*env.eval).stage(), 1);  // evaluation: the last stage
+  int episodes = 0;
+  while (nav.stage() == 0 && episodes < 20) {
+    Eigen::VectorXf obs = nav.reset(100 + episodes++);
+    const double d = world::distance(nav.pose().position(), nav.goal().position());
+    EXPECT_GE(d, 2.0 - 0.05);
+    EXPECT_LE(d, 3.0 + 0.05);
+    for (int k = 0; k < 200; ++k) {
+      const float bearing = std::atan2(obs[14], obs[13]);
+      const learning::StepResult r = nav.step(Eigen::Vector2f(
+          std::abs(bearing) < 0.5f ? 1.0f : -1.0f, std::clamp(2.0f * bearing, -1.0f, 1.0f)));
+      obs = r.obs;
+      if (r.terminated || r.truncated) break;
+    }
+  }
+  EXPECT_EQ(nav.stage(), 1);
+  EXPECT_EQ(episodes, 5);
+  nav.reset(999);
+  const double d = world::distance(nav.pose().position(), nav.goal().position());
+  EXPECT_GE(d, 4.0 - 0.05);
+}
