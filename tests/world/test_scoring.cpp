@@ -7,6 +7,7 @@
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/scoring.hpp"
+#include "test_support.hpp"
 
 using namespace hybridnav::world;
 
@@ -15,18 +16,10 @@ namespace {
 /// 10 x 4 m room at 0.05 m with border walls and optional one-cell walls across at x = 4 and
 /// x = 7 (each leaving no gap).
 Scene room(bool walls) {
-  auto grid = std::make_shared<OccupancyGrid>(200, 80, 0.05);
-  for (int i = 0; i < 200; ++i) {
-    grid->set(i, 0, CellState::Occupied);
-    grid->set(i, 79, CellState::Occupied);
-  }
-  for (int j = 0; j < 80; ++j) {
-    grid->set(0, j, CellState::Occupied);
-    grid->set(199, j, CellState::Occupied);
-    if (walls) {
-      grid->set(80, j, CellState::Occupied);
-      grid->set(140, j, CellState::Occupied);
-    }
+  auto grid = hybridnav::test::walledGrid(200, 80, 0.05);
+  if (walls) {
+    hybridnav::test::wallAcross(*grid, 80);
+    hybridnav::test::wallAcross(*grid, 140);
   }
   Scene s;
   s.grid = grid;

@@ -5,6 +5,7 @@
 
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/simulator.hpp"
+#include "test_support.hpp"
 
 using namespace hybridnav::world;
 
@@ -12,16 +13,8 @@ namespace {
 
 /// A 10 x 4 m corridor at 0.05 m with border walls and a one-cell wall across at x = 6 m.
 Scene corridorScene(bool thin_wall) {
-  auto grid = std::make_shared<OccupancyGrid>(200, 80, 0.05);
-  for (int i = 0; i < 200; ++i) {
-    grid->set(i, 0, CellState::Occupied);
-    grid->set(i, 79, CellState::Occupied);
-  }
-  for (int j = 0; j < 80; ++j) {
-    grid->set(0, j, CellState::Occupied);
-    grid->set(199, j, CellState::Occupied);
-    if (thin_wall) grid->set(120, j, CellState::Occupied);  // x in [6.00, 6.05)
-  }
+  auto grid = hybridnav::test::walledGrid(200, 80, 0.05);
+  if (thin_wall) hybridnav::test::wallAcross(*grid, 120);  // x in [6.00, 6.05)
   Scene s;
   s.name = "corridor";
   s.grid = grid;
