@@ -76,6 +76,26 @@ class Rng {
   /// \brief A seed for an independent child stream (e.g. one per episode or component).
   std::uint64_t fork() { return next() ^ 0xD1B54A32D192ED03ull; }
 
+  /// \brief The complete generator state (xoshiro words and the cached normal), e.g. for
+  /// checkpoints: setState(state()) continues the stream exactly.
+  struct State {
+    std::uint64_t words[4]{};
+    double spare = 0.0;
+    bool has_spare = false;
+  };
+  State state() const {
+    State st;
+    for (int i = 0; i < 4; ++i) st.words[i] = s_[i];
+    st.spare = spare_;
+    st.has_spare = has_spare_;
+    return st;
+  }
+  void setState(const State& st) {
+    for (int i = 0; i < 4; ++i) s_[i] = st.words[i];
+    spare_ = st.spare;
+    has_spare_ = st.has_spare;
+  }
+
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4]{};
