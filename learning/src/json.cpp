@@ -2,6 +2,7 @@
 #include "hybridnav/learning/json.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -456,6 +457,26 @@ std::string jsonQuote(std::string_view s) {
     }
   }
   return out + "\"";
+}
+
+namespace {
+
+template <class T>
+std::string shortestNumber(T v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::string("null");
+}
+
+}  // namespace
+
+std::string jsonNumber(double v) {
+  return shortestNumber(v);
+}
+
+std::string jsonNumber(float v) {
+  return shortestNumber(v);
 }
 
 std::optional<JsonDifference> firstDifference(const JsonValue& here, const JsonValue& there) {

@@ -64,6 +64,10 @@ class JsonValue {
 
 /// \brief `s` as a JSON string literal with the required escapes.
 std::string jsonQuote(std::string_view s);
+/// \brief The shortest text that reads back as exactly `v` ("0.98" for 0.98f); "null" when
+/// not finite.
+std::string jsonNumber(double v);
+std::string jsonNumber(float v);
 
 /// \brief The first place where two JSON values differ.
 struct JsonDifference {

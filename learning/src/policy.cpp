@@ -1,0 +1,85 @@
+// Policy files: the actor, its architecture, spec and training config in safetensors.
+#include "hybridnav/learning/policy.hpp"
+
+#include "hybridnav/learning/json.hpp"
+#include "hybridnav/learning/safetensors.hpp"
+#include "hybridnav/world/error.hpp"
+#include "network_io.hpp"
+
+namespace hybridnav::learning {
+
+using world::InputError;
+
+namespace {
+
+constexpr const char* kActor = "actor";
+
+void requireJson(const std::string& json, const std::string& what, bool object) {
+  const JsonValue v = JsonValue::parse(json, what);
+  if (object && !v.isObject()) throw InputError(what + " must be a JSON object, got " + v.dump());
+}
+
+}  // namespace
+
+void savePolicy(const std::filesystem::path& path, const Mlp& actor, const std::string& spec_json,
+                const std::string& config_json) {
+  requireJson(spec_json, "policy spec", true);
+  const std::string config = config_json.empty() ? "{}" : config_json;
+  requireJson(config, "policy config", false);
+  SafeTensors st;
+  detail::addNetwork(st, kActor, actor);
+  st.setMetadata("format", "pt");
+  st.setMetadata("kind", "policy");
+  st.setMetadata("architecture", detail::architectureJson(actor));
+  st.setMetadata("spec", spec_json);
+  st.setMetadata("config", config);
+  st.save(path);
+}
+
+void savePolicy(const std::filesystem::path& path, const Td3Agent& agent,
+                const std::string& spec_json, const std::string& config_json) {
+  savePolicy(path, agent.actor(), spec_json, config_json);
+}
+
+LoadedPolicy loadPolicy(const std::filesystem::path& path) {
+  const SafeTensors st = SafeTensors::load(path);
+  const std::string where = path.string();
+  const auto kind = st.metadataValue("kind");
+  if (kind != "policy" && kind != "checkpoint")
+    throw InputError(where + ": not a hybridnav policy (metadata 'kind' is " +
+                     (kind ? "'" + *kind + "'" : std::string("absent")) +
+                     ", expected 'policy' or 'checkpoint')");
+  LoadedPolicy p;
+  p.source = where;
+  p.metadata = st.metadata();
+  p.spec_json = st.requireMetadata("spec");
+  p.config_json = st.requireMetadata("config");
+  requireJson(p.spec_json, where + ": metadata 'spec'", true);
+  requireJson(p.config_json, where + ": metadata 'config'", false);
+  p.actor = detail::networkFromArchitecture(st.requireMetadata("architecture"),
+                                            where + ": metadata 'architecture'");
+  detail::readNetwork(st, kActor, p.actor);
+  if (*kind == "policy") {
+    const std::size_t expected = p.actor.tensors().size();
+    if (st.tensors().size() != expected)
+      for (const TensorData& t : st.tensors()) {
+        bool known = false;
+        for (const auto& a : p.actor.tensors()) known = known || t.name == kActor + ("." + a.name);
+        if (!known)
+          throw InputError(where + ": unexpected tensor '" + t.name +
+                           "' (not part of the recorded architecture)");
+      }
+  }
+  return p;
+}
+
+void requireSpec(const LoadedPolicy& policy, const std::string& expected_spec_json) {
+  const JsonValue have = JsonValue::parse(policy.spec_json, policy.source + ": policy spec");
+  const JsonValue want = JsonValue::parse(expected_spec_json, "expected spec");
+  if (const auto d = firstDifference(have, want))
+    throw InputError(policy.source + ": policy does not fit this environment: spec field '" +
+                     (d->path.empty() ? std::string("(whole spec)") : d->path) + "' is " + d->here +
+                     " in the policy, " + d->there + " in the environment");
+}
+
+}  // namespace hybridnav::learning
