@@ -2,6 +2,9 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
+
+#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::learning {
 
@@ -26,6 +29,22 @@ class Environment {
   virtual Eigen::VectorXf reset(std::uint64_t seed) = 0;
   /// \brief Applies an action in [-1, 1]^n (the environment maps it to its own units).
   virtual StepResult step(const Eigen::Ref<const Eigen::VectorXf>& action) = 0;
+
+  /// \brief State that carries over from one episode to the next (a curriculum stage, running
+  /// success statistics), as bytes for training checkpoints; empty (the default) when
+  /// reset(seed) alone determines an episode.
+  ///
+  /// Checkpoints resume exactly when an environment is a deterministic function of this state,
+  /// the reset seed and the actions since: the trainer saves this state before each training
+  /// reset, and on resume restores it, resets with the same seed and replays the episode's
+  /// actions (checking that the observation comes out identical).
+  virtual std::string persistentState() const { return {}; }
+  /// \brief Restores what persistentState() returned; the default accepts only "".
+  virtual void restorePersistentState(const std::string& state) {
+    if (!state.empty())
+      throw world::InputError("environment keeps no persistent state, but " +
+                              std::to_string(state.size()) + " bytes were given");
+  }
 };
 
 }  // namespace hybridnav::learning

@@ -117,6 +117,7 @@ class Td3Agent {
     return critic_optimizers_.at(static_cast<std::size_t>(k));
   }
   world::Rng& rng() { return rng_; }
+  const world::Rng& rng() const { return rng_; }
 
  private:
   const Eigen::MatrixXf& criticInput(const Eigen::MatrixXf& obs,

@@ -1,0 +1,179 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hybridnav/learning/env_registry.hpp"
+#include "hybridnav/learning/evaluation.hpp"
+#include "hybridnav/learning/replay_buffer.hpp"
+#include "hybridnav/learning/td3.hpp"
+#include "hybridnav/world/random.hpp"
+
+namespace hybridnav::learning {
+
+/// \brief Settings of the training run around Td3Agent (the warm-up is Td3Config::warmup_steps).
+struct TrainerConfig {
+  std::int64_t steps = 100'000;      ///< environment steps in total, resumed ones included
+  std::int64_t eval_every = 10'000;  ///< steps between evaluations; 0: only the final one
+  int eval_episodes = 10;            ///< deterministic episodes per evaluation
+  std::uint64_t eval_seed = kFirstHeldOutSeed;  ///< evaluation episode e resets with eval_seed + e
+                                                ///< (held out: >= kFirstHeldOutSeed)
+  std::int64_t checkpoint_every = 0;            ///< steps between checkpoints; 0: only at the end
+  std::filesystem::path checkpoint;             ///< checkpoint file; empty: none
+  std::filesystem::path log;                    ///< CSV log file; empty: none
+  std::int64_t log_every = 1'000;               ///< steps between CSV rows and progress reports
+  int stats_window = 100;                 ///< finished training episodes in the running statistics
+  std::int64_t actor_freeze_updates = 0;  ///< after init(): updates that train only the critics
+  std::uint64_t seed = 0;  ///< seeds the networks, exploration, minibatches and training episodes
+
+  /// \brief Throws InputError naming the field when a value is out of range.
+  void validate() const;
+};
+
+/// \brief A whole training setup: the `td3:`, `trainer:` and `env:` blocks of a training config.
+struct TrainingConfig {
+  Td3Config td3;
+  TrainerConfig trainer;
+  std::string env_yaml = "type: pendulum";  ///< the env: block as YAML, for makeEnvironment
+  std::filesystem::path base_dir = ".";     ///< relative paths in env_yaml resolve against this
+  std::string source;                       ///< the file it came from, for messages
+
+  /// \brief td3.validate() and trainer.validate().
+  void validate() const;
+};
+
+/// \brief One progress report (every TrainerConfig::log_every steps and after evaluations).
+struct TrainerStatus {
+  std::int64_t step = 0;
+  std::int64_t total_steps = 0;
+  std::int64_t episodes = 0;  ///< finished training episodes
+  std::int64_t updates = 0;   ///< gradient updates
+  double steps_per_s = 0.0;   ///< since the previous report
+  double eta_s = 0.0;         ///< remaining steps at that rate
+  double elapsed_s = 0.0;     ///< wall-clock time of this run() so far
+  // Over the last stats_window finished training episodes (rates 0 before the first).
+  std::optional<double> mean_return;
+  double success_rate = 0.0;
+  double collision_rate = 0.0;
+  double timeout_rate = 0.0;
+  // Means over the updates since the previous report.
+  std::optional<double> mean_q;
+  std::optional<double> actor_loss;
+  std::optional<double> critic_loss;
+  std::optional<Evaluation> evaluation;  ///< set when an evaluation ran at this step
+};
+
+using ProgressCallback = std::function<void(const TrainerStatus&)>;
+
+/// \brief Outcome of Trainer::run.
+struct TrainerResult {
+  Evaluation final_eval;      ///< deterministic evaluation after the last step
+  std::int64_t steps = 0;     ///< environment steps in total (resumed ones included)
+  std::int64_t updates = 0;   ///< gradient updates in total
+  std::int64_t episodes = 0;  ///< finished training episodes in total
+  double seconds = 0.0;       ///< wall-clock time of this run()
+};
+
+/// \brief Off-policy TD3 training with evaluation, CSV logs, checkpoints and fine-tuning.
+///
+/// Each step: a uniform random action during the warm-up (Td3Config::warmup_steps), afterwards
+/// the actor plus Gaussian exploration noise on its schedule; the transition goes into the
+/// replay buffer; past the warm-up, every train_freq steps, gradient_steps updates on uniform
+/// minibatches (as SB3 and trainTd3). Training episode seeds are drawn below kFirstHeldOutSeed;
+/// evaluations run the deterministic actor on the held-out seeds eval_seed + e. The library
+/// prints nothing: progress goes to the callback, the log to the CSV file with columns step,
+/// episode_return, success_rate, collision_rate, timeout_rate (over the stats window), mean_q,
+/// actor_loss, critic_loss (means since the previous row), steps_per_s, eval_return, eval_success
+/// (empty when not evaluated at that step).
+///
+/// Checkpoints (safetensors, written atomically) hold every network (actor, critics, targets),
+/// every Adam state, the replay buffer with its ring index, the RNG states, the step, update and
+/// episode counters, the current episode (its seed, actions so far, return) and the
+/// environments' persistent state, so that resume() continues exactly: N steps straight and
+/// N/2 + checkpoint + resume to N give bit-identical networks. The exploration schedule is a
+/// function of the step counter.
+class Trainer {
+ public:
+  /// \brief Builds the environment with makeEnvironment(config.env_yaml, config.base_dir) and a
+  /// freshly initialised agent; InputError (prefixed with config.source) on bad input.
+  explicit Trainer(const TrainingConfig& config);
+  /// \brief The same with an environment built elsewhere (env.train and env.eval required).
+  Trainer(const TrainingConfig& config, EnvironmentHandle env);
+
+  /// \brief Fine-tuning (e.g. transfer to new scenes): before the first step, takes the actor of
+  /// a policy file, or actor and critics of a checkpoint (their optimiser states, buffer and
+  /// counters are not taken). Fresh critics start from this trainer's seed. Afterwards the
+  /// warm-up uses the loaded actor with exploration noise instead of random actions, and the
+  /// first trainer.actor_freeze_updates updates train only the critics (the actor's step size is
+  /// zero; its Adam state is reset when they end). The spec and the actor architecture must match
+  /// this configuration (InputError naming the first difference).
+  void init(const std::filesystem::path& policy_or_checkpoint);
+
+  /// \brief Restores a checkpoint written by saveCheckpoint() for the same td3 configuration and
+  /// environment spec (InputError naming the first difference otherwise); run() then continues
+  /// to trainer.steps.
+  void resume(const std::filesystem::path& checkpoint);
+
+  /// \brief Trains until trainer.steps, evaluating, logging and checkpointing on the way; the
+  /// callback receives every report.
+  TrainerResult run(const ProgressCallback& progress = {});
+
+  /// \brief Writes a checkpoint atomically.
+  void saveCheckpoint(const std::filesystem::path& path) const;
+  /// \brief Writes the current actor as a policy file with the spec and config (savePolicy).
+  void savePolicy(const std::filesystem::path& path) const;
+
+  const Td3Agent& agent() const { return agent_; }
+  const ReplayBuffer& buffer() const { return buffer_; }
+  std::int64_t step() const { return step_; }
+  std::int64_t episodes() const { return episodes_; }
+  const std::string& specJson() const { return env_.spec_json; }
+  const TrainingConfig& config() const { return config_; }
+
+ private:
+  struct Finished {
+    double episode_return;
+    EpisodeOutcome outcome;
+  };
+  struct LogSums {
+    double q = 0.0, critic_loss = 0.0, actor_loss = 0.0;
+    std::int64_t updates = 0, actor_updates = 0;
+  };
+
+  Trainer(const TrainingConfig& config, EnvironmentHandle env, world::Rng seeds);
+  void beginEpisode();
+  void stepOnce();
+  void updateOnce();
+  Evaluation evaluateNow();
+  TrainerStatus status(std::optional<Evaluation> evaluation, double interval_s,
+                       std::int64_t interval_steps, double elapsed_s) const;
+
+  TrainingConfig config_;
+  EnvironmentHandle env_;
+  Td3Agent agent_;
+  ReplayBuffer buffer_;
+  world::Rng sample_rng_;
+  world::Rng episode_rng_;
+  Batch batch_;
+
+  std::int64_t step_ = 0;
+  std::int64_t episodes_ = 0;
+  bool from_policy_ = false;  // init() was called: warm-up explores with the loaded actor
+  // The current training episode.
+  Eigen::VectorXf obs_;
+  std::uint64_t episode_seed_ = 0;
+  std::string env_state_;  // train env persistentState() before this episode's reset
+  std::vector<float> episode_actions_;
+  double episode_return_ = 0.0;
+  // Statistics.
+  std::deque<Finished> window_;
+  LogSums log_sums_;
+};
+
+}  // namespace hybridnav::learning

@@ -1,0 +1,298 @@
+// Trainer checkpoints (save, exact resume) and fine-tuning from a policy or checkpoint.
+#include <bit>
+#include <cstring>
+
+#include "hybridnav/learning/json.hpp"
+#include "hybridnav/learning/policy.hpp"
+#include "hybridnav/learning/safetensors.hpp"
+#include "hybridnav/learning/train_config.hpp"
+#include "hybridnav/learning/trainer.hpp"
+#include "hybridnav/world/error.hpp"
+#include "network_io.hpp"
+
+namespace hybridnav::learning {
+
+using world::InputError;
+
+namespace {
+
+std::string critic(int k) {
+  return "critic" + std::to_string(k);
+}
+
+template <class T>
+void addScalar(SafeTensors& st, const std::string& name, T value) {
+  st.add<T>(name, {}, std::vector<T>{value});
+}
+
+template <class T>
+T readScalar(const SafeTensors& st, const std::string& name) {
+  return st.read<T>(name, {})[0];
+}
+
+std::vector<std::uint8_t> bytesOf(const std::string& s) {
+  return {s.begin(), s.end()};
+}
+
+std::string stringOf(const std::vector<std::uint8_t>& v) {
+  return {v.begin(), v.end()};
+}
+
+void addRng(SafeTensors& st, const std::string& name, const world::Rng& rng) {
+  const world::Rng::State s = rng.state();
+  st.add<std::uint64_t>(
+      name, {6},
+      std::vector<std::uint64_t>{s.words[0], s.words[1], s.words[2], s.words[3],
+                                 std::bit_cast<std::uint64_t>(s.spare), s.has_spare ? 1u : 0u});
+}
+
+void readRng(const SafeTensors& st, const std::string& name, world::Rng& rng) {
+  const std::vector<std::uint64_t> v = st.read<std::uint64_t>(name, {6});
+  if ((v[0] | v[1] | v[2] | v[3]) == 0 || v[5] > 1)
+    throw InputError(st.source() + ": tensor '" + name + "' is not a valid generator state");
+  world::Rng::State s;
+  for (int i = 0; i < 4; ++i) s.words[i] = v[static_cast<std::size_t>(i)];
+  s.spare = std::bit_cast<double>(v[4]);
+  s.has_spare = v[5] == 1;
+  rng.setState(s);
+}
+
+void addAdam(SafeTensors& st, const std::string& name, const Adam& adam) {
+  const auto n = static_cast<std::size_t>(adam.firstMoment().size());
+  st.add<float>(name + ".m", {static_cast<std::int64_t>(n)},
+                std::span<const float>(adam.firstMoment().data(), n));
+  st.add<float>(name + ".v", {static_cast<std::int64_t>(n)},
+                std::span<const float>(adam.secondMoment().data(), n));
+  addScalar<std::int64_t>(st, name + ".step", adam.steps());
+}
+
+void readAdam(const SafeTensors& st, const std::string& name, Adam& adam) {
+  const std::int64_t n = adam.firstMoment().size();
+  const std::vector<float> m = st.read<float>(name + ".m", {n});
+  const std::vector<float> v = st.read<float>(name + ".v", {n});
+  adam.setState(Eigen::Map<const Eigen::VectorXf>(m.data(), n),
+                Eigen::Map<const Eigen::VectorXf>(v.data(), n),
+                readScalar<std::int64_t>(st, name + ".step"));
+}
+
+/// The first n columns of a column-major matrix as an [n, rows] row-major tensor.
+void addColumns(SafeTensors& st, const std::string& name, const Eigen::MatrixXf& m,
+                std::int64_t n) {
+  st.add<float>(name, {n, m.rows()},
+                std::span<const float>(m.data(), static_cast<std::size_t>(n * m.rows())));
+}
+
+Eigen::MatrixXf readColumns(const SafeTensors& st, const std::string& name, Eigen::Index rows,
+                            std::int64_t n, std::int64_t capacity) {
+  const std::vector<float> v = st.read<float>(name, {n, rows});
+  Eigen::MatrixXf m = Eigen::MatrixXf::Zero(rows, capacity);
+  m.leftCols(n) = Eigen::Map<const Eigen::MatrixXf>(v.data(), rows, n);
+  return m;
+}
+
+/// Throws when two JSON texts differ, naming the first differing field, e.g. "ckpt: written
+/// for a different td3 configuration: td3.gamma is 0.98 in the checkpoint, 0.99 in the config".
+void requireSame(const std::string& have, const std::string& want, const std::string& where,
+                 const std::string& what, const std::string& field, const std::string& have_name,
+                 const std::string& want_name) {
+  const auto d =
+      firstDifference(JsonValue::parse(have, where + ": metadata"), JsonValue::parse(want, what));
+  if (!d) return;
+  const std::string name = d->path.empty() ? field : field + "." + d->path;
+  throw InputError(where + ": written for a different " + what + ": " + name + " is " + d->here +
+                   " in the " + have_name + ", " + d->there + " in the " + want_name);
+}
+
+}  // namespace
+
+void Trainer::saveCheckpoint(const std::filesystem::path& path) const {
+  SafeTensors st;
+  detail::addNetwork(st, "actor", agent_.actor());
+  detail::addNetwork(st, "actor_target", agent_.actorTarget());
+  for (int k = 0; k < agent_.numCritics(); ++k) {
+    detail::addNetwork(st, critic(k), agent_.critic(k));
+    detail::addNetwork(st, critic(k) + "_target", agent_.criticTarget(k));
+  }
+  addAdam(st, "adam.actor", agent_.actorOptimizer());
+  for (int k = 0; k < agent_.numCritics(); ++k)
+    addAdam(st, "adam." + critic(k), agent_.criticOptimizer(k));
+  addScalar<std::int64_t>(st, "agent.updates", agent_.updates());
+  addRng(st, "rng.agent", agent_.rng());
+  addRng(st, "rng.sample", sample_rng_);
+  addRng(st, "rng.episodes", episode_rng_);
+
+  const std::int64_t n = buffer_.size();
+  addColumns(st, "buffer.obs", buffer_.observations(), n);
+  addColumns(st, "buffer.action", buffer_.actions(), n);
+  st.add<float>("buffer.reward", {n},
+                std::span<const float>(buffer_.rewards().data(), static_cast<std::size_t>(n)));
+  addColumns(st, "buffer.next_obs", buffer_.nextObservations(), n);
+  st.add<std::uint8_t>(
+      "buffer.terminated", {n},
+      std::span<const std::uint8_t>(buffer_.terminatedFlags().data(), static_cast<std::size_t>(n)));
+  st.add<std::uint8_t>(
+      "buffer.truncated", {n},
+      std::span<const std::uint8_t>(buffer_.truncatedFlags().data(), static_cast<std::size_t>(n)));
+  addScalar<std::int64_t>(st, "buffer.position", buffer_.position());
+  addScalar<std::int64_t>(st, "buffer.capacity", buffer_.capacity());
+
+  addScalar<std::int64_t>(st, "trainer.step", step_);
+  addScalar<std::int64_t>(st, "trainer.episodes", episodes_);
+  addScalar<std::uint8_t>(st, "trainer.from_policy", from_policy_ ? 1 : 0);
+  addScalar<std::uint64_t>(st, "trainer.episode_seed", episode_seed_);
+  addScalar<double>(st, "trainer.episode_return", episode_return_);
+  const auto act = static_cast<std::int64_t>(agent_.actionDim());
+  st.add<float>("trainer.episode_actions",
+                {static_cast<std::int64_t>(episode_actions_.size()) / act, act}, episode_actions_);
+  st.add<float>("trainer.obs", {obs_.size()},
+                std::span<const float>(obs_.data(), static_cast<std::size_t>(obs_.size())));
+  const std::string eval_state = env_.eval->persistentState();
+  st.add<std::uint8_t>("trainer.env_state", {static_cast<std::int64_t>(env_state_.size())},
+                       bytesOf(env_state_));
+  st.add<std::uint8_t>("trainer.eval_env_state", {static_cast<std::int64_t>(eval_state.size())},
+                       bytesOf(eval_state));
+
+  std::vector<double> returns;
+  std::vector<std::uint8_t> outcomes;
+  for (const Finished& f : window_) {
+    returns.push_back(f.episode_return);
+    outcomes.push_back(static_cast<std::uint8_t>(f.outcome));
+  }
+  st.add<double>("stats.returns", {static_cast<std::int64_t>(returns.size())}, returns);
+  st.add<std::uint8_t>("stats.outcomes", {static_cast<std::int64_t>(outcomes.size())}, outcomes);
+  st.add<double>("log.sums", {3},
+                 std::vector<double>{log_sums_.q, log_sums_.critic_loss, log_sums_.actor_loss});
+  st.add<std::int64_t>("log.counts", {2},
+                       std::vector<std::int64_t>{log_sums_.updates, log_sums_.actor_updates});
+
+  st.setMetadata("format", "pt");
+  st.setMetadata("kind", "checkpoint");
+  st.setMetadata("architecture", detail::architectureJson(agent_.actor()));
+  st.setMetadata("critic_architecture", detail::architectureJson(agent_.critic(0)));
+  st.setMetadata("spec", env_.spec_json);
+  st.setMetadata("config", trainingConfigJson(config_));
+  st.setMetadata("td3", td3ConfigJson(config_.td3));
+  st.save(path);
+}
+
+void Trainer::resume(const std::filesystem::path& path) {
+  const SafeTensors st = SafeTensors::load(path);
+  const std::string where = path.string();
+  if (st.metadataValue("kind") != "checkpoint")
+    throw InputError(where + ": not a training checkpoint (metadata 'kind' is not 'checkpoint')");
+  requireSame(st.requireMetadata("spec"), env_.spec_json, where, "environment", "spec",
+              "checkpoint", "environment");
+  requireSame(st.requireMetadata("td3"), td3ConfigJson(config_.td3), where, "td3 configuration",
+              "td3", "checkpoint", "config");
+
+  detail::readNetwork(st, "actor", agent_.actor());
+  detail::readNetwork(st, "actor_target", agent_.actorTarget());
+  for (int k = 0; k < agent_.numCritics(); ++k) {
+    detail::readNetwork(st, critic(k), agent_.critic(k));
+    detail::readNetwork(st, critic(k) + "_target", agent_.criticTarget(k));
+  }
+  readAdam(st, "adam.actor", agent_.actorOptimizer());
+  for (int k = 0; k < agent_.numCritics(); ++k)
+    readAdam(st, "adam." + critic(k), agent_.criticOptimizer(k));
+  agent_.setUpdates(readScalar<std::int64_t>(st, "agent.updates"));
+  readRng(st, "rng.agent", agent_.rng());
+  readRng(st, "rng.sample", sample_rng_);
+  readRng(st, "rng.episodes", episode_rng_);
+
+  const std::int64_t capacity = buffer_.capacity();
+  if (readScalar<std::int64_t>(st, "buffer.capacity") != capacity)
+    throw InputError(where + ": replay buffer capacity differs from td3.buffer_size");
+  const std::vector<std::int64_t>& obs_shape = st.require("buffer.obs").shape;
+  const std::int64_t n = obs_shape.empty() ? -1 : obs_shape[0];
+  if (n < 0 || n > capacity)
+    throw InputError(where + ": tensor 'buffer.obs' has shape " + shapeText(obs_shape));
+  const int obs_dim = agent_.observationDim(), act_dim = agent_.actionDim();
+  Eigen::RowVectorXf reward = Eigen::RowVectorXf::Zero(capacity);
+  const std::vector<float> r = st.read<float>("buffer.reward", {n});
+  reward.head(n) = Eigen::Map<const Eigen::RowVectorXf>(r.data(), n);
+  std::vector<std::uint8_t> terminated = st.read<std::uint8_t>("buffer.terminated", {n});
+  std::vector<std::uint8_t> truncated = st.read<std::uint8_t>("buffer.truncated", {n});
+  terminated.resize(static_cast<std::size_t>(capacity), 0);
+  truncated.resize(static_cast<std::size_t>(capacity), 0);
+  try {
+    buffer_.restore(readColumns(st, "buffer.obs", obs_dim, n, capacity),
+                    readColumns(st, "buffer.action", act_dim, n, capacity), std::move(reward),
+                    readColumns(st, "buffer.next_obs", obs_dim, n, capacity), std::move(terminated),
+                    std::move(truncated), n, readScalar<std::int64_t>(st, "buffer.position"));
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+
+  step_ = readScalar<std::int64_t>(st, "trainer.step");
+  episodes_ = readScalar<std::int64_t>(st, "trainer.episodes");
+  from_policy_ = readScalar<std::uint8_t>(st, "trainer.from_policy") != 0;
+  episode_seed_ = readScalar<std::uint64_t>(st, "trainer.episode_seed");
+  episode_return_ = readScalar<double>(st, "trainer.episode_return");
+  const TensorData& actions = st.require("trainer.episode_actions");
+  if (actions.shape.size() != 2 || actions.shape[1] != act_dim)
+    throw InputError(where + ": tensor 'trainer.episode_actions' has shape " +
+                     shapeText(actions.shape));
+  episode_actions_ = st.read<float>("trainer.episode_actions", actions.shape);
+  const std::vector<float> obs = st.read<float>("trainer.obs", {obs_dim});
+  env_state_ = stringOf(st.readAny<std::uint8_t>("trainer.env_state"));
+
+  // Rebuild the current episode: same persistent state, same seed, same actions.
+  try {
+    env_.train->restorePersistentState(env_state_);
+    env_.eval->restorePersistentState(stringOf(st.readAny<std::uint8_t>("trainer.eval_env_state")));
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+  obs_ = env_.train->reset(episode_seed_);
+  for (std::size_t i = 0; i < episode_actions_.size(); i += static_cast<std::size_t>(act_dim)) {
+    StepResult s =
+        env_.train->step(Eigen::Map<const Eigen::VectorXf>(&episode_actions_[i], act_dim));
+    if (s.terminated || s.truncated)
+      throw InputError(where +
+                       ": replaying the current episode ended it early; the environment "
+                       "does not repeat under reset(seed) and the same actions");
+    obs_ = std::move(s.obs);
+  }
+  if (obs_.size() != obs_dim || std::memcmp(obs_.data(), obs.data(), obs.size() * sizeof(float)))
+    throw InputError(where +
+                     ": replaying the current episode gives a different observation; the "
+                     "environment does not repeat under reset(seed) and the same actions");
+
+  const std::vector<double> returns = st.readAny<double>("stats.returns");
+  const std::vector<std::uint8_t> outcomes =
+      st.read<std::uint8_t>("stats.outcomes", {static_cast<std::int64_t>(returns.size())});
+  window_.clear();
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    if (outcomes[i] > static_cast<std::uint8_t>(EpisodeOutcome::Other))
+      throw InputError(where + ": tensor 'stats.outcomes' holds an unknown outcome");
+    window_.push_back({returns[i], static_cast<EpisodeOutcome>(outcomes[i])});
+  }
+  while (window_.size() > static_cast<std::size_t>(config_.trainer.stats_window))
+    window_.pop_front();
+  const std::vector<double> sums = st.read<double>("log.sums", {3});
+  const std::vector<std::int64_t> counts = st.read<std::int64_t>("log.counts", {2});
+  log_sums_ = {sums[0], sums[1], sums[2], counts[0], counts[1]};
+}
+
+void Trainer::init(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  if (step_ != 0 || agent_.updates() != 0)
+    throw InputError(where + ": init() must come before training starts");
+  const LoadedPolicy policy = loadPolicy(path);
+  requireSpec(policy, env_.spec_json);
+  requireSame(detail::architectureJson(policy.actor), detail::architectureJson(agent_.actor()),
+              where, "actor network (td3.actor_hidden, td3.encoder)", "architecture", "file",
+              "config");
+  agent_.actor().params() = policy.actor.params();
+  agent_.actorTarget().params() = policy.actor.params();
+  if (policy.metadata.count("kind") && policy.metadata.at("kind") == "checkpoint") {
+    const SafeTensors st = SafeTensors::load(path);
+    for (int k = 0; k < agent_.numCritics(); ++k) {
+      detail::readNetwork(st, critic(k), agent_.critic(k));
+      detail::readNetwork(st, critic(k) + "_target", agent_.criticTarget(k));
+    }
+  }
+  from_policy_ = true;
+}
+
+}  // namespace hybridnav::learning

@@ -1,0 +1,347 @@
+// Training config YAML (the only place that parses it) and its JSON form.
+#include "hybridnav/learning/train_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include "hybridnav/learning/json.hpp"
+#include "hybridnav/learning/pendulum.hpp"
+#include "hybridnav/world/atomic_file.hpp"
+#include "hybridnav/world/error.hpp"
+
+namespace hybridnav::learning {
+
+using world::InputError;
+
+namespace {
+
+/// Reads scalars and sequences of one config file, naming the file and field in errors.
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
+    throw InputError(source_ + ": field '" + field + "' " + what);
+  }
+
+  std::string scalar(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) fail(field, "must be a single value");
+    return n.Scalar();
+  }
+
+  std::int64_t integer(const YAML::Node& n, const std::string& field) const {
+    const std::string s = scalar(n, field);
+    std::int64_t v = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || end != s.data() + s.size() || s.empty())
+      fail(field, "must be an integer, got '" + s + "'");
+    return v;
+  }
+
+  int integer32(const YAML::Node& n, const std::string& field) const {
+    const std::int64_t v = integer(n, field);
+    if (v < -2'000'000'000 || v > 2'000'000'000) fail(field, "is out of range: " + n.Scalar());
+    return static_cast<int>(v);
+  }
+
+  std::uint64_t unsignedInteger(const YAML::Node& n, const std::string& field) const {
+    const std::string s = scalar(n, field);
+    std::uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || end != s.data() + s.size() || s.empty())
+      fail(field, "must be a non-negative integer, got '" + s + "'");
+    return v;
+  }
+
+  double number(const YAML::Node& n, const std::string& field) const {
+    const std::string s = scalar(n, field);
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || end != s.data() + s.size() || s.empty() || !std::isfinite(v))
+      fail(field, "must be a finite number, got '" + s + "'");
+    return v;
+  }
+
+  std::vector<int> widths(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsSequence()) fail(field, "must be a list of layer widths, e.g. [400, 300]");
+    std::vector<int> out;
+    for (std::size_t i = 0; i < n.size(); ++i)
+      out.push_back(integer32(n[i], field + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+  std::filesystem::path path(const YAML::Node& n, const std::string& field,
+                             const std::filesystem::path& base_dir) const {
+    const std::filesystem::path p = scalar(n, field);
+    return p.is_relative() ? base_dir / p : p;
+  }
+
+  using Setter = std::function<void(const YAML::Node&, const std::string&)>;
+
+  /// Applies the setter of every key of mapping `n`; an unknown key is an error.
+  void fields(const YAML::Node& n, const std::string& prefix,
+              const std::vector<std::pair<std::string, Setter>>& known) const {
+    if (n.IsNull()) return;
+    if (!n.IsMap()) throw InputError(source_ + ": '" + prefix + "' must be a mapping");
+    for (const auto& item : n) {
+      const std::string key = item.first.as<std::string>();
+      const std::string field = prefix.empty() ? key : prefix + "." + key;
+      const Setter* setter = nullptr;
+      for (const auto& [name, s] : known)
+        if (name == key) setter = &s;
+      if (!setter) {
+        std::string valid;
+        for (const auto& k : known) valid += (valid.empty() ? "" : ", ") + k.first;
+        throw InputError(source_ + ": unknown key '" + field + "' (valid: " + valid + ")");
+      }
+      (*setter)(item.second, field);
+    }
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+};
+
+Activation parseActivation(const Reader& r, const YAML::Node& n, const std::string& field) {
+  const std::string s = r.scalar(n, field);
+  if (s == "relu") return Activation::Relu;
+  if (s == "leaky_relu") return Activation::LeakyRelu;
+  if (s == "tanh") return Activation::Tanh;
+  if (s == "identity") return Activation::Identity;
+  r.fail(field, "must be relu, leaky_relu, tanh or identity, got '" + s + "'");
+}
+
+const char* activationText(Activation a) {
+  switch (a) {
+    case Activation::Relu:
+      return "relu";
+    case Activation::LeakyRelu:
+      return "leaky_relu";
+    case Activation::Tanh:
+      return "tanh";
+    case Activation::Identity:
+      return "identity";
+  }
+  return "identity";
+}
+
+ConvEncoder parseEncoder(const Reader& r, const YAML::Node& n, const std::string& prefix) {
+  ConvEncoder e;
+  r.fields(n, prefix,
+           {{"channels", [&](auto& v, auto& f) { e.channels = r.integer32(v, f); }},
+            {"bins", [&](auto& v, auto& f) { e.bins = r.integer32(v, f); }},
+            {"activation", [&](auto& v, auto& f) { e.activation = parseActivation(r, v, f); }},
+            {"stages", [&](auto& v, auto& f) {
+               if (!v.IsSequence()) r.fail(f, "must be a list of {out_channels, kernel, stride}");
+               e.stages.clear();
+               for (std::size_t i = 0; i < v.size(); ++i) {
+                 ConvEncoder::Stage s;
+                 r.fields(v[i], f + "[" + std::to_string(i) + "]",
+                          {{"out_channels",
+                            [&](auto& x, auto& g) { s.out_channels = r.integer32(x, g); }},
+                           {"kernel", [&](auto& x, auto& g) { s.kernel = r.integer32(x, g); }},
+                           {"stride", [&](auto& x, auto& g) { s.stride = r.integer32(x, g); }}});
+                 e.stages.push_back(s);
+               }
+             }}});
+  return e;
+}
+
+void parseTd3(const Reader& r, const YAML::Node& n, Td3Config& c) {
+  const auto f32 = [&](float& out) {
+    return [&r, &out](const YAML::Node& v, const std::string& f) {
+      out = static_cast<float>(r.number(v, f));
+    };
+  };
+  const auto f64 = [&](double& out) {
+    return [&r, &out](const YAML::Node& v, const std::string& f) { out = r.number(v, f); };
+  };
+  const auto i32 = [&](int& out) {
+    return [&r, &out](const YAML::Node& v, const std::string& f) { out = r.integer32(v, f); };
+  };
+  const auto i64 = [&](std::int64_t& out) {
+    return [&r, &out](const YAML::Node& v, const std::string& f) { out = r.integer(v, f); };
+  };
+  r.fields(n, "td3",
+           {{"actor_hidden", [&](auto& v, auto& f) { c.actor_hidden = r.widths(v, f); }},
+            {"critic_hidden", [&](auto& v, auto& f) { c.critic_hidden = r.widths(v, f); }},
+            {"encoder",
+             [&](auto& v, auto& f) {
+               if (v.IsNull())
+                 c.encoder.reset();
+               else
+                 c.encoder = parseEncoder(r, v, f);
+             }},
+            {"num_critics", i32(c.num_critics)},
+            {"gamma", f32(c.gamma)},
+            {"tau", f32(c.tau)},
+            {"actor_lr", f64(c.actor_lr)},
+            {"critic_lr", f64(c.critic_lr)},
+            {"adam_beta1", f64(c.adam_beta1)},
+            {"adam_beta2", f64(c.adam_beta2)},
+            {"adam_eps", f64(c.adam_eps)},
+            {"batch_size", i32(c.batch_size)},
+            {"policy_delay", i32(c.policy_delay)},
+            {"target_noise", f32(c.target_noise)},
+            {"target_noise_clip", f32(c.target_noise_clip)},
+            {"exploration_noise", f32(c.exploration_noise)},
+            {"exploration_noise_final", f32(c.exploration_noise_final)},
+            {"exploration_decay_steps", i64(c.exploration_decay_steps)},
+            {"buffer_size", i64(c.buffer_size)},
+            {"warmup_steps", i64(c.warmup_steps)},
+            {"train_freq", i32(c.train_freq)},
+            {"gradient_steps", i32(c.gradient_steps)}});
+}
+
+void parseTrainer(const Reader& r, const YAML::Node& n, const std::filesystem::path& base_dir,
+                  TrainerConfig& c) {
+  const auto i64 = [&](std::int64_t& out) {
+    return [&r, &out](const YAML::Node& v, const std::string& f) { out = r.integer(v, f); };
+  };
+  const auto i32 = [&](int& out) {
+    return [&r, &out](const YAML::Node& v, const std::string& f) { out = r.integer32(v, f); };
+  };
+  const auto u64 = [&](std::uint64_t& out) {
+    return [&r, &out](const YAML::Node& v, const std::string& f) { out = r.unsignedInteger(v, f); };
+  };
+  const auto path = [&](std::filesystem::path& out) {
+    return [&r, &out, &base_dir](const YAML::Node& v, const std::string& f) {
+      out = r.path(v, f, base_dir);
+    };
+  };
+  r.fields(n, "trainer",
+           {{"steps", i64(c.steps)},
+            {"eval_every", i64(c.eval_every)},
+            {"eval_episodes", i32(c.eval_episodes)},
+            {"eval_seed", u64(c.eval_seed)},
+            {"checkpoint_every", i64(c.checkpoint_every)},
+            {"checkpoint", path(c.checkpoint)},
+            {"log", path(c.log)},
+            {"log_every", i64(c.log_every)},
+            {"stats_window", i32(c.stats_window)},
+            {"actor_freeze_updates", i64(c.actor_freeze_updates)},
+            {"seed", u64(c.seed)}});
+}
+
+std::string intList(const std::vector<int>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) s += ',';
+    s += std::to_string(v[i]);
+  }
+  return s + "]";
+}
+
+}  // namespace
+
+TrainingConfig parseTrainingConfig(const std::string& yaml, const std::string& source,
+                                   const std::filesystem::path& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source + ": malformed YAML: " + e.what());
+  }
+  if (!root.IsMap()) throw InputError(source + ": a training config must be a YAML mapping");
+  TrainingConfig config;
+  config.source = source;
+  config.base_dir = base_dir;
+  const Reader r(source);
+  bool has_env = false;
+  try {
+    r.fields(root, "",
+             {{"description", [&](auto& v, auto& f) { r.scalar(v, f); }},
+              {"td3", [&](auto& v, auto&) { parseTd3(r, v, config.td3); }},
+              {"trainer", [&](auto& v, auto&) { parseTrainer(r, v, base_dir, config.trainer); }},
+              {"env", [&](auto& v, auto&) {
+                 if (!v.IsMap() || !v["type"])
+                   throw InputError(source + ": 'env' must be a mapping with a 'type'");
+                 config.env_yaml = YAML::Dump(v);
+                 has_env = true;
+               }}});
+  } catch (const YAML::Exception& e) {
+    throw InputError(source + ": " + e.what());
+  }
+  if (!has_env) throw InputError(source + ": missing the 'env' block (e.g. env: {type: pendulum})");
+  try {
+    config.validate();
+  } catch (const InputError& e) {
+    throw InputError(source + ": " + e.what());
+  }
+  return config;
+}
+
+TrainingConfig loadTrainingConfig(const std::filesystem::path& path) {
+  return parseTrainingConfig(
+      world::readFile(path), path.string(),
+      path.has_parent_path() ? path.parent_path() : std::filesystem::path("."));
+}
+
+TrainingConfig pendulumTrainingConfig() {
+  TrainingConfig c;
+  c.td3 = pendulumZooConfig();
+  c.trainer.steps = 20'000;
+  c.trainer.eval_every = 5'000;
+  c.trainer.eval_episodes = 10;
+  c.env_yaml = "type: pendulum";
+  c.source = "built-in pendulum config";
+  return c;
+}
+
+std::string td3ConfigJson(const Td3Config& c) {
+  std::string encoder = "null";
+  if (c.encoder) {
+    encoder = "{\"channels\":" + std::to_string(c.encoder->channels) +
+              ",\"bins\":" + std::to_string(c.encoder->bins) + ",\"stages\":[";
+    for (std::size_t i = 0; i < c.encoder->stages.size(); ++i) {
+      const auto& s = c.encoder->stages[i];
+      encoder += std::string(i ? "," : "") + "{\"out_channels\":" + std::to_string(s.out_channels) +
+                 ",\"kernel\":" + std::to_string(s.kernel) +
+                 ",\"stride\":" + std::to_string(s.stride) + "}";
+    }
+    encoder += "],\"activation\":\"" + std::string(activationText(c.encoder->activation)) + "\"}";
+  }
+  return "{\"actor_hidden\":" + intList(c.actor_hidden) +
+         ",\"critic_hidden\":" + intList(c.critic_hidden) + ",\"encoder\":" + encoder +
+         ",\"num_critics\":" + std::to_string(c.num_critics) + ",\"gamma\":" + jsonNumber(c.gamma) +
+         ",\"tau\":" + jsonNumber(c.tau) + ",\"actor_lr\":" + jsonNumber(c.actor_lr) +
+         ",\"critic_lr\":" + jsonNumber(c.critic_lr) +
+         ",\"adam_beta1\":" + jsonNumber(c.adam_beta1) +
+         ",\"adam_beta2\":" + jsonNumber(c.adam_beta2) + ",\"adam_eps\":" + jsonNumber(c.adam_eps) +
+         ",\"batch_size\":" + std::to_string(c.batch_size) +
+         ",\"policy_delay\":" + std::to_string(c.policy_delay) +
+         ",\"target_noise\":" + jsonNumber(c.target_noise) +
+         ",\"target_noise_clip\":" + jsonNumber(c.target_noise_clip) +
+         ",\"exploration_noise\":" + jsonNumber(c.exploration_noise) +
+         ",\"exploration_noise_final\":" + jsonNumber(c.exploration_noise_final) +
+         ",\"exploration_decay_steps\":" + std::to_string(c.exploration_decay_steps) +
+         ",\"buffer_size\":" + std::to_string(c.buffer_size) +
+         ",\"warmup_steps\":" + std::to_string(c.warmup_steps) +
+         ",\"train_freq\":" + std::to_string(c.train_freq) +
+         ",\"gradient_steps\":" + std::to_string(c.gradient_steps) + "}";
+}
+
+std::string trainingConfigJson(const TrainingConfig& c) {
+  const TrainerConfig& t = c.trainer;
+  const std::string trainer =
+      "{\"steps\":" + std::to_string(t.steps) + ",\"eval_every\":" + std::to_string(t.eval_every) +
+      ",\"eval_episodes\":" + std::to_string(t.eval_episodes) +
+      ",\"eval_seed\":" + std::to_string(t.eval_seed) +
+      ",\"checkpoint_every\":" + std::to_string(t.checkpoint_every) +
+      ",\"checkpoint\":" + jsonQuote(t.checkpoint.string()) +
+      ",\"log\":" + jsonQuote(t.log.string()) + ",\"log_every\":" + std::to_string(t.log_every) +
+      ",\"stats_window\":" + std::to_string(t.stats_window) +
+      ",\"actor_freeze_updates\":" + std::to_string(t.actor_freeze_updates) +
+      ",\"seed\":" + std::to_string(t.seed) + "}";
+  return "{\"td3\":" + td3ConfigJson(c.td3) + ",\"trainer\":" + trainer +
+         ",\"env\":" + jsonQuote(c.env_yaml) + "}";
+}
+
+}  // namespace hybridnav::learning
