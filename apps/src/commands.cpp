@@ -10,6 +10,10 @@ std::vector<Command> allCommands() {
       {"sim-bench", "simulator and LiDAR throughput against OctoMap castRay", runSimBench},
       {"navigate", "plan, track with a local controller, score what was driven", runNavigate},
       {"score", "score any trajectory CSV against a scene with FCL", runScore},
+      {"train", "train a TD3 policy (config file or built-in pendulum), checkpoints, resume",
+       runTrain},
+      {"eval", "evaluate a policy file on a config's environment (held-out seeds)", runEval},
+      {"td3-bench", "TD3 gradient updates per second at given network sizes", runTd3Bench},
   };
 }
 

@@ -14,5 +14,8 @@ int runRender(int argc, char** argv);
 int runSimBench(int argc, char** argv);
 int runNavigate(int argc, char** argv);
 int runScore(int argc, char** argv);
+int runTrain(int argc, char** argv);
+int runEval(int argc, char** argv);
+int runTd3Bench(int argc, char** argv);
 
 }  // namespace hybridnav::cli

@@ -249,9 +249,10 @@ TrainerResult Trainer::run(const ProgressCallback& progress) {
   std::int64_t interval_first = step_;
   std::optional<Evaluation> final_eval;
 
-  const auto report = [&](std::optional<Evaluation> evaluation) {
-    const TrainerStatus s = status(std::move(evaluation), secondsSince(interval_start),
-                                   step_ - interval_first, secondsSince(start));
+  // The rate covers training only: the interval ends before an evaluation.
+  const auto report = [&](std::optional<Evaluation> evaluation, double interval_s) {
+    const TrainerStatus s = status(std::move(evaluation), interval_s, step_ - interval_first,
+                                   secondsSince(start));
     log.row(s);
     if (progress) progress(s);
     log_sums_ = {};
@@ -262,17 +263,18 @@ TrainerResult Trainer::run(const ProgressCallback& progress) {
   while (step_ < tc.steps) {
     stepOnce();
     const bool last = step_ == tc.steps;
+    const double interval_s = secondsSince(interval_start);
     std::optional<Evaluation> evaluation;
     if (last || (tc.eval_every > 0 && step_ % tc.eval_every == 0)) evaluation = evaluateNow();
     if (last) final_eval = evaluation;
-    if (evaluation || step_ % tc.log_every == 0) report(std::move(evaluation));
+    if (evaluation || step_ % tc.log_every == 0) report(std::move(evaluation), interval_s);
     if (!tc.checkpoint.empty() &&
         (last || (tc.checkpoint_every > 0 && step_ % tc.checkpoint_every == 0)))
       saveCheckpoint(tc.checkpoint);
   }
   if (!final_eval) {  // nothing left to train (e.g. resumed at the end)
     final_eval = evaluateNow();
-    report(final_eval);
+    report(final_eval, 0.0);
   }
   TrainerResult result;
   result.final_eval = *final_eval;

@@ -96,6 +96,77 @@ expect_bad_input unknown-planner navigate --scene "$scene" --planner warp
 printf 't,x,y\n0,1,zz\n' >"$tmp/bad.csv"
 expect_bad_input bad-trajectory score --scene "$scene" --trajectory "$tmp/bad.csv"
 
+# --- train, resume, eval and td3-bench on Pendulum with tiny networks
+cat >"$tmp/tiny.yaml" <<'YAML'
+td3: {actor_hidden: [16], critic_hidden: [16], batch_size: 16, buffer_size: 1000, warmup_steps: 100}
+trainer: {steps: 300, eval_every: 0, eval_episodes: 2, log_every: 100, log: tiny.csv}
+env: {type: pendulum}
+YAML
+if "$hn" train --config "$tmp/tiny.yaml" --out "$tmp/tiny.safetensors" --checkpoint "$tmp/tiny.ckpt" \
+    --json >"$tmp/train.json" 2>"$tmp/train.err"; then
+  expect_contains train "$tmp/train.json" '"steps":300'
+  expect_contains train "$tmp/train.json" '"eval_episodes":2'
+  expect_contains train-progress "$tmp/train.err" 'train: 300/300 steps'
+  expect_contains train-policy "$tmp/tiny.safetensors" '"kind":"policy"'
+  expect_contains train-policy "$tmp/tiny.safetensors" '"actor.0.weight":{"dtype":"F32","shape":\[16,3\]'
+  expect_contains train-log "$tmp/tiny.csv" '^step,episode_return,success_rate,collision_rate,timeout_rate'
+  [ "$(wc -l <"$tmp/tiny.csv")" -eq 4 ] && ok || bad "train log: want a header and 3 rows"
+  # Resuming the 300-step checkpoint to 400 steps ends where a straight 400-step run ends.
+  "$hn" train --config "$tmp/tiny.yaml" --out "$tmp/straight.safetensors" --steps 400 --json \
+    >"$tmp/straight.json" 2>/dev/null || bad "straight 400-step run"
+  "$hn" train --config "$tmp/tiny.yaml" --out "$tmp/resumed.safetensors" --resume "$tmp/tiny.ckpt" \
+    --steps 400 --json >"$tmp/resumed.json" 2>/dev/null || bad "resumed run"
+  a=$(grep -o '"mean_return":[^,]*' "$tmp/straight.json")
+  b=$(grep -o '"mean_return":[^,]*' "$tmp/resumed.json")
+  [ -n "$a" ] && [ "$a" = "$b" ] && ok || bad "resume: '$a' vs '$b'"
+  if "$hn" eval --policy "$tmp/tiny.safetensors" --config "$tmp/tiny.yaml" --episodes 3 --json \
+      >"$tmp/eval.json" 2>"$tmp/err"; then
+    expect_contains eval "$tmp/eval.json" '"episodes":3'
+    expect_contains eval "$tmp/eval.json" '"timeout_rate":1'
+    expect_contains eval "$tmp/eval.json" '"mean_length":200'
+  else
+    bad "eval: $(cat "$tmp/err")"
+  fi
+else
+  bad "train: $(cat "$tmp/train.err")"
+fi
+# The --env pendulum shortcut is the shipped pendulum config (same seed, same evaluation).
+"$hn" train --env pendulum --steps 300 --seed 4 --json >"$tmp/env.json" 2>/dev/null || bad "train --env"
+"$hn" train --config "$src/data/configs/pendulum_td3.yaml" --out "$tmp/pz.safetensors" --steps 300 \
+  --seed 4 --json >"$tmp/cfg.json" 2>/dev/null || bad "train pendulum_td3.yaml"
+a=$(grep -o '"mean_return":[^,]*' "$tmp/env.json")
+b=$(grep -o '"mean_return":[^,]*' "$tmp/cfg.json")
+[ -n "$a" ] && [ "$a" = "$b" ] && ok || bad "--env pendulum vs pendulum_td3.yaml: '$a' vs '$b'"
+"$hn" td3-bench --hidden 32,32 --batch 16 --obs 24 --seconds 0.2 --json >"$tmp/td3.json" 2>&1 || bad td3-bench
+expect_contains td3-bench "$tmp/td3.json" '"updates_per_s"'
+expect_contains td3-bench "$tmp/td3.json" '"hidden":\[32,32\]'
+
+# --- train / eval bad input
+expect_bad_input train-missing-config train --config "$tmp/nope.yaml" --out "$tmp/x"
+printf 'td3: {gama: 0.9}\nenv: {type: pendulum}\n' >"$tmp/typo.yaml"
+expect_bad_input train-unknown-key train --config "$tmp/typo.yaml" --out "$tmp/x"
+expect_contains train-unknown-key "$tmp/err" "typo.yaml: unknown key 'td3.gama'"
+printf 'env: {type: cartpole}\n' >"$tmp/cartpole.yaml"
+expect_bad_input train-unknown-env-type train --config "$tmp/cartpole.yaml" --out "$tmp/x"
+expect_bad_input train-no-out train --config "$tmp/tiny.yaml"
+expect_bad_input train-config-and-env train --env pendulum --config "$tmp/tiny.yaml"
+expect_bad_input train-unknown-builtin train --env cartpole
+expect_bad_input train-resume-and-init train --config "$tmp/tiny.yaml" --out "$tmp/x" \
+  --resume "$tmp/tiny.ckpt" --init "$tmp/tiny.safetensors"
+sed 's/batch_size: 16/batch_size: 16, gamma: 0.5/' "$tmp/tiny.yaml" >"$tmp/other.yaml"
+expect_bad_input train-resume-other-config train --config "$tmp/other.yaml" --out "$tmp/x" \
+  --resume "$tmp/tiny.ckpt"
+expect_contains train-resume-other-config "$tmp/err" "td3.gamma is 0.99 in the checkpoint, 0.5"
+head -c 200 "$tmp/tiny.safetensors" >"$tmp/corrupt.safetensors"
+expect_bad_input eval-corrupt-policy eval --policy "$tmp/corrupt.safetensors" --config "$tmp/tiny.yaml"
+expect_bad_input train-init-corrupt train --config "$tmp/tiny.yaml" --out "$tmp/x" \
+  --init "$tmp/corrupt.safetensors"
+expect_bad_input eval-missing-policy eval --policy "$tmp/nope.safetensors" --config "$tmp/tiny.yaml"
+expect_bad_input eval-bad-episodes eval --policy "$tmp/tiny.safetensors" --config "$tmp/tiny.yaml" \
+  --episodes 0
+expect_bad_input td3-bench-bad-hidden td3-bench --hidden 400,x
+[ -e "$tmp/x" ] && bad "a failed train wrote a policy" || ok
+
 # --- bad input: one line, exit code 2
 expect_bad_input missing-file scene --scene "$tmp/nope.yaml"
 printf 'name: x\ngenerator: {type: office, seed: 1\n' >"$tmp/broken.yaml"

@@ -1,0 +1,299 @@
+// `hybridnav train`, `hybridnav eval` and `hybridnav td3-bench`: TD3 training runs, evaluation
+// of policy files, and update throughput.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "hybridnav/learning/env_registry.hpp"
+#include "hybridnav/learning/evaluation.hpp"
+#include "hybridnav/learning/policy.hpp"
+#include "hybridnav/learning/td3_bench.hpp"
+#include "hybridnav/learning/train_config.hpp"
+#include "hybridnav/learning/trainer.hpp"
+#include "hybridnav/world/error.hpp"
+#include "json.hpp"
+#include "table.hpp"
+
+namespace hybridnav::cli {
+namespace {
+
+using learning::Evaluation;
+
+Json evaluationJson(const Evaluation& e) {
+  return Json::object()
+      .set("episodes", e.episodes)
+      .set("mean_return", e.mean_return)
+      .set("std_return", e.std_return)
+      .set("success_rate", e.success_rate)
+      .set("collision_rate", e.collision_rate)
+      .set("timeout_rate", e.timeout_rate)
+      .set("mean_length", e.mean_length);
+}
+
+void printEvaluation(const Evaluation& e) {
+  Table t({"episodes", "mean return", "std", "success", "collision", "timeout", "mean length"});
+  t.add({std::to_string(e.episodes), fmt("%.2f", e.mean_return), fmt("%.2f", e.std_return),
+         fmt("%.1f %%", 100 * e.success_rate), fmt("%.1f %%", 100 * e.collision_rate),
+         fmt("%.1f %%", 100 * e.timeout_rate), fmt("%.1f", e.mean_length)});
+  t.print();
+}
+
+/// One progress line per report on stderr; rewritten in place on a terminal.
+class TrainProgress {
+ public:
+  TrainProgress() : tty_(isatty(2) != 0) {}
+
+  void operator()(const learning::TrainerStatus& s) {
+    std::string line =
+        fmt("train: %lld/%lld steps, %.0f steps/s, ETA %.0f s", static_cast<long long>(s.step),
+            static_cast<long long>(s.total_steps), s.steps_per_s, s.eta_s);
+    if (s.mean_return)
+      line += fmt(" | %lld episodes, return %.1f, success %.0f %%, collision %.0f %%",
+                  static_cast<long long>(s.episodes), *s.mean_return, 100 * s.success_rate,
+                  100 * s.collision_rate);
+    if (s.evaluation) {
+      last_eval_ = fmt(" | eval return %.1f, success %.0f %%", s.evaluation->mean_return,
+                       100 * s.evaluation->success_rate);
+    }
+    line += last_eval_;
+    if (tty_) {
+      std::fprintf(stderr, "\r%s\033[K", line.c_str());
+      if (s.step == s.total_steps) std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  bool tty_;
+  std::string last_eval_;
+};
+
+std::vector<int> parseWidths(const std::string& spec) {
+  std::vector<int> out;
+  std::stringstream s(spec);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || item.empty() || v < 1)
+      throw UsageError("--hidden: '" + item + "' is not a positive layer width");
+    out.push_back(v);
+  }
+  if (out.empty()) throw UsageError("--hidden needs at least one width, e.g. 400,300");
+  return out;
+}
+
+long positive(const Args& args, const std::string& name) {
+  const long v = args.getInt(name);
+  if (v < 1) throw UsageError("--" + name + " must be >= 1, got " + std::to_string(v));
+  return v;
+}
+
+std::uint64_t seedOption(const Args& args, const std::string& name) {
+  const long v = args.getInt(name);
+  if (v < 0) throw UsageError("--" + name + " must be >= 0, got " + std::to_string(v));
+  return static_cast<std::uint64_t>(v);
+}
+
+}  // namespace
+
+int runTrain(int argc, char** argv) {
+  Args args;
+  args.option("config", "training config YAML (td3:, trainer:, env: blocks)")
+      .option("env", "built-in config instead of --config: pendulum (RL Zoo TD3, 20000 steps)")
+      .option("out", "policy file to write (safetensors); required with --config")
+      .option("steps", "total environment steps (overrides trainer.steps)")
+      .option("seed", "seed of the run (overrides trainer.seed)")
+      .option("resume", "continue exactly from this checkpoint")
+      .option("init", "fine-tune from this policy (actor) or checkpoint (actor and critics)")
+      .option("checkpoint", "checkpoint file to write (default with --resume: that file)")
+      .option("log", "CSV training log (overrides trainer.log)")
+      .flag("json", "print one JSON object")
+      .flag("help", "show this help");
+  args.parse(argc, argv, 1);
+  if (args.has("help")) {
+    std::cout << "usage: hybridnav train --config FILE --out POLICY [--steps N] [--seed S]\n"
+                 "           [--resume CKPT | --init POLICY] [--checkpoint CKPT] [--log CSV] "
+                 "[--json]\n"
+                 "       hybridnav train --env pendulum [--steps 20000] [--seed S] [--json]\n\n"
+                 "Trains a TD3 policy: warm-up with random actions, then exploration noise and "
+                 "gradient\nupdates; deterministic evaluations on held-out seeds; progress on "
+                 "stderr. Prints the final\nevaluation (mean return of trainer.eval_episodes "
+                 "deterministic episodes).\n\n"
+              << args.help();
+    return 0;
+  }
+  if (args.has("config") == args.has("env"))
+    throw UsageError("give exactly one of --config or --env");
+  if (args.has("resume") && args.has("init"))
+    throw UsageError("--resume and --init exclude each other");
+  learning::TrainingConfig config;
+  if (args.has("config")) {
+    if (!args.has("out")) throw UsageError("missing required option --out (the policy file)");
+    config = learning::loadTrainingConfig(args.get("config"));
+  } else {
+    if (args.get("env") != "pendulum")
+      throw UsageError("--env: unknown built-in environment '" + args.get("env") +
+                       "' (built-in: pendulum; other environments need --config)");
+    config = learning::pendulumTrainingConfig();
+  }
+  if (args.has("steps")) config.trainer.steps = positive(args, "steps");
+  if (args.has("seed")) config.trainer.seed = seedOption(args, "seed");
+  if (args.has("log")) config.trainer.log = args.get("log");
+  if (args.has("checkpoint")) {
+    config.trainer.checkpoint = args.get("checkpoint");
+  } else if (args.has("resume")) {
+    config.trainer.checkpoint = args.get("resume");
+  }
+
+  learning::Trainer trainer(config);
+  if (args.has("init")) trainer.init(args.get("init"));
+  if (args.has("resume")) trainer.resume(args.get("resume"));
+  TrainProgress progress;
+  const learning::TrainerResult result = trainer.run(std::ref(progress));
+  if (args.has("out")) trainer.savePolicy(args.get("out"));
+
+  const Evaluation& e = result.final_eval;
+  if (args.has("json")) {
+    std::cout << Json::object()
+                     .set("policy", args.has("out") ? Json(args.get("out")) : Json())
+                     .set("steps", static_cast<long>(result.steps))
+                     .set("updates", static_cast<long>(result.updates))
+                     .set("episodes", static_cast<long>(result.episodes))
+                     .set("seed", static_cast<unsigned long long>(config.trainer.seed))
+                     .set("seconds", result.seconds)
+                     .set("mean_return", e.mean_return)
+                     .set("std_return", e.std_return)
+                     .set("eval_episodes", e.episodes)
+                     .set("final_eval", evaluationJson(e))
+                     .dump()
+              << '\n';
+    return 0;
+  }
+  std::cout << fmt("trained %lld steps (%lld updates, %lld episodes) in %.1f s, seed %llu\n",
+                   static_cast<long long>(result.steps), static_cast<long long>(result.updates),
+                   static_cast<long long>(result.episodes), result.seconds,
+                   static_cast<unsigned long long>(config.trainer.seed))
+            << "final evaluation on held-out seeds:\n";
+  printEvaluation(e);
+  if (args.has("out")) std::cout << "policy: " << args.get("out") << '\n';
+  return 0;
+}
+
+int runEval(int argc, char** argv) {
+  Args args;
+  args.option("policy", "policy file (or a training checkpoint)")
+      .option("config", "training config whose env: block gives the evaluation environment")
+      .option("episodes", "deterministic episodes", "100")
+      .option("seed", "seed of the first episode (episode e uses seed + e; held out from 1e9)",
+              "1000000000")
+      .flag("json", "print one JSON object")
+      .flag("help", "show this help");
+  args.parse(argc, argv, 1);
+  if (args.has("help")) {
+    std::cout << "usage: hybridnav eval --policy P --config FILE [--episodes N] [--seed S] "
+                 "[--json]\n\nRuns the policy's deterministic action on the evaluation "
+                 "environment of the config's env:\nblock; the policy's observation/action spec "
+                 "must match it.\n\n"
+              << args.help();
+    return 0;
+  }
+  const std::string policy_path = args.require("policy");
+  const long episodes = positive(args, "episodes");
+  const std::uint64_t seed = seedOption(args, "seed");
+  const learning::TrainingConfig config = learning::loadTrainingConfig(args.require("config"));
+  learning::EnvironmentHandle env;
+  try {
+    env = learning::makeEnvironment(config.env_yaml, config.base_dir);
+  } catch (const world::InputError& e) {
+    throw world::InputError(config.source + ": " + e.what());
+  }
+  learning::LoadedPolicy policy = learning::loadPolicy(policy_path);
+  learning::requireSpec(policy, env.spec_json);
+  const Evaluation e =
+      learning::evaluate(policy.actor, *env.eval, static_cast<int>(episodes), seed);
+  if (args.has("json")) {
+    std::cout << evaluationJson(e)
+                     .set("policy", policy_path)
+                     .set("seed", static_cast<unsigned long long>(seed))
+                     .dump()
+              << '\n';
+    return 0;
+  }
+  std::cout << "policy " << policy_path << ", seeds " << seed << ".." << seed + episodes - 1
+            << '\n';
+  printEvaluation(e);
+  return 0;
+}
+
+int runTd3Bench(int argc, char** argv) {
+  Args args;
+  args.option("hidden", "hidden widths of actor and critics", "400,300")
+      .option("batch", "minibatch size", "256")
+      .option("obs", "observation size", "24")
+      .option("action", "action size", "2")
+      .option("seconds", "minimum timed duration (s)", "2")
+      .flag("json", "print one JSON object")
+      .flag("help", "show this help");
+  args.parse(argc, argv, 1);
+  if (args.has("help")) {
+    std::cout << "usage: hybridnav td3-bench [--hidden 400,300] [--batch 256] [--obs 24] "
+                 "[--json]\n\nTimes full TD3 gradient updates (sample a minibatch, twin critic "
+                 "steps, delayed actor\nstep and Polyak averaging) with actor obs-hidden-action "
+                 "and critics (obs+action)-hidden-1.\nOne BLAS thread unless "
+                 "OPENBLAS_NUM_THREADS says otherwise.\n\n"
+              << args.help();
+    return 0;
+  }
+  const std::vector<int> hidden = parseWidths(args.get("hidden"));
+  const long batch = positive(args, "batch"), obs = positive(args, "obs"),
+             action = positive(args, "action");
+  const double seconds = args.getDouble("seconds");
+  if (!(seconds > 0.0)) throw UsageError("--seconds must be positive");
+  const learning::Td3BenchResult r = learning::td3Bench(
+      static_cast<int>(obs), hidden, static_cast<int>(batch), seconds, static_cast<int>(action));
+  std::string arch = std::to_string(obs);
+  for (int h : hidden) {
+    arch += '-';
+    arch += std::to_string(h);
+  }
+  arch += '-';
+  arch += std::to_string(action);
+  if (args.has("json")) {
+    Json widths = Json::array();
+    for (int h : hidden) widths.push(h);
+    std::cout << Json::object()
+                     .set("obs", obs)
+                     .set("hidden", widths)
+                     .set("action", action)
+                     .set("batch", batch)
+                     .set("updates_per_s", r.updates_per_second)
+                     .set("updates", static_cast<long>(r.updates))
+                     .set("seconds", r.seconds)
+                     .set("gflops", r.gflops)
+                     .set("blas_core", r.blas_core)
+                     .set("blas_threads", r.blas_threads)
+                     .dump()
+              << '\n';
+    return 0;
+  }
+  std::cout << "TD3 updates, actor " << arch << ", twin critics, batch " << batch << ", "
+            << r.blas_threads << " BLAS thread(s), OpenBLAS core " << r.blas_core << '\n';
+  Table t({"what", "value", "unit"});
+  t.add({"updates", fmt("%.0f", r.updates_per_second), "updates/s"});
+  t.add({"matrix products", fmt("%.1f", r.gflops), "GFLOP/s"});
+  t.print();
+  return 0;
+}
+
+}  // namespace hybridnav::cli
