@@ -251,8 +251,8 @@ TrainerResult Trainer::run(const ProgressCallback& progress) {
 
   // The rate covers training only: the interval ends before an evaluation.
   const auto report = [&](std::optional<Evaluation> evaluation, double interval_s) {
-    const TrainerStatus s = status(std::move(evaluation), interval_s, step_ - interval_first,
-                                   secondsSince(start));
+    const TrainerStatus s =
+        status(std::move(evaluation), interval_s, step_ - interval_first, secondsSince(start));
     log.row(s);
     if (progress) progress(s);
     log_sums_ = {};
