@@ -141,8 +141,10 @@ int runNavigate(int argc, char** argv) {
   args.option("scene", "scene YAML")
       .option("barn", "BARN dataset folder (instead of --scene)")
       .option("worlds", "BARN worlds: test (index % 6 == 0), all, or N,M,...", "test")
-      .option("controller", "local controller: " + controllerNames(), "pure-pursuit")
-      .option("policy", "trained policy (safetensors) for td3 controllers")
+      .option("controller", "local controller: " + controllerNames(), "td3")
+      .option("policy",
+              std::string("trained policy (safetensors) for the td3 controllers (default ") +
+                  kShippedPolicy + ")")
       .option("planner", "global planner (hybridnav plan-bench --help lists them)", "thetastar")
       .option("map", "known (the scene's map) or unknown (built from the LiDAR while driving)",
               "known")
@@ -190,6 +192,7 @@ int runNavigate(int argc, char** argv) {
     nav_config.map_mode =
         map_mode == "known" ? planning::MapMode::Known : planning::MapMode::Unknown;
     nav_config.use_global_plan = make_controller.usesGlobalPlan();
+    nav_config.waypoints = make_controller.waypoints();
     planning::Navigator navigator(*planner, *controller, nav_config);
     const planning::NavigationResult result = navigator.run(sim, scenes[k].sim_seed);
     rows.push_back(

@@ -197,12 +197,16 @@ int runEval(int argc, char** argv) {
       .option("episodes", "deterministic episodes", "100")
       .option("seed", "seed of the first episode (episode e uses seed + e; held out from 1e9)",
               "1000000000")
+      .option("corruption",
+              "damage every episode's sensor with this spec (none: never), "
+              "instead of the config's corruption block")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
   if (args.has("help")) {
     std::cout << "usage: hybridnav eval --policy P --config FILE [--episodes N] [--seed S] "
-                 "[--json]\n\nRuns the policy's deterministic action on the evaluation "
+                 "[--corruption SPEC] [--json]\n\nRuns the policy's deterministic action on the "
+                 "evaluation "
                  "environment of the config's env:\nblock; the policy's observation/action spec "
                  "must match it.\n\n"
               << args.help();
@@ -214,7 +218,10 @@ int runEval(int argc, char** argv) {
   const learning::TrainingConfig config = learning::loadTrainingConfig(args.require("config"));
   learning::EnvironmentHandle env;
   try {
-    env = learning::makeEnvironment(config.env_yaml, config.base_dir);
+    const std::string env_yaml =
+        args.has("corruption") ? learning::withCorruption(config.env_yaml, args.get("corruption"))
+                               : config.env_yaml;
+    env = learning::makeEnvironment(env_yaml, config.base_dir);
   } catch (const world::InputError& e) {
     throw world::InputError(config.source + ": " + e.what());
   }
@@ -226,6 +233,7 @@ int runEval(int argc, char** argv) {
     std::cout << evaluationJson(e)
                      .set("policy", policy_path)
                      .set("seed", static_cast<unsigned long long>(seed))
+                     .set("corruption", args.has("corruption") ? args.get("corruption") : "config")
                      .dump()
               << '\n';
     return 0;

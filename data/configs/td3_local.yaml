@@ -6,8 +6,8 @@ td3:
   critic_hidden: [256, 256]
   gamma: 0.99
   tau: 0.005
-  actor_lr: 0.001
-  critic_lr: 0.001
+  actor_lr: 0.0003
+  critic_lr: 0.0003
   batch_size: 128
   policy_delay: 2
   target_noise: 0.2
@@ -19,12 +19,18 @@ td3:
   warmup_steps: 5000
   train_freq: 1
   gradient_steps: 1
+trainer:
+  steps: 150000
+  eval_every: 25000
+  eval_episodes: 50
+  log_every: 5000
+  seed: 1
 env:
   type: navigation
   observation: {bins: 20, frames: 1, damaged: mask, last_action: true, range_scale: 4,
                 goal_scale: 5}
   action: {v_max: 0.5, w_max: 1.0, dt: 0.1}
-  reward: {preset: progress}
+  reward: {preset: progress, timeout: -5}
   goals: {mode: random_local, tolerance: 0.3, clearance_margin: 0.1}
   max_steps: 300
   scene_pool: 6

@@ -150,6 +150,27 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
 
 }  // namespace
 
+std::string withCorruption(const std::string& env_yaml, const std::string& spec) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(env_yaml);
+  } catch (const YAML::Exception& e) {
+    throw InputError(std::string("env: malformed YAML: ") + e.what());
+  }
+  if (spec.empty() || spec == "none") {
+    node.remove("corruption");
+  } else {
+    world::Corruption::parse(spec);  // a bad spec fails here, naming the token
+    YAML::Node c;
+    c["probability"] = 1.0;
+    c["specs"].push_back(spec);
+    node["corruption"] = c;
+  }
+  YAML::Emitter out;
+  out << node;
+  return out.c_str();
+}
+
 NavEnvConfig parseNavEnvConfig(const std::string& env_yaml, const std::filesystem::path& base_dir) {
   YAML::Node node;
   try {

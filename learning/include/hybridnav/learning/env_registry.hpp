@@ -27,4 +27,8 @@ struct EnvironmentHandle {
 EnvironmentHandle makeEnvironment(const std::string& env_yaml,
                                   const std::filesystem::path& base_dir);
 
+/// \brief The env: block with its sensor damage replaced: every episode damaged with `spec`,
+/// or never when `spec` is empty or "none" (to evaluate one policy clean and damaged).
+std::string withCorruption(const std::string& env_yaml, const std::string& spec);
+
 }  // namespace hybridnav::learning

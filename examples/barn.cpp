@@ -1,0 +1,27 @@
+// BARN: one world of the BARN benchmark (Perille et al. 2020) under the challenge protocol
+// (start, goal 10 m ahead, 1 m success radius, 100 s), with the shipped TD3 policy tracking a
+// Theta* path. Usage: barn [INDEX [BARN_DIR [PNG]]]; BARN_DIR defaults to ../shared/data/barn.
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "example_support.hpp"
+#include "hybridnav/world/barn.hpp"
+
+int main(int argc, char** argv) try {
+  using namespace hybridnav;
+  const int index = argc > 1 ? std::stoi(argv[1]) : 0;
+  const std::filesystem::path dir = argc > 2 ? argv[2] : HYBRIDNAV_SHARED_DATA_DIR "/barn";
+  const world::Scene scene = world::loadBarnScene(dir, index);
+  learning::Td3Controller td3 = examples::shippedController(scene);
+  world::SimulatorConfig sim;
+  sim.collision_mode = world::CollisionMode::StopAndCount;
+  planning::NavigatorConfig nav;
+  nav.waypoints = {1.5, 0.6};
+  nav.clearance_margin = 0.05;  // BARN's gaps are narrow
+  return examples::driveAndReport(scene, td3, sim, nav,
+                                  argc > 3 ? argv[3] : "barn_" + std::to_string(index) + ".png");
+} catch (const std::exception& e) {
+  std::cerr << "barn: " << e.what() << '\n';
+  return 2;
+}
