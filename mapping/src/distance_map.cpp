@@ -5,37 +5,13 @@
 #include <limits>
 #include <string>
 
+#include "hybridnav/world/distance_transform.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::mapping {
 namespace {
 
-constexpr double kInf = 1e20;
-
-/// 1D squared distance transform of f (Felzenszwalb & Huttenlocher): d[q] = min_p (q-p)^2 + f[p].
-void transform1d(const double* f, int n, double* d, int* v, double* z) {
-  int k = 0;
-  v[0] = 0;
-  z[0] = -kInf;
-  z[1] = kInf;
-  auto intersect = [&](int q, int p) {
-    return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * q - 2.0 * p);
-  };
-  for (int q = 1; q < n; ++q) {
-    double s = intersect(q, v[k]);
-    while (s <= z[k]) s = intersect(q, v[--k]);  // z[0] = -inf stops it at k = 0
-    ++k;
-    v[k] = q;
-    z[k] = s;
-    z[k + 1] = kInf;
-  }
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[k + 1] < q) ++k;
-    const double dq = q - v[k];
-    d[q] = dq * dq + f[v[k]];
-  }
-}
+constexpr double kFar = 1e20;  // "no obstacle" in the transform (finite: see LowerEnvelope)
 
 }  // namespace
 
@@ -64,21 +40,20 @@ void DistanceMap::recompute(int i0, int j0, int i1, int j1) {
   const int a0 = std::max(0, i0 - pad), b0 = std::max(0, j0 - pad);
   const int a1 = std::min(width_ - 1, i1 + pad), b1 = std::min(height_ - 1, j1 + pad);
   const int w = a1 - a0 + 1, h = b1 - b0 + 1;
-  std::vector<double> grid(static_cast<std::size_t>(w) * h), f(std::max(w, h)), d(std::max(w, h)),
-      z(std::max(w, h) + 1);
-  std::vector<int> v(std::max(w, h));
+  std::vector<double> grid(static_cast<std::size_t>(w) * h), f(std::max(w, h)), d(std::max(w, h));
+  world::LowerEnvelope envelope;
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i)
       grid[static_cast<std::size_t>(j) * w + i] =
-          obstacle_[static_cast<std::size_t>(j + b0) * width_ + (i + a0)] ? 0.0 : kInf;
+          obstacle_[static_cast<std::size_t>(j + b0) * width_ + (i + a0)] ? 0.0 : kFar;
   for (int i = 0; i < w; ++i) {  // columns
     for (int j = 0; j < h; ++j) f[j] = grid[static_cast<std::size_t>(j) * w + i];
-    transform1d(f.data(), h, d.data(), v.data(), z.data());
+    envelope.compute(std::span(f).first(h), std::span(d).first(h));
     for (int j = 0; j < h; ++j) grid[static_cast<std::size_t>(j) * w + i] = d[j];
   }
   for (int j = 0; j < h; ++j) {  // rows
     double* row = grid.data() + static_cast<std::size_t>(j) * w;
-    transform1d(row, w, d.data(), v.data(), z.data());
+    envelope.compute(std::span<const double>(row, w), std::span(d).first(w));
     std::copy(d.begin(), d.begin() + w, row);
   }
   const double cap = config_.max_distance;

@@ -11,6 +11,7 @@
 #include <utility>
 #include <variant>
 
+#include "hybridnav/world/distance_transform.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::world {
@@ -230,33 +231,6 @@ void requireNonNegative(double value, const char* field) {
 
 bool isFinite(Vec2 v) {
   return std::isfinite(v.x) && std::isfinite(v.y);
-}
-
-/// Lower envelope of parabolas (Felzenszwalb & Huttenlocher, "Distance transforms of sampled
-/// functions", 2012): d[q] = min_p (q - p)^2 + f[p], with the minimising p.
-void parabolaEnvelope(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& arg,
-                      std::vector<int>& v, std::vector<double>& z) {
-  const int n = static_cast<int>(f.size());
-  auto cross = [&](int q, int p) {
-    return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * q - 2.0 * p);
-  };
-  int k = 0;
-  v[0] = 0;
-  z[0] = -kInf;
-  z[1] = kInf;
-  for (int q = 1; q < n; ++q) {
-    double s = cross(q, v[k]);
-    while (s <= z[k]) s = cross(q, v[--k]);
-    v[++k] = q;
-    z[k] = s;
-    z[k + 1] = kInf;
-  }
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[k + 1] < q) ++k;
-    d[q] = double(q - v[k]) * (q - v[k]) + f[v[k]];
-    arg[q] = v[k];
-  }
 }
 
 }  // namespace
@@ -490,19 +464,17 @@ AgentSystem::Terrain::Terrain(const OccupancyGrid& grid, const std::vector<Shape
   // Nearest blocked cell of every cell: exact squared Euclidean transform, columns then rows.
   constexpr double kFar = 1e18;
   std::vector<double> d1(n), f, d;
-  std::vector<int> arg_j(n), arg, v;
-  std::vector<double> z;
+  std::vector<int> arg_j(n), arg;
+  LowerEnvelope envelope;
   auto resize = [&](int m) {
     f.resize(m);
     d.resize(m);
     arg.resize(m);
-    v.resize(m);
-    z.resize(m + 1);
   };
   resize(height);
   for (int i = 0; i < width; ++i) {
     for (int j = 0; j < height; ++j) f[j] = blocked[index(i, j)] ? 0.0 : kFar;
-    parabolaEnvelope(f, d, arg, v, z);
+    envelope.compute(f, d, arg);
     for (int j = 0; j < height; ++j) d1[index(i, j)] = d[j], arg_j[index(i, j)] = arg[j];
   }
   resize(width);
@@ -510,7 +482,7 @@ AgentSystem::Terrain::Terrain(const OccupancyGrid& grid, const std::vector<Shape
   clearance.assign(n, 0.0);
   for (int j = 0; j < height; ++j) {
     for (int i = 0; i < width; ++i) f[i] = d1[index(i, j)];
-    parabolaEnvelope(f, d, arg, v, z);
+    envelope.compute(f, d, arg);
     for (int i = 0; i < width; ++i) {
       const int c = index(i, j);
       if (d[i] < 0.5 * kFar) site[c] = index(arg[i], arg_j[index(arg[i], j)]);
