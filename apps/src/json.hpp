@@ -8,6 +8,8 @@
 #include <variant>
 #include <vector>
 
+#include "hybridnav/learning/json.hpp"
+
 namespace hybridnav::cli {
 
 /// \brief A small JSON value for the CLI's `--json` output (objects keep insertion order).
@@ -92,34 +94,7 @@ class Json {
       out += '}';
     }
   }
-  static void writeString(std::string& out, const std::string& s) {
-    out += '"';
-    for (char c : s) {
-      switch (c) {
-        case '"':
-          out += "\\\"";
-          break;
-        case '\\':
-          out += "\\\\";
-          break;
-        case '\n':
-          out += "\\n";
-          break;
-        case '\t':
-          out += "\\t";
-          break;
-        default:
-          if (static_cast<unsigned char>(c) < 0x20) {
-            char buf[8];
-            std::snprintf(buf, sizeof buf, "\\u%04x", c);
-            out += buf;
-          } else {
-            out += c;
-          }
-      }
-    }
-    out += '"';
-  }
+  static void writeString(std::string& out, const std::string& s) { out += learning::jsonQuote(s); }
 
   std::variant<std::nullptr_t, bool, double, std::string, Array, Object> value_;
 };
