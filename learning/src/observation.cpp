@@ -3,38 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <string>
 
+#include "hybridnav/learning/json.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::learning {
 namespace {
 
 using world::InputError;
-
-/// Values of a flat JSON object of numbers and booleans (the shape toJson() writes).
-std::map<std::string, std::string> flatJson(const std::string& json) {
-  std::map<std::string, std::string> out;
-  std::size_t k = json.find('{');
-  if (k == std::string::npos) throw InputError("navigation spec: not a JSON object");
-  while (true) {
-    const std::size_t q0 = json.find('"', k);
-    if (q0 == std::string::npos) break;
-    const std::size_t q1 = json.find('"', q0 + 1);
-    const std::size_t colon = json.find(':', q1);
-    if (q1 == std::string::npos || colon == std::string::npos)
-      throw InputError("navigation spec: malformed JSON");
-    std::size_t end = json.find_first_of(",}", colon);
-    if (end == std::string::npos) throw InputError("navigation spec: malformed JSON");
-    std::string value = json.substr(colon + 1, end - colon - 1);
-    value.erase(0, value.find_first_not_of(" \t\n\""));
-    value.erase(value.find_last_not_of(" \t\n\"") + 1);
-    out[json.substr(q0 + 1, q1 - q0 - 1)] = value;
-    k = end + 1;
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -79,25 +56,37 @@ std::string NavSpec::toJson() const {
 }
 
 NavSpec NavSpec::fromJson(const std::string& json) {
-  const auto f = flatJson(json);
-  auto get = [&](const char* key) -> const std::string& {
-    const auto it = f.find(key);
-    if (it == f.end())
-      throw InputError(std::string("navigation spec: missing field '") + key + "'");
-    return it->second;
+  const JsonValue root = JsonValue::parse(json, "navigation spec");
+  auto get = [&](const char* key) -> const JsonValue& {
+    const JsonValue* v = root.find(key);
+    if (!v) throw InputError(std::string("navigation spec: missing field '") + key + "'");
+    return *v;
   };
   auto num = [&](const char* key) {
     try {
-      return std::stod(get(key));
-    } catch (const std::invalid_argument&) {
+      return get(key).asDouble();
+    } catch (const std::logic_error&) {
       throw InputError(std::string("navigation spec: field '") + key + "' is not a number");
     }
   };
-  auto flag = [&](const char* key) { return get(key) == "true"; };
+  auto flag = [&](const char* key) {
+    try {
+      return get(key).asBool();
+    } catch (const std::logic_error&) {
+      throw InputError(std::string("navigation spec: field '") + key + "' is not a boolean");
+    }
+  };
+  auto text = [&](const char* key) {
+    try {
+      return get(key).asString();
+    } catch (const std::logic_error&) {
+      throw InputError(std::string("navigation spec: field '") + key + "' is not a string");
+    }
+  };
   NavSpec s;
   s.bins = static_cast<int>(num("bins"));
   s.frames = static_cast<int>(num("frames"));
-  const std::string& d = get("damaged");
+  const std::string d = text("damaged");
   if (d != "zero" && d != "mask")
     throw InputError("navigation spec: field 'damaged' must be zero or mask, got '" + d + "'");
   s.damaged = d == "zero" ? DamagedBeams::Zero : DamagedBeams::Mask;
