@@ -14,6 +14,7 @@
 #include "hybridnav/planning/grid_planner.hpp"
 #include "hybridnav/planning/navigator.hpp"
 #include "hybridnav/world/scene.hpp"
+#include "hybridnav/world/scene_io.hpp"
 
 namespace hybridnav::examples {
 
@@ -55,6 +56,19 @@ inline int driveAndReport(const world::Scene& scene, planning::LocalController& 
   std::printf("picture: %s  (%.3f s of wall time for %.1f s simulated)\n", png.c_str(),
               result.wall_time_s, s.time);
   return s.success ? 0 : 1;
+}
+
+/// \brief The office, warehouse and maze examples: a shipped scene under the shipped policy,
+/// the LiDAR missing a quarter of its field of view, collisions counted (not fatal).
+inline int runDamagedSensorExample(const std::string& scene_name, int argc, char** argv) {
+  const world::Scene scene = world::loadScene(dataDir() / "scenes" / (scene_name + ".yaml"));
+  learning::Td3Controller td3 = shippedController(scene);
+  world::SimulatorConfig sim;
+  sim.collision_mode = world::CollisionMode::StopAndCount;
+  sim.corruption = "sectors:fraction=25%,k=2";
+  planning::NavigatorConfig nav;
+  nav.waypoints = {1.5, 0.6};
+  return driveAndReport(scene, td3, sim, nav, argc > 1 ? argv[1] : scene_name + ".png");
 }
 
 }  // namespace hybridnav::examples

@@ -4,18 +4,9 @@
 #include <iostream>
 
 #include "example_support.hpp"
-#include "hybridnav/world/scene_io.hpp"
 
 int main(int argc, char** argv) try {
-  using namespace hybridnav;
-  const world::Scene scene = world::loadScene(examples::dataDir() / "scenes" / "maze_01.yaml");
-  learning::Td3Controller td3 = examples::shippedController(scene);
-  world::SimulatorConfig sim;
-  sim.collision_mode = world::CollisionMode::StopAndCount;
-  sim.corruption = "sectors:fraction=25%,k=2";
-  planning::NavigatorConfig nav;
-  nav.waypoints = {1.5, 0.6};
-  return examples::driveAndReport(scene, td3, sim, nav, argc > 1 ? argv[1] : "maze.png");
+  return hybridnav::examples::runDamagedSensorExample("maze_01", argc, argv);
 } catch (const std::exception& e) {
   std::cerr << "maze: " << e.what() << '\n';
   return 2;
