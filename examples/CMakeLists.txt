@@ -1,6 +1,6 @@
 # One small program per environment; each drives a scene with the shipped TD3 policy behind a
 # Theta* global plan, prints its table and writes a PNG.
-set(HYBRIDNAV_EXAMPLES office warehouse maze barn crowd)
+set(HYBRIDNAV_EXAMPLES office warehouse maze barn crowd explore)
 foreach(example ${HYBRIDNAV_EXAMPLES})
   add_executable(example_${example} ${example}.cpp)
   set_target_properties(example_${example} PROPERTIES OUTPUT_NAME ${example})

@@ -109,7 +109,26 @@ int SceneCanvas::heightPx() const {
 
 void SceneCanvas::drawMap() {
   Impl& m = *impl_;
-  const world::OccupancyGrid& grid = *m.scene.grid;
+  drawGrid(*m.scene.grid);
+  m.worldFrame();
+  for (const world::Shape& shape : m.scene.shapes) {
+    if (const auto* c = std::get_if<world::Circle>(&shape))
+      m.circle(c->center, c->radius);
+    else
+      m.box(std::get<world::Box>(shape));
+  }
+  m.setColour({0.35, 0.25, 0.15});
+  cairo_fill(m.cr);
+}
+
+void SceneCanvas::drawGrid(const world::OccupancyGrid& grid) {
+  Impl& m = *impl_;
+  const world::OccupancyGrid& window = *m.scene.grid;
+  if (grid.width() != window.width() || grid.height() != window.height())
+    throw world::InputError("canvas: the grid to draw is " + std::to_string(grid.width()) + " x " +
+                            std::to_string(grid.height()) + " cells, the scene's " +
+                            std::to_string(window.width()) + " x " +
+                            std::to_string(window.height()));
   // One pixel per cell, image row 0 = top = grid row height - 1.
   cairo_surface_t* cells =
       cairo_image_surface_create(CAIRO_FORMAT_RGB24, grid.width(), grid.height());
@@ -142,16 +161,6 @@ void SceneCanvas::drawMap() {
   cairo_paint(m.cr);
   cairo_restore(m.cr);
   cairo_surface_destroy(cells);
-
-  m.worldFrame();
-  for (const world::Shape& shape : m.scene.shapes) {
-    if (const auto* c = std::get_if<world::Circle>(&shape))
-      m.circle(c->center, c->radius);
-    else
-      m.box(std::get<world::Box>(shape));
-  }
-  m.setColour({0.35, 0.25, 0.15});
-  cairo_fill(m.cr);
 }
 
 void SceneCanvas::drawStartGoal() {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <string>
 
 #include "hybridnav/mapping/distance_map.hpp"
@@ -52,160 +53,256 @@ void NavigatorConfig::validate() const {
     throw world::InputError("navigator: recovery times must be >= 0");
 }
 
+const char* legOutcomeName(LegOutcome outcome) {
+  switch (outcome) {
+    case LegOutcome::Reached:
+      return "reached";
+    case LegOutcome::Stopped:
+      return "stopped";
+    case LegOutcome::LegTimedOut:
+      return "leg timeout";
+    case LegOutcome::EpisodeOver:
+      return "episode over";
+  }
+  return "?";
+}
+
+struct NavigationSession::Impl {
+  GlobalPlanner* planner;
+  LocalController* controller;
+  NavigatorConfig config;
+  world::Simulator* sim;
+  std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
+  double radius = 0.0, keep = 0.0;
+  bool online = false;
+  NavigationResult out;
+  const world::StepResult* state = nullptr;
+  std::optional<mapping::OccupancyMap> belief;
+  std::optional<mapping::DistanceMap> distance;  // the belief's clearance (path validity)
+  bool map_dirty = false, planned = false;
+  int step = 0, snapshot_every = 0;
+
+  // The current leg.
+  Pose2D goal{};
+  WaypointHandoff handoff;
+  bool have_plan = false, path_blocked = false;
+  double last_plan_time = -1e9;
+
+  void plan(const Pose2D& from) {
+    PlanRequest request;
+    request.time_limit = config.plan_time_limit;
+    request.robot_radius = radius;
+    request.clearance_margin = config.clearance_margin;
+    PlanResult r = planner->plan(from, goal, request);
+    if (!r.solved() && request.clearance_margin > 0.0) {
+      // A tight passage may admit the robot without the comfort margin.
+      request.clearance_margin = 0.0;
+      r = planner->plan(from, goal, request);
+    }
+    if (!planned) out.first_plan_status = r.status;
+    planned = true;
+    last_plan_time = state->time;
+    if (!r.solved()) {
+      // Keep tracking the old path if there is one; otherwise head straight for the goal.
+      if (!have_plan) handoff = WaypointHandoff({from, goal}, config.waypoints);
+      return;
+    }
+    if (out.first_path.empty()) out.first_path = r.path;
+    out.path = r.path;
+    handoff = WaypointHandoff(r.path, config.waypoints);
+    out.waypoints = handoff.waypoints();
+    have_plan = true;
+  }
+
+  void record() {
+    out.trajectory.push_back({state->time, state->pose});
+    out.twists.push_back(state->twist);
+    out.agent_tracks.push_back(sim->agents());
+    if (snapshot_every && step % snapshot_every == 0 &&
+        static_cast<int>(out.scans.size()) < config.scan_snapshots)
+      out.scans.push_back({state->pose, state->scan});
+  }
+
+  bool episodeOver() const {
+    return state->timed_out ||
+           (state->collided && sim->config().collision_mode == world::CollisionMode::EndEpisode);
+  }
+
+  // Online mapping after a step: integrates the scan, flags the path when newly seen
+  // obstacles block it, and returns whether to replan now.
+  bool updateBelief() {
+    if (!online || step % config.mapping_interval != 0) return false;
+    belief->insertScan(state->pose, sim->scene().lidar, state->scan);
+    if (const auto box = belief->takeChanges()) {
+      const world::OccupancyGrid& grid = belief->grid();
+      distance->update(grid, box->i0, box->j0, box->i1, box->j1);
+      map_dirty = true;
+      if (have_plan && !pathClear(out.path, *distance, keep, 0.25 * grid.resolution()))
+        path_blocked = true;
+    }
+    // Newly seen obstacles on the path: replan, at most once per replan interval.
+    if ((path_blocked || !have_plan) && map_dirty &&
+        state->time - last_plan_time >= std::min(0.5, config.replan_interval)) {
+      planner->updateMap(belief->grid());
+      map_dirty = false;
+      path_blocked = false;
+      return true;
+    }
+    return false;
+  }
+
+  LegOutcome driveTo(const Pose2D& leg_goal, double leg_time_limit,
+                     const std::function<bool()>& stop) {
+    const world::Scene& scene = sim->scene();
+    goal = leg_goal;
+    sim->setGoal(goal);
+    if (episodeOver()) return LegOutcome::EpisodeOver;
+    if (world::distance(state->pose.position(), goal.position()) <= scene.goal_tolerance)
+      return LegOutcome::Reached;
+    const double leg_start = state->time;
+    have_plan = false;
+    path_blocked = false;
+    if (config.use_global_plan) {
+      plan(state->pose);
+    } else {
+      handoff = WaypointHandoff({state->pose, goal}, config.waypoints);
+      if (!planned) out.first_plan_status = PlanStatus::Exact;
+      planned = true;
+    }
+
+    std::deque<std::pair<double, world::Vec2>> history;  // (time, position): stuck detection
+    double recovery_until = -1.0, backup_until = -1.0;
+    for (;;) {
+      handoff.update(state->pose);
+      Twist cmd;
+      if (state->time < recovery_until) {
+        const bool backing = state->time < backup_until;
+        const double v_back = scene.robot.limits.v_min < 0.0 ? 0.5 * scene.robot.limits.v_min : 0.0;
+        cmd = backing ? Twist{v_back, 0.0} : Twist{0.0, scene.robot.limits.w_max};
+      } else {
+        Observation obs;
+        obs.pose = state->pose;
+        obs.twist = state->twist;
+        obs.scan = state->scan;
+        obs.lidar = scene.lidar;
+        obs.waypoint = handoff.current();
+        obs.next_waypoint = handoff.next();
+        obs.goal = goal;
+        obs.final_waypoint = handoff.atLast();
+        obs.dt = sim->config().dt;
+        cmd = controller->command(obs);
+      }
+      state = &sim->step(cmd);
+      ++step;
+      record();
+      if (state->reached_goal) return LegOutcome::Reached;
+      if (episodeOver()) return LegOutcome::EpisodeOver;
+
+      bool replan = updateBelief();
+      if (stop && stop()) return LegOutcome::Stopped;
+      if (state->time - leg_start >= leg_time_limit - 1e-9) return LegOutcome::LegTimedOut;
+      if (!config.use_global_plan) continue;
+      if (have_plan && handoff.distanceToPath(state->pose.position()) > config.replan_deviation)
+        replan = true;
+      if (!have_plan && state->time - last_plan_time >= config.replan_interval) replan = true;
+
+      // Stuck: less than stuck_distance of progress over stuck_time, outside a recovery.
+      history.emplace_back(state->time, state->pose.position());
+      while (history.size() > 1 && state->time - history.front().first > config.stuck_time)
+        history.pop_front();
+      if (state->time >= recovery_until &&
+          state->time - history.front().first >= config.stuck_time - 1e-9 &&
+          world::distance(history.front().second, state->pose.position()) < config.stuck_distance) {
+        ++out.recoveries;
+        backup_until = state->time + config.recovery_backup_time;
+        recovery_until = backup_until + config.recovery_rotate_time;
+        history.clear();
+        replan = true;
+      }
+      if (replan && out.replans < config.max_replans) {
+        ++out.replans;
+        plan(state->pose);
+      }
+    }
+  }
+};
+
+NavigationSession::NavigationSession(GlobalPlanner& planner, LocalController& controller,
+                                     NavigatorConfig config, world::Simulator& sim,
+                                     std::uint64_t seed)
+    : impl_(std::make_unique<Impl>()) {
+  config.validate();
+  Impl& m = *impl_;
+  m.planner = &planner;
+  m.controller = &controller;
+  m.config = config;
+  m.sim = &sim;
+  const world::Scene& scene = sim.scene();
+  m.radius = scene.robot.footprint.boundingRadius();
+  m.keep = m.radius + config.clearance_margin;
+  m.online = config.map_mode == MapMode::Unknown;
+  controller.reset();
+  m.state = &sim.reset(seed);
+  if (m.online) {
+    m.belief.emplace(*scene.grid);
+    m.belief->insertScan(m.state->pose, scene.lidar, m.state->scan);
+    m.belief->takeChanges();
+    if (!planner.updateMap(m.belief->grid()))
+      throw world::InputError("planner '" + planner.name() +
+                              "' cannot plan on a map built while driving (unknown-map mode)");
+  }
+  m.distance.emplace(m.online ? m.belief->grid() : *scene.grid);
+  m.snapshot_every = config.scan_snapshots > 0
+                         ? std::max(1, static_cast<int>(scene.time_limit / sim.config().dt) /
+                                           config.scan_snapshots / 4)
+                         : 0;
+  m.record();
+}
+
+NavigationSession::~NavigationSession() = default;
+
+LegOutcome NavigationSession::driveTo(const Pose2D& goal, double leg_time_limit,
+                                      const std::function<bool()>& stop) {
+  if (!world::isFinite(goal)) throw world::InputError("navigation goal is not finite");
+  if (!(leg_time_limit > 0.0))
+    throw world::InputError("leg time limit must be positive, got " +
+                            std::to_string(leg_time_limit));
+  return impl_->driveTo(goal, leg_time_limit, stop);
+}
+
+const world::StepResult& NavigationSession::state() const {
+  return *impl_->state;
+}
+const mapping::OccupancyMap* NavigationSession::belief() const {
+  return impl_->belief ? &*impl_->belief : nullptr;
+}
+bool NavigationSession::episodeOver() const {
+  return impl_->episodeOver();
+}
+const NavigationResult& NavigationSession::result() const {
+  return impl_->out;
+}
+
+NavigationResult NavigationSession::finish() {
+  Impl& m = *impl_;
+  m.out.reached_goal = m.state->reached_goal;
+  m.out.timed_out = m.state->timed_out && !m.state->reached_goal;
+  m.out.collisions = m.state->collisions;
+  if (m.online) m.out.belief = m.belief->toGrid();
+  m.out.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - m.wall0).count();
+  return std::move(m.out);
+}
+
 Navigator::Navigator(GlobalPlanner& planner, LocalController& controller, NavigatorConfig config)
     : planner_(&planner), controller_(&controller), config_(config) {
   config_.validate();
 }
 
 NavigationResult Navigator::run(world::Simulator& sim, std::uint64_t seed) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  const world::Scene& scene = sim.scene();
-  const double radius = scene.robot.footprint.boundingRadius();
-  const double keep = radius + config_.clearance_margin;
-  const bool online = config_.map_mode == MapMode::Unknown;
-
-  NavigationResult out;
-  controller_->reset();
-  const world::StepResult* state = &sim.reset(seed);
-
-  // The belief and its clearance field (for deciding when the current path became invalid).
-  std::optional<mapping::OccupancyMap> belief;
-  if (online) {
-    belief.emplace(*scene.grid);
-    belief->insertScan(state->pose, scene.lidar, state->scan);
-    belief->takeChanges();
-    if (!planner_->updateMap(belief->grid()))
-      throw world::InputError("planner '" + planner_->name() +
-                              "' cannot plan on a map built while driving (unknown-map mode)");
-  }
-  mapping::DistanceMap distance(online ? belief->grid() : *scene.grid);
-  bool map_dirty = false, path_blocked = false;
-
-  WaypointHandoff handoff;
-  bool have_plan = false;
-  double last_plan_time = -1e9;
-  auto plan = [&](const Pose2D& from) {
-    PlanRequest request;
-    request.time_limit = config_.plan_time_limit;
-    request.robot_radius = radius;
-    request.clearance_margin = config_.clearance_margin;
-    PlanResult r = planner_->plan(from, scene.goal, request);
-    if (!r.solved() && request.clearance_margin > 0.0) {
-      // A tight passage may admit the robot without the comfort margin.
-      request.clearance_margin = 0.0;
-      r = planner_->plan(from, scene.goal, request);
-    }
-    if (out.first_path.empty() && out.trajectory.empty()) out.first_plan_status = r.status;
-    last_plan_time = state->time;
-    if (!r.solved()) {
-      // Keep tracking the old path if there is one; otherwise head straight for the goal.
-      if (!have_plan) handoff = WaypointHandoff({from, scene.goal}, config_.waypoints);
-      return;
-    }
-    if (out.first_path.empty()) out.first_path = r.path;
-    out.path = r.path;
-    handoff = WaypointHandoff(r.path, config_.waypoints);
-    out.waypoints = handoff.waypoints();
-    have_plan = true;
-  };
-  if (config_.use_global_plan) {
-    plan(state->pose);
-  } else {
-    handoff = WaypointHandoff({state->pose, scene.goal}, config_.waypoints);
-    out.first_plan_status = PlanStatus::Exact;
-  }
-
-  const int snapshot_every =
-      config_.scan_snapshots > 0
-          ? std::max(1, static_cast<int>(scene.time_limit / sim.config().dt) /
-                            config_.scan_snapshots / 4)
-          : 0;
-  std::deque<std::pair<double, world::Vec2>> history;  // (time, position) for stuck detection
-  double recovery_until = -1.0, backup_until = -1.0;
-  int step = 0;
-  auto record = [&] {
-    out.trajectory.push_back({state->time, state->pose});
-    out.twists.push_back(state->twist);
-    out.agent_tracks.push_back(sim.agents());
-    if (snapshot_every && step % snapshot_every == 0 &&
-        static_cast<int>(out.scans.size()) < config_.scan_snapshots)
-      out.scans.push_back({state->pose, state->scan});
-  };
-  record();
-
-  while (!state->done) {
-    handoff.update(state->pose);
-    Twist cmd;
-    if (state->time < recovery_until) {
-      const bool backing = state->time < backup_until;
-      const double v_back = scene.robot.limits.v_min < 0.0 ? 0.5 * scene.robot.limits.v_min : 0.0;
-      cmd = backing ? Twist{v_back, 0.0} : Twist{0.0, scene.robot.limits.w_max};
-    } else {
-      Observation obs;
-      obs.pose = state->pose;
-      obs.twist = state->twist;
-      obs.scan = state->scan;
-      obs.lidar = scene.lidar;
-      obs.waypoint = handoff.current();
-      obs.next_waypoint = handoff.next();
-      obs.goal = scene.goal;
-      obs.final_waypoint = handoff.atLast();
-      obs.dt = sim.config().dt;
-      cmd = controller_->command(obs);
-    }
-    state = &sim.step(cmd);
-    ++step;
-    record();
-    if (state->done) break;
-
-    bool replan = false;
-    if (online && step % config_.mapping_interval == 0) {
-      belief->insertScan(state->pose, scene.lidar, state->scan);
-      if (const auto box = belief->takeChanges()) {
-        const world::OccupancyGrid& grid = belief->grid();
-        distance.update(grid, box->i0, box->j0, box->i1, box->j1);
-        map_dirty = true;
-        if (have_plan && !pathClear(out.path, distance, keep, 0.25 * grid.resolution()))
-          path_blocked = true;
-      }
-      // Newly seen obstacles on the path: replan, at most once per replan interval.
-      if ((path_blocked || !have_plan) && map_dirty &&
-          state->time - last_plan_time >= std::min(0.5, config_.replan_interval)) {
-        planner_->updateMap(belief->grid());
-        map_dirty = false;
-        path_blocked = false;
-        replan = true;
-      }
-    }
-    if (!config_.use_global_plan) continue;
-    if (have_plan && handoff.distanceToPath(state->pose.position()) > config_.replan_deviation)
-      replan = true;
-    if (!have_plan && state->time - last_plan_time >= config_.replan_interval) replan = true;
-
-    // Stuck: less than stuck_distance of progress over stuck_time, outside a recovery.
-    history.emplace_back(state->time, state->pose.position());
-    while (history.size() > 1 && state->time - history.front().first > config_.stuck_time)
-      history.pop_front();
-    if (state->time >= recovery_until &&
-        state->time - history.front().first >= config_.stuck_time - 1e-9 &&
-        world::distance(history.front().second, state->pose.position()) < config_.stuck_distance) {
-      ++out.recoveries;
-      backup_until = state->time + config_.recovery_backup_time;
-      recovery_until = backup_until + config_.recovery_rotate_time;
-      history.clear();
-      replan = true;
-    }
-    if (replan && out.replans < config_.max_replans) {
-      ++out.replans;
-      plan(state->pose);
-    }
-  }
-  out.reached_goal = state->reached_goal;
-  out.timed_out = state->timed_out && !state->reached_goal;
-  out.collisions = state->collisions;
-  if (online) out.belief = belief->toGrid();
-  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  return out;
+  NavigationSession session(*planner_, *controller_, config_, sim, seed);
+  session.driveTo(sim.scene().goal);
+  return session.finish();
 }
 
 }  // namespace hybridnav::planning

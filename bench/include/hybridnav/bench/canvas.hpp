@@ -34,6 +34,8 @@ class SceneCanvas {
 
   /// \brief The occupancy grid (free white, occupied black, unknown grey) and static shapes.
   void drawMap();
+  /// \brief Another grid over the scene's window (a belief built while driving), same colours.
+  void drawGrid(const world::OccupancyGrid& grid);
   /// \brief Start (green) and goal (red, with its tolerance circle) of the scene.
   void drawStartGoal();
   /// \brief A polyline in world coordinates (m), line width in pixels.

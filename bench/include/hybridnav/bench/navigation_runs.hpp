@@ -1,9 +1,11 @@
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
 #include "hybridnav/bench/canvas.hpp"
+#include "hybridnav/planning/explorer.hpp"
 #include "hybridnav/planning/navigator.hpp"
 #include "hybridnav/world/scene.hpp"
 #include "hybridnav/world/scoring.hpp"
@@ -50,5 +52,12 @@ RunSummary summarize(const std::vector<RunRow>& rows);
 /// collision markers, the agents' tracks and final positions, and the kept LiDAR scans.
 void drawRun(SceneCanvas& canvas, const world::Scene& scene,
              const planning::NavigationResult& result, const RunRow& row);
+
+/// \brief Draws an exploration: the belief built while driving (grey where unknown), the
+/// trajectory coloured by speed, the frontier goals (blue dots), collision markers at
+/// `contacts`, and the kept LiDAR scans.
+void drawExploration(SceneCanvas& canvas, const world::Scene& scene,
+                     const planning::ExplorationResult& result,
+                     std::span<const world::Vec2> contacts = {});
 
 }  // namespace hybridnav::bench

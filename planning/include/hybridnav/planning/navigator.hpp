@@ -1,6 +1,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -9,6 +11,10 @@
 #include "hybridnav/planning/waypoint_handoff.hpp"
 #include "hybridnav/world/scoring.hpp"
 #include "hybridnav/world/simulator.hpp"
+
+namespace hybridnav::mapping {
+class OccupancyMap;
+}
 
 namespace hybridnav::planning {
 
@@ -62,14 +68,61 @@ struct NavigationResult {
   double wall_time_s = 0.0;
 };
 
-/// \brief The hybrid navigator: a global planner's path handed as waypoints to a local
-/// controller, in the simulator.
+/// \brief How one leg of a NavigationSession ended.
+enum class LegOutcome {
+  Reached,      ///< the robot came within the scene's goal tolerance of the leg's goal
+  Stopped,      ///< the caller's stop condition held
+  LegTimedOut,  ///< the leg's own time budget ran out (the episode goes on)
+  EpisodeOver,  ///< the simulator's episode ended: its time limit, or a contact in EndEpisode mode
+};
+
+/// \brief Name of an outcome ("reached", "stopped", "leg timeout", "episode over").
+const char* legOutcomeName(LegOutcome outcome);
+
+/// \brief One simulator episode driven leg by leg: a global strategy hands goals one after
+/// another, the belief (unknown-map mode) and the recorded trajectory carry over.
 ///
-/// Plans on the robot's belief (with radius + clearance margin, or the bare radius when that
-/// finds no path), replans when the robot strays from the path, when progress
-/// stalls (stuck detection, then a recovery: back up, rotate, replan), or, in unknown-map
-/// mode, when newly seen obstacles block the current path. The run ends at the goal, at the
-/// scene's time limit, or at the first contact when the simulator ends episodes on contact.
+/// Each leg plans on the robot's belief (with radius + clearance margin, or the bare radius
+/// when that finds no path), hands the path as waypoints to the local controller, and replans
+/// when the robot strays from the path, when progress stalls (stuck detection, then a
+/// recovery: back up, rotate, replan), or, in unknown-map mode, when newly seen obstacles
+/// block the current path. The session sets the simulator's goal to the leg's goal, so the
+/// simulator's own goal test and tolerance decide arrival.
+class NavigationSession {
+ public:
+  /// \brief Resets the simulator with `seed` and, in unknown-map mode, starts the belief from
+  /// the first scan. The planner, controller and simulator must outlive the session.
+  NavigationSession(GlobalPlanner& planner, LocalController& controller, NavigatorConfig config,
+                    world::Simulator& sim, std::uint64_t seed);
+  ~NavigationSession();
+  NavigationSession(const NavigationSession&) = delete;
+  NavigationSession& operator=(const NavigationSession&) = delete;
+
+  /// \brief Drives to `goal` until it is reached, `stop()` returns true (checked after every
+  /// step), `leg_time_limit` seconds of simulated time pass, or the episode ends.
+  LegOutcome driveTo(const world::Pose2D& goal, double leg_time_limit = 1e300,
+                     const std::function<bool()>& stop = {});
+
+  /// \brief The simulator's state after the last step.
+  const world::StepResult& state() const;
+  /// \brief The belief built while driving (unknown-map mode), else nullptr.
+  const mapping::OccupancyMap* belief() const;
+  /// \brief Whether the episode is over (time limit, or contact in EndEpisode mode).
+  bool episodeOver() const;
+  /// \brief The run so far (trajectory, paths, counters).
+  const NavigationResult& result() const;
+  /// \brief Completes the result (final flags, belief grid, wall time) and hands it over.
+  NavigationResult finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// \brief The hybrid navigator: a global planner's path handed as waypoints to a local
+/// controller, in the simulator, from the scene's start to its goal (one NavigationSession
+/// leg). The run ends at the goal, at the scene's time limit, or at the first contact when
+/// the simulator ends episodes on contact.
 class Navigator {
  public:
   Navigator(GlobalPlanner& planner, LocalController& controller, NavigatorConfig config = {});
