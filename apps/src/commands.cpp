@@ -13,6 +13,7 @@ std::vector<Command> allCommands() {
        runPlanBench},
       {"navigate", "plan, track with a local controller, score what was driven", runNavigate},
       {"score", "score any trajectory CSV against a scene with FCL", runScore},
+      {"explore", "map an unknown scene from frontier to frontier, write the OctoMap", runExplore},
       {"train", "train a TD3 policy (config file or built-in pendulum), checkpoints, resume",
        runTrain},
       {"eval", "evaluate a policy file on a config's environment (held-out seeds)", runEval},

@@ -16,6 +16,7 @@ int runPlan(int argc, char** argv);
 int runPlanBench(int argc, char** argv);
 int runNavigate(int argc, char** argv);
 int runScore(int argc, char** argv);
+int runExplore(int argc, char** argv);
 int runTrain(int argc, char** argv);
 int runEval(int argc, char** argv);
 int runTd3Bench(int argc, char** argv);

@@ -17,9 +17,13 @@ using world::OccupancyGrid;
 using world::Vec2;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kEscape = 0.3;        // (m)
+constexpr double kTightMargin = 0.05;  // goal clearance beyond the radius in a tight room (m)
 
 /// Route lengths (m) from `from` over known-free cells that leave the robot `radius` of
-/// clearance (8-connected Dijkstra); infinity where no such route exists.
+/// clearance (8-connected Dijkstra); infinity where no such route exists. Cells within
+/// kEscape of `from` pass regardless of clearance, so a robot stopped against a wall can
+/// still leave.
 std::vector<double> wavefront(const OccupancyGrid& belief, const mapping::DistanceMap& distance,
                               Vec2 from, double radius) {
   std::vector<double> cost(belief.cells().size(), kInf);
@@ -27,7 +31,9 @@ std::vector<double> wavefront(const OccupancyGrid& belief, const mapping::Distan
   if (!start) return cost;
   const double res = belief.resolution();
   auto passable = [&](int i, int j) {
-    return belief.at(i, j) == CellState::Free && distance.cellDistance(i, j) - 0.5 * res >= radius;
+    return belief.at(i, j) == CellState::Free &&
+           (distance.cellDistance(i, j) - 0.5 * res >= radius ||
+            world::distance(belief.cellCenter(i, j), from) <= radius + kEscape);
   };
   using Item = std::pair<double, std::size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
@@ -153,44 +159,78 @@ ExplorationResult explore(GlobalPlanner& planner, LocalController& controller,
     double best = kInf;
     const double res = belief.resolution();
     const int reach = static_cast<int>(std::ceil(config.approach_radius / res));
-    for (const mapping::Frontier& f : mapping::findFrontiers(belief, config.min_frontier_cells)) {
-      const world::CellIndex* target = nullptr;
-      double to_centroid = kInf;
-      for (const world::CellIndex& c : f.cells)
-        if (const double d = world::distance(belief.cellCenter(c), f.centroid); d < to_centroid) {
-          to_centroid = d;
-          target = &c;
-        }
-      const Vec2 t = belief.cellCenter(*target);
-      bool seen_before = false;
-      for (const Vec2& q : failed)
-        seen_before = seen_before || world::distance(t, q) < config.revisit_radius;
-      if (seen_before) continue;
-      std::optional<Vec2> goal;
-      double goal_cost = kInf, to_target = kInf;
-      for (int j = target->j - reach; j <= target->j + reach; ++j)
-        for (int i = target->i - reach; i <= target->i + reach; ++i) {
+    // The goal nearest target t with `clearance` of room, within approach_radius and in sight.
+    const auto approach = [&](const world::CellIndex& target,
+                              double clearance) -> std::optional<std::pair<Vec2, double>> {
+      const Vec2 t = belief.cellCenter(target);
+      std::optional<std::pair<Vec2, double>> goal;
+      double to_target = kInf;
+      for (int j = target.j - reach; j <= target.j + reach; ++j)
+        for (int i = target.i - reach; i <= target.i + reach; ++i) {
           if (!belief.inBounds(i, j)) continue;
           const double route = cost[belief.index(i, j)];
           const Vec2 p = belief.cellCenter(i, j);
           const double d = world::distance(p, t);
           if (!std::isfinite(route) || d > config.approach_radius || d >= to_target ||
-              distance.cellDistance(i, j) - 0.5 * res < keep || !lineOfSight(belief, p, t))
+              distance.cellDistance(i, j) - 0.5 * res < clearance || !lineOfSight(belief, p, t))
             continue;
           to_target = d;
-          goal = p;
-          goal_cost = route;
+          goal.emplace(p, route);
         }
-      if (goal && goal_cost < best) {
-        best = goal_cost;
-        leg.goal = *goal;
-        leg.target = t;
-        leg.frontier_cells = f.size();
-        leg.path_distance = goal_cost;
+      return goal;
+    };
+    // Per frontier, two targets: its most central cell and its cell nearest by route.
+    struct Targets {
+      std::size_t size;
+      const world::CellIndex* central;
+      const world::CellIndex* nearest;
+    };
+    const std::vector<mapping::Frontier> frontiers =
+        mapping::findFrontiers(belief, config.min_frontier_cells);
+    std::vector<Targets> targets;
+    for (const mapping::Frontier& f : frontiers) {
+      Targets t{f.size(), &f.cells.front(), nullptr};
+      double to_centroid = kInf, nearest_cost = kInf;
+      for (const world::CellIndex& c : f.cells) {
+        if (const double d = world::distance(belief.cellCenter(c), f.centroid); d < to_centroid) {
+          to_centroid = d;
+          t.central = &c;
+        }
+        if (const double r = cost[belief.index(c.i, c.j)]; r < nearest_cost) {
+          nearest_cost = r;
+          t.nearest = &c;
+        }
+      }
+      targets.push_back(t);
+    }
+    // Passes from the most to the least comfortable; the first that finds any goal decides,
+    // by the shortest route.
+    bool skipped = false;
+    for (int pass = 0; pass < 4 && !std::isfinite(best); ++pass) {
+      const double clearance = pass % 2 == 0 ? keep : radius + kTightMargin;
+      for (const Targets& f : targets) {
+        const world::CellIndex* target = pass < 2 ? f.central : f.nearest;
+        if (!target) continue;
+        const Vec2 t = belief.cellCenter(*target);
+        bool failed_before = false;
+        for (const Vec2& q : failed)
+          failed_before = failed_before || world::distance(t, q) < config.revisit_radius;
+        if (failed_before) {
+          skipped = true;
+          continue;
+        }
+        const auto goal = approach(*target, clearance);
+        if (goal && goal->second < best) {
+          best = goal->second;
+          leg.goal = goal->first;
+          leg.target = t;
+          leg.frontier_cells = f.size;
+          leg.path_distance = goal->second;
+        }
       }
     }
     if (!std::isfinite(best)) {
-      out.complete = true;
+      out.complete = !skipped;
       break;
     }
     std::uint64_t version = session.belief()->version();

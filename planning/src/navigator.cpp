@@ -16,6 +16,9 @@ namespace {
 using world::Pose2D;
 using world::Twist;
 
+constexpr double kEscapeSearch = 0.6;  // how far to look for room after a contact (m)
+constexpr double kEscapeRoom = 0.02;   // clearance beyond the radius that counts as room (m)
+
 void requirePositive(double v, const char* field) {
   if (!(v > 0.0) || !std::isfinite(v))
     throw world::InputError(std::string("navigator.") + field + " must be positive, got " +
@@ -93,12 +96,26 @@ struct NavigationSession::Impl {
     request.time_limit = config.plan_time_limit;
     request.robot_radius = radius;
     request.clearance_margin = config.clearance_margin;
-    PlanResult r = planner->plan(from, goal, request);
-    if (!r.solved() && request.clearance_margin > 0.0) {
-      // A tight passage may admit the robot without the comfort margin.
-      request.clearance_margin = 0.0;
-      r = planner->plan(from, goal, request);
-    }
+    auto attempt = [&](double margin) {
+      request.clearance_margin = margin;
+      PlanResult r = planner->plan(from, goal, request);
+      if (r.status != PlanStatus::StartOccupied) return r;
+      // Pressed against an obstacle (after a contact): plan from the nearest pose with the
+      // margin's room and drive there first.
+      if (const auto escape =
+              nearestRoom(from.position(), radius + std::max(margin, kEscapeRoom))) {
+        PlanResult e = planner->plan({escape->x, escape->y, from.theta}, goal, request);
+        if (e.solved()) {
+          e.path.insert(e.path.begin(), from);
+          e.cost = pathLength(e.path);
+          return e;
+        }
+      }
+      return r;
+    };
+    PlanResult r = attempt(config.clearance_margin);
+    // A tight passage may admit the robot without the comfort margin.
+    if (!r.solved() && config.clearance_margin > 0.0) r = attempt(0.0);
     if (!planned) out.first_plan_status = r.status;
     planned = true;
     last_plan_time = state->time;
@@ -112,6 +129,28 @@ struct NavigationSession::Impl {
     handoff = WaypointHandoff(r.path, config.waypoints);
     out.waypoints = handoff.waypoints();
     have_plan = true;
+  }
+
+  // The closest point within kEscapeSearch of p with at least `room` of clearance.
+  std::optional<world::Vec2> nearestRoom(world::Vec2 p, double room) const {
+    const world::OccupancyGrid& grid = online ? belief->grid() : *sim->scene().grid;
+    const double res = grid.resolution();
+    const auto c = grid.cellAt(p);
+    if (!c) return std::nullopt;
+    const int reach = static_cast<int>(std::ceil(kEscapeSearch / res));
+    std::optional<world::Vec2> best;
+    double best_d = kEscapeSearch;
+    for (int j = c->j - reach; j <= c->j + reach; ++j)
+      for (int i = c->i - reach; i <= c->i + reach; ++i) {
+        if (grid.at(i, j) == world::CellState::Occupied) continue;
+        const world::Vec2 q = grid.cellCenter(i, j);
+        const double d = world::distance(p, q);
+        if (d < best_d && distance->clearance(q) >= room) {
+          best_d = d;
+          best = q;
+        }
+      }
+    return best;
   }
 
   void record() {

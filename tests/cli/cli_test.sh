@@ -93,6 +93,19 @@ else
 fi
 expect_bad_input unknown-controller navigate --scene "$scene" --controller teleport
 expect_bad_input unknown-planner navigate --scene "$scene" --planner warp
+# --- explore an unknown office floor for a minute of simulated time
+if "$hn" explore --scene "$src/data/scenes/explore_01.yaml" --controller pure-pursuit \
+    --time-limit 60 --out "$tmp/explored.bt" --png "$tmp/explored.png" --json \
+    >"$tmp/explore.json" 2>"$tmp/err"; then
+  expect_contains explore "$tmp/explore.json" '"explored_fraction":0\.[1-9]'
+  expect_contains explore "$tmp/explore.json" '"outcome":"stopped"'
+  expect_contains explore-bt "$tmp/explored.bt" '# Octomap OcTree binary file'
+  [ -s "$tmp/explored.png" ] && ok || bad "explore: no picture"
+else
+  bad "explore: $(cat "$tmp/err")"
+fi
+expect_bad_input explore-e2e explore --scene "$scene" --controller e2e-td3
+expect_bad_input explore-time-limit explore --scene "$scene" --time-limit -5
 printf 't,x,y\n0,1,zz\n' >"$tmp/bad.csv"
 expect_bad_input bad-trajectory score --scene "$scene" --trajectory "$tmp/bad.csv"
 

@@ -39,7 +39,9 @@ struct ExplorationResult {
   NavigationResult navigation;               ///< trajectory, counters, final belief grid
   std::optional<mapping::OccupancyMap> map;  ///< the OctoMap belief (save() writes the .bt)
   std::vector<ExplorationLeg> legs;
-  bool complete = false;           ///< stopped because no reachable frontier was left
+  /// \brief Stopped because no reachable frontier was left; false when it stopped early or
+  /// the frontiers left are ones a leg failed to reach.
+  bool complete = false;
   double explored_fraction = 0.0;  ///< of the true free space (see exploredFraction)
 };
 
@@ -54,7 +56,9 @@ double exploredFraction(const world::OccupancyGrid& belief, const world::Occupan
 /// The belief is built from the LiDAR while driving. Each leg goes to the nearest frontier
 /// by a route through known free space wide enough for the robot (a wavefront over the
 /// belief): the goal is the cell with room for the robot nearest the frontier's most central
-/// cell (the target), within approach_radius and in sight of it. The leg ends when the
+/// cell (the target), within approach_radius and in sight of it. Where no frontier offers
+/// such a goal, a bare 5 cm beyond the radius is room enough, and then the frontier's cell
+/// nearest by route is the target. The leg ends when the
 /// target's surroundings have been seen, when the goal is reached, or when its time budget
 /// runs out. Exploration ends when no reachable frontier is left (complete), after max_goals, or
 /// when the episode ends (the scene's time limit, or a contact in EndEpisode mode).

@@ -1,0 +1,118 @@
+// `hybridnav explore`: frontier exploration of a scene whose map the robot does not know.
+#include <iostream>
+
+#include "commands.hpp"
+#include "controllers.hpp"
+#include "hybridnav/bench/navigation_runs.hpp"
+#include "hybridnav/planning/explorer.hpp"
+#include "hybridnav/planning/planner_registry.hpp"
+#include "hybridnav/world/scene_io.hpp"
+#include "json.hpp"
+#include "table.hpp"
+
+namespace hybridnav::cli {
+
+int runExplore(int argc, char** argv) {
+  Args args;
+  args.option("scene", "scene YAML (its map is the truth the robot discovers)")
+      .option("controller", "local controller: " + controllerNames(), "td3")
+      .option("policy",
+              std::string("trained policy (safetensors) for the td3 controllers (default ") +
+                  kShippedPolicy + ")")
+      .option("planner", "global planner on the belief (unknown space free)", "thetastar")
+      .option("corruption", "sensor corruption spec, e.g. sectors:fraction=25%,k=2")
+      .option("time-limit", "simulated seconds (default: the scene's time_limit)")
+      .option("seed", "seed of the run", "1")
+      .option("out", "write the OctoMap belief here (.bt)")
+      .option("png", "picture of the belief, trajectory and frontier goals")
+      .flag("json", "print one JSON object")
+      .flag("help", "show this help");
+  args.parse(argc, argv, 1);
+  if (args.has("help")) {
+    std::cout << "usage: hybridnav explore --scene FILE [--out MAP.bt] [--png OUT] [options]\n\n"
+                 "Maps the scene while driving: the robot knows nothing at the start, goes to "
+                 "the nearest\nfrontier of the OctoMap it builds from its LiDAR, and stops when "
+                 "no reachable frontier is\nleft. Prints each frontier leg and the explored "
+                 "fraction of the true free space.\n\n"
+              << args.help();
+    return 0;
+  }
+  world::Scene scene = world::loadScene(args.require("scene"));
+  if (args.has("time-limit")) {
+    scene.time_limit = args.getDouble("time-limit");
+    if (!(scene.time_limit > 0.0)) throw UsageError("--time-limit must be positive");
+  }
+  const auto seed = static_cast<std::uint64_t>(args.getInt("seed"));
+  ControllerFactory make_controller(args.get("controller"), args.get("policy"));
+  if (!make_controller.usesGlobalPlan())
+    throw UsageError("--controller " + args.get("controller") +
+                     " ignores the global plan; exploration needs one");
+  world::SimulatorConfig sim_config;
+  sim_config.collision_mode = world::CollisionMode::StopAndCount;
+  sim_config.corruption = args.get("corruption");
+  world::Simulator sim(scene, sim_config);
+  planning::PlannerOptions options;
+  options.unknown_is_free = true;
+  options.seed = static_cast<std::uint32_t>(seed);
+  auto planner = planning::makePlanner(args.get("planner"), scene.grid, options);
+  auto controller = make_controller.make(scene);
+  planning::ExplorationConfig config;
+  config.navigator.waypoints = make_controller.waypoints();
+  const planning::ExplorationResult r = planning::explore(*planner, *controller, sim, config, seed);
+  const world::TrajectoryScore score = world::scoreTrajectory(scene, r.navigation.trajectory);
+  if (args.has("out")) r.map->save(args.get("out"));
+  if (args.has("png")) {
+    bench::SceneCanvas canvas(scene);
+    bench::drawExploration(canvas, scene, r, score.contacts);
+    canvas.writePng(args.get("png"));
+  }
+  const world::CellCounts known = r.map->grid().counts();
+  if (args.has("json")) {
+    Json legs = Json::array();
+    for (const auto& leg : r.legs)
+      legs.push(Json::object()
+                    .set("goal", Json::array().push(leg.goal.x).push(leg.goal.y))
+                    .set("target", Json::array().push(leg.target.x).push(leg.target.y))
+                    .set("frontier_cells", static_cast<long>(leg.frontier_cells))
+                    .set("route_length", leg.path_distance)
+                    .set("outcome", planning::legOutcomeName(leg.outcome))
+                    .set("end_time", leg.end_time));
+    std::cout << Json::object()
+                     .set("scene", scene.name)
+                     .set("controller", args.get("controller"))
+                     .set("planner", args.get("planner"))
+                     .set("corruption", args.get("corruption"))
+                     .set("legs", legs)
+                     .set("complete", r.complete)
+                     .set("explored_fraction", r.explored_fraction)
+                     .set("free_cells", static_cast<long>(known.free))
+                     .set("occupied_cells", static_cast<long>(known.occupied))
+                     .set("unknown_cells", static_cast<long>(known.unknown))
+                     .set("distance", score.distance)
+                     .set("time", score.time)
+                     .set("collisions", score.collisions)
+                     .set("wall_time_s", r.navigation.wall_time_s)
+                     .dump()
+              << '\n';
+    return 0;
+  }
+  Table t({"leg", "goal", "frontier cells", "route", "outcome", "time"});
+  for (std::size_t k = 0; k < r.legs.size(); ++k) {
+    const auto& leg = r.legs[k];
+    t.add({std::to_string(k + 1), fmt("(%.2f, %.2f)", leg.goal.x, leg.goal.y),
+           std::to_string(leg.frontier_cells), fmt("%.2f m", leg.path_distance),
+           planning::legOutcomeName(leg.outcome), fmt("%.1f s", leg.end_time)});
+  }
+  t.print();
+  std::cout << fmt(
+      "\nexplored %.1f %% of the free space in %.1f s (%zu goals, %s), %.1f m driven, "
+      "%d collisions, %.2f s wall\n",
+      100.0 * r.explored_fraction, score.time, r.legs.size(),
+      r.complete ? "no reachable frontier left" : "stopped early", score.distance, score.collisions,
+      r.navigation.wall_time_s);
+  if (args.has("out")) std::cout << "map: " << args.get("out") << '\n';
+  if (args.has("png")) std::cout << "picture: " << args.get("png") << '\n';
+  return 0;
+}
+
+}  // namespace hybridnav::cli
