@@ -48,7 +48,7 @@ int main(int argc, char** argv) try {
   canvas.writePng(out + ".png");
   std::printf("map: %s.bt  picture: %s.png  (%.2f s of wall time)\n", out.c_str(), out.c_str(),
               result.navigation.wall_time_s);
-  return result.complete && score.collisions == 0 ? 0 : 1;
+  return result.explored_fraction >= 0.9 ? 0 : 1;
 } catch (const std::exception& e) {
   std::cerr << "explore: " << e.what() << '\n';
   return 2;

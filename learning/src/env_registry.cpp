@@ -98,13 +98,15 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
       read(r, key, *field, "env.reward");
   }
   if (const YAML::Node g = env["goals"]) {
-    requireKeys(g, "env.goals",
-                {"mode", "spacing", "switch_radius", "tolerance", "clearance_margin"});
+    requireKeys(
+        g, "env.goals",
+        {"mode", "path_fraction", "spacing", "switch_radius", "tolerance", "clearance_margin"});
     std::string mode = "random_local";
     read(g, "mode", mode, "env.goals");
     if (mode != "random_local" && mode != "path_waypoints")
       throw InputError("env.goals.mode must be random_local or path_waypoints, got '" + mode + "'");
     c.goal_mode = mode == "random_local" ? GoalMode::RandomLocal : GoalMode::PathWaypoints;
+    read(g, "path_fraction", c.path_goal_fraction, "env.goals");
     read(g, "spacing", c.waypoint_spacing, "env.goals");
     read(g, "switch_radius", c.waypoint_switch_radius, "env.goals");
     read(g, "tolerance", c.goal_tolerance, "env.goals");
@@ -204,6 +206,7 @@ EnvironmentHandle makeEnvironment(const std::string& env_yaml,
     eval.scene_seed += kEvalSceneSeedOffset;
     eval.start_stage = static_cast<int>(eval.stages.size()) - 1;  // the full task, held
     eval.advance = false;
+    eval.path_goal_fraction = 0.0;  // held out: local goals
     h.train = std::make_unique<NavEnv>(std::move(config));
     h.eval = std::make_unique<NavEnv>(std::move(eval));
     return h;

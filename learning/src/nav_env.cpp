@@ -75,6 +75,9 @@ void NavEnvConfig::validate() const {
     throw InputError("env.corruption.probability must be in [0, 1]");
   if (corruption_probability > 0.0 && corruptions.empty())
     throw InputError("env.corruption: a probability without specs");
+  if (!(path_goal_fraction >= 0.0 && path_goal_fraction <= 1.0))
+    throw InputError("env.goals.path_fraction must be in [0, 1], got " +
+                     std::to_string(path_goal_fraction));
   if (advance_window < 1) throw InputError("env.curriculum.window must be >= 1");
   if (start_stage < 0 || start_stage >= static_cast<int>(stages.size()))
     throw InputError("env: start_stage " + std::to_string(start_stage) + " is not a stage");
@@ -204,7 +207,10 @@ Eigen::VectorXf NavEnv::reset(std::uint64_t seed) {
     request.robot_radius = p.scene.robot.footprint.boundingRadius();
     const planning::PlanResult plan = p.planner->plan(start_pose, goal_pose, request);
     if (!plan.solved()) continue;
-    if (config_.goal_mode == GoalMode::PathWaypoints) {
+    const bool path_goal =
+        config_.goal_mode == GoalMode::PathWaypoints ||
+        (config_.path_goal_fraction > 0.0 && rng.bernoulli(config_.path_goal_fraction));
+    if (path_goal) {
       path = plan.path;
       spacing = config_.waypoint_spacing;
     } else if (plan.cost > kMaxDetour * distance(start, *goal) + 0.5) {

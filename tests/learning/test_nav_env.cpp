@@ -144,6 +144,27 @@ TEST(NavEnv, ResetIsSeededAndDrivingAtTheGoalSucceeds) {
   EXPECT_EQ(successes, 10);
 }
 
+TEST(NavEnv, PathFractionTracksWaypointsInTrainingAndLocalGoalsInEvaluation) {
+  const double scale = NavSpec{}.goal_scale;
+  auto waypointAndGoal = [&](learning::Environment& e, std::uint64_t seed) {
+    const Eigen::VectorXf obs = e.reset(seed);
+    const auto& nav = dynamic_cast<learning::NavEnv&>(e);
+    return std::pair{obs[12] * scale,
+                     world::distance(nav.pose().position(), nav.goal().position())};
+  };
+  auto paths = learning::makeEnvironment(
+      roomEnvYaml() + "goals: {path_fraction: 1.0, spacing: 0.5}\n", test::sourcePath("."));
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    const auto [waypoint, goal] = waypointAndGoal(*paths.train, seed);
+    EXPECT_LE(waypoint, 0.5 + 1e-4);  // the first waypoint of the straight path
+    EXPECT_GE(goal, 2.0 - 0.05);
+    const auto [eval_waypoint, eval_goal] = waypointAndGoal(*paths.eval, seed);
+    EXPECT_NEAR(eval_waypoint, eval_goal, 1e-4);  // held out: the goal itself
+  }
+  EXPECT_THROW(learning::makeEnvironment(roomEnvYaml() + "goals: {path_fraction: 1.5}\n", "."),
+               world::InputError);
+}
+
 TEST(NavEnv, CollisionEndsTheEpisodeWithThePenalty) {
   auto env = learning::makeEnvironment(roomEnvYaml(), test::sourcePath("data/configs"));
   learning::Environment& e = *env.train;

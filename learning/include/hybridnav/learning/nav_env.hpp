@@ -55,15 +55,18 @@ struct NavEnvConfig {
   NavSpec spec{};  ///< observation and action layout
   RewardConfig reward{};
   GoalMode goal_mode = GoalMode::RandomLocal;
-  std::vector<CurriculumStage> stages;   ///< at least one
-  double advance_success_rate = 0.8;     ///< running success that moves to the next stage
-  int advance_window = 100;              ///< episodes of the running success rate
-  int start_stage = 0;                   ///< stage of the first episode
-  bool advance = true;                   ///< false holds the stage (evaluation)
-  int scene_pool = 8;                    ///< generated layouts per generator scene
-  int max_steps = 500;                   ///< episode length (truncation)
-  double goal_tolerance = 0.3;           ///< (m)
-  double start_clearance_margin = 0.1;   ///< start and goal keep radius + this free (m)
+  std::vector<CurriculumStage> stages;  ///< at least one
+  double advance_success_rate = 0.8;    ///< running success that moves to the next stage
+  int advance_window = 100;             ///< episodes of the running success rate
+  int start_stage = 0;                  ///< stage of the first episode
+  bool advance = true;                  ///< false holds the stage (evaluation)
+  int scene_pool = 8;                   ///< generated layouts per generator scene
+  int max_steps = 500;                  ///< episode length (truncation)
+  double goal_tolerance = 0.3;          ///< (m)
+  double start_clearance_margin = 0.1;  ///< start and goal keep radius + this free (m)
+  /// \brief RandomLocal: the fraction of training episodes that track a path's waypoints
+  /// instead (the hybrid's deployment); held-out evaluation keeps to local goals.
+  double path_goal_fraction = 0.0;
   double waypoint_spacing = 1.0;         ///< PathWaypoints: handoff spacing (m)
   double waypoint_switch_radius = 0.6;   ///< PathWaypoints (m)
   double corruption_probability = 0.0;   ///< episodes with a damaged sensor
