@@ -1,5 +1,6 @@
 #include "hybridnav/planning/navigator.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -8,6 +9,7 @@
 
 #include "hybridnav/mapping/distance_map.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
+#include "hybridnav/mapping/scan_repair.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
@@ -84,6 +86,7 @@ struct NavigationSession::Impl {
   std::optional<mapping::DistanceMap> distance;  // the belief's clearance (path validity)
   bool map_dirty = false, planned = false;
   int step = 0, snapshot_every = 0;
+  std::vector<float> repaired;  // the scan with dead beams filled from the map
 
   // The current leg.
   Pose2D goal{};
@@ -223,6 +226,13 @@ struct NavigationSession::Impl {
         obs.pose = state->pose;
         obs.twist = state->twist;
         obs.scan = state->scan;
+        if (config.fill_dead_beams &&
+            std::find(state->scan.begin(), state->scan.end(), 0.0f) != state->scan.end()) {
+          repaired.assign(state->scan.begin(), state->scan.end());
+          mapping::fillDeadBeams(online ? belief->grid() : *scene.grid, state->pose, scene.lidar,
+                                 repaired);
+          obs.scan = repaired;
+        }
         obs.lidar = scene.lidar;
         obs.waypoint = handoff.current();
         obs.next_waypoint = handoff.next();

@@ -40,6 +40,9 @@ struct NavigatorConfig {
   int max_replans = 100;               ///< stop replanning after this many (the run goes on)
   int mapping_interval = 3;            ///< unknown map: integrate every this many scans
   int scan_snapshots = 4;              ///< scans kept for pictures (evenly in time)
+  /// \brief Damaged beams (reading 0) reach the local controller as the ranges the robot's
+  /// map predicts (the known map, or the belief built so far); false passes them as 0.
+  bool fill_dead_beams = true;
   void validate() const;
 };
 

@@ -1,0 +1,61 @@
+#include "hybridnav/mapping/scan_repair.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hybridnav/world/error.hpp"
+
+namespace hybridnav::mapping {
+
+double castGridRay(const world::OccupancyGrid& map, world::Vec2 origin, double angle,
+                   double max_range) {
+  const double res = map.resolution();
+  const world::Vec2 o = map.origin();
+  const double dx = std::cos(angle), dy = std::sin(angle);
+  // Position in cell units.
+  const double px = (origin.x - o.x) / res, py = (origin.y - o.y) / res;
+  int i = static_cast<int>(std::floor(px)), j = static_cast<int>(std::floor(py));
+  if (map.at(i, j) == world::CellState::Occupied) return 0.0;
+  const int step_i = dx > 0 ? 1 : -1, step_j = dy > 0 ? 1 : -1;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const double delta_i = dx != 0.0 ? std::abs(1.0 / dx) : inf;
+  const double delta_j = dy != 0.0 ? std::abs(1.0 / dy) : inf;
+  double next_i = dx > 0 ? (i + 1 - px) * delta_i : dx < 0 ? (px - i) * delta_i : inf;
+  double next_j = dy > 0 ? (j + 1 - py) * delta_j : dy < 0 ? (py - j) * delta_j : inf;
+  const double limit = max_range / res;  // in cell units
+  for (;;) {
+    double t;
+    if (next_i < next_j) {
+      t = next_i;
+      next_i += delta_i;
+      i += step_i;
+    } else {
+      t = next_j;
+      next_j += delta_j;
+      j += step_j;
+    }
+    if (t >= limit) return max_range;
+    if (map.at(i, j) == world::CellState::Occupied) return t * res;  // outside reads occupied
+  }
+}
+
+std::size_t fillDeadBeams(const world::OccupancyGrid& map, const world::Pose2D& robot_pose,
+                          const world::LidarSpec& spec, std::span<float> ranges) {
+  if (static_cast<int>(ranges.size()) != spec.beams)
+    throw world::InputError("fillDeadBeams: " + std::to_string(ranges.size()) + " ranges for a " +
+                            std::to_string(spec.beams) + "-beam LiDAR");
+  const world::Vec2 origin = robot_pose.transform(spec.mount.position());
+  const double heading = robot_pose.theta + spec.mount.theta;
+  std::size_t filled = 0;
+  for (int k = 0; k < spec.beams; ++k) {
+    float& r = ranges[static_cast<std::size_t>(k)];
+    if (r != 0.0f) continue;
+    const double d = castGridRay(map, origin, heading + spec.beamAngle(k), spec.max_range);
+    r = static_cast<float>(std::clamp(d, spec.min_range, spec.max_range));
+    ++filled;
+  }
+  return filled;
+}
+
+}  // namespace hybridnav::mapping

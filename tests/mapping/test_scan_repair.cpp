@@ -1,0 +1,52 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "hybridnav/mapping/scan_repair.hpp"
+#include "hybridnav/world/error.hpp"
+#include "hybridnav/world/lidar.hpp"
+#include "test_support.hpp"
+
+using namespace hybridnav;
+
+namespace {
+
+std::shared_ptr<world::OccupancyGrid> roomWithPillar() {
+  auto grid = test::walledGrid(100, 80, 0.05);  // 5 m x 4 m
+  for (int j = 30; j < 40; ++j)
+    for (int i = 60; i < 70; ++i) grid->set(i, j, world::CellState::Occupied);
+  return grid;
+}
+
+}  // namespace
+
+TEST(ScanRepair, DeadBeamsGetTheRangesTheExactLidarMeasuresOnTheSameMap) {
+  const auto grid = roomWithPillar();
+  world::LidarSpec spec;
+  spec.beams = 180;
+  spec.max_range = 4.0;
+  spec.mount = {0.1, 0.0, 0.2};
+  const world::Lidar lidar(spec, grid);
+  const world::Pose2D pose{1.3, 1.7, 0.4};
+  std::vector<float> truth(180), scan(180);
+  lidar.scan(pose, {}, truth);
+  scan = truth;
+  for (std::size_t k = 0; k < scan.size(); k += 3) scan[k] = 0.0f;
+  scan[1] = 7.5f;  // a live beam, whatever it reads, is left alone
+  EXPECT_EQ(mapping::fillDeadBeams(*grid, pose, spec, scan), 60u);
+  for (std::size_t k = 0; k < scan.size(); ++k) {
+    if (k == 1)
+      EXPECT_EQ(scan[k], 7.5f);
+    else
+      EXPECT_NEAR(scan[k], truth[k], 1e-4) << "beam " << k;
+  }
+  // Beams that hit nothing within range read max_range; unknown cells let beams through.
+  world::OccupancyGrid unknown = *grid;
+  for (int j = 1; j < 79; ++j)
+    for (int i = 1; i < 99; ++i) unknown.set(i, j, world::CellState::Unknown);
+  EXPECT_NEAR(mapping::castGridRay(unknown, {2.5, 2.0}, 0.0, 10.0), 2.45, 1e-9);
+  EXPECT_EQ(mapping::castGridRay(unknown, {2.5, 2.0}, 0.0, 1.0), 1.0);
+  std::vector<float> wrong(10, 0.0f);
+  EXPECT_THROW(mapping::fillDeadBeams(*grid, pose, spec, wrong), world::InputError);
+}
