@@ -149,6 +149,8 @@ int runNavigate(int argc, char** argv) {
       .option("map", "known (the scene's map) or unknown (built from the LiDAR while driving)",
               "known")
       .option("corruption", "sensor corruption spec, e.g. sectors:fraction=25%,k=2")
+      .flag("raw-scan",
+            "hand damaged beams to the controller as 0 (default: filled from the robot's map)")
       .option("runs", "runs per scene (generated scenes: a new layout per run)", "1")
       .option("seed", "seed of the first run", "1")
       .option("png", "picture of the first run")
@@ -193,6 +195,7 @@ int runNavigate(int argc, char** argv) {
         map_mode == "known" ? planning::MapMode::Known : planning::MapMode::Unknown;
     nav_config.use_global_plan = make_controller.usesGlobalPlan();
     nav_config.waypoints = make_controller.waypoints();
+    nav_config.fill_dead_beams = !args.has("raw-scan");
     planning::Navigator navigator(*planner, *controller, nav_config);
     const planning::NavigationResult result = navigator.run(sim, scenes[k].sim_seed);
     rows.push_back(
@@ -216,6 +219,7 @@ int runNavigate(int argc, char** argv) {
                      .set("planner", args.get("planner"))
                      .set("map", map_mode)
                      .set("corruption", args.get("corruption"))
+                     .set("raw_scan", args.has("raw-scan"))
                      .set("runs", list)
                      .set("summary", summaryJson(summary))
                      .dump()
