@@ -200,12 +200,16 @@ int runEval(int argc, char** argv) {
       .option("corruption",
               "damage every episode's sensor with this spec (none: never), "
               "instead of the config's corruption block")
+      .option("fill",
+              "dead beams reach the policy as 0 (none) or filled from the episode's earlier "
+              "scans (memory); default: the config's env.corruption.fill")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
   if (args.has("help")) {
     std::cout << "usage: hybridnav eval --policy P --config FILE [--episodes N] [--seed S] "
-                 "[--corruption SPEC] [--json]\n\nRuns the policy's deterministic action on the "
+                 "[--corruption SPEC] [--fill none|memory] [--json]\n\nRuns the policy's "
+                 "deterministic action on the "
                  "evaluation "
                  "environment of the config's env:\nblock; the policy's observation/action spec "
                  "must match it.\n\n"
@@ -218,9 +222,10 @@ int runEval(int argc, char** argv) {
   const learning::TrainingConfig config = learning::loadTrainingConfig(args.require("config"));
   learning::EnvironmentHandle env;
   try {
-    const std::string env_yaml =
-        args.has("corruption") ? learning::withCorruption(config.env_yaml, args.get("corruption"))
+    std::string env_yaml = args.has("corruption")
+                               ? learning::withCorruption(config.env_yaml, args.get("corruption"))
                                : config.env_yaml;
+    if (args.has("fill")) env_yaml = learning::withDeadBeamFill(env_yaml, args.get("fill"));
     env = learning::makeEnvironment(env_yaml, config.base_dir);
   } catch (const world::InputError& e) {
     throw world::InputError(config.source + ": " + e.what());
@@ -234,6 +239,7 @@ int runEval(int argc, char** argv) {
                      .set("policy", policy_path)
                      .set("seed", static_cast<unsigned long long>(seed))
                      .set("corruption", args.has("corruption") ? args.get("corruption") : "config")
+                     .set("fill", args.has("fill") ? args.get("fill") : "config")
                      .dump()
               << '\n';
     return 0;

@@ -116,8 +116,13 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
   read(env, "scene_pool", c.scene_pool, "env");
   read(env, "scene_seed", c.scene_seed, "env");
   if (const YAML::Node k = env["corruption"]) {
-    requireKeys(k, "env.corruption", {"probability", "specs"});
+    requireKeys(k, "env.corruption", {"probability", "specs", "fill"});
     read(k, "probability", c.corruption_probability, "env.corruption");
+    std::string fill = "none";
+    read(k, "fill", fill, "env.corruption");
+    if (fill != "none" && fill != "memory")
+      throw InputError("env.corruption.fill must be none or memory, got '" + fill + "'");
+    c.fill_dead_from_memory = fill == "memory";
     read(k, "specs", c.corruptions, "env.corruption");
     for (const auto& spec : c.corruptions) world::Corruption::parse(spec);  // fail early
   }
@@ -159,6 +164,9 @@ std::string withCorruption(const std::string& env_yaml, const std::string& spec)
   } catch (const YAML::Exception& e) {
     throw InputError(std::string("env: malformed YAML: ") + e.what());
   }
+  // The config's fill setting stays: it is part of the robot, not of the damage.
+  const YAML::Node old = node["corruption"];
+  const std::string fill = old && old["fill"] ? old["fill"].as<std::string>() : "none";
   if (spec.empty() || spec == "none") {
     node.remove("corruption");
   } else {
@@ -166,8 +174,24 @@ std::string withCorruption(const std::string& env_yaml, const std::string& spec)
     YAML::Node c;
     c["probability"] = 1.0;
     c["specs"].push_back(spec);
+    c["fill"] = fill;
     node["corruption"] = c;
   }
+  YAML::Emitter out;
+  out << node;
+  return out.c_str();
+}
+
+std::string withDeadBeamFill(const std::string& env_yaml, const std::string& fill) {
+  if (fill != "none" && fill != "memory")
+    throw InputError("dead-beam fill must be none or memory, got '" + fill + "'");
+  YAML::Node node;
+  try {
+    node = YAML::Load(env_yaml);
+  } catch (const YAML::Exception& e) {
+    throw InputError(std::string("env: malformed YAML: ") + e.what());
+  }
+  node["corruption"]["fill"] = fill;
   YAML::Emitter out;
   out << node;
   return out.c_str();

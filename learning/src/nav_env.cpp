@@ -233,9 +233,19 @@ Eigen::VectorXf NavEnv::reset(std::uint64_t seed) {
   last_action_.setZero();
   steps_ = 0;
   last_distance_ = remainingDistance();
-  const auto& st = current_->sim->state();
-  return builder_.build(st.scan, st.pose, waypoints_[waypoint_],
-                        waypoints_[std::min(waypoint_ + 1, waypoints_.size() - 1)], last_action_);
+  if (config_.fill_dead_from_memory) memory_.emplace(*current_->scene.grid);
+  return observe(current_->sim->state());
+}
+
+Eigen::VectorXf NavEnv::observe(const world::StepResult& st) {
+  const Pose2D& target = waypoints_[waypoint_];
+  const Pose2D& next = waypoints_[std::min(waypoint_ + 1, waypoints_.size() - 1)];
+  if (!memory_) return builder_.build(st.scan, st.pose, target, next, last_action_);
+  const world::LidarSpec& lidar = current_->scene.lidar;
+  memory_->insert(st.pose, lidar, st.scan);
+  filled_.assign(st.scan.begin(), st.scan.end());
+  memory_->fill(st.pose, lidar, filled_);
+  return builder_.build(filled_, st.pose, target, next, last_action_);
 }
 
 StepResult NavEnv::step(const Eigen::Ref<const Eigen::VectorXf>& action) {
@@ -270,9 +280,7 @@ StepResult NavEnv::step(const Eigen::Ref<const Eigen::VectorXf>& action) {
   out.reward = r;
   last_distance_ = d;
   last_action_ = action.head<2>().cwiseMax(-1.0f).cwiseMin(1.0f);
-  out.obs =
-      builder_.build(st.scan, st.pose, target,
-                     waypoints_[std::min(waypoint_ + 1, waypoints_.size() - 1)], last_action_);
+  out.obs = observe(st);
   if (out.terminated || out.truncated) recordOutcome(out.success);
   return out;
 }

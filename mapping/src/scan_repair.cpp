@@ -9,14 +9,16 @@
 namespace hybridnav::mapping {
 
 double castGridRay(const world::OccupancyGrid& map, world::Vec2 origin, double angle,
-                   double max_range) {
+                   double max_range, bool outside_blocks) {
+  const world::CellState outside =
+      outside_blocks ? world::CellState::Occupied : world::CellState::Free;
   const double res = map.resolution();
   const world::Vec2 o = map.origin();
   const double dx = std::cos(angle), dy = std::sin(angle);
   // Position in cell units.
   const double px = (origin.x - o.x) / res, py = (origin.y - o.y) / res;
   int i = static_cast<int>(std::floor(px)), j = static_cast<int>(std::floor(py));
-  if (map.at(i, j) == world::CellState::Occupied) return 0.0;
+  if (map.at(i, j, outside) == world::CellState::Occupied) return 0.0;
   const int step_i = dx > 0 ? 1 : -1, step_j = dy > 0 ? 1 : -1;
   constexpr double inf = std::numeric_limits<double>::infinity();
   const double delta_i = dx != 0.0 ? std::abs(1.0 / dx) : inf;
@@ -36,12 +38,13 @@ double castGridRay(const world::OccupancyGrid& map, world::Vec2 origin, double a
       j += step_j;
     }
     if (t >= limit) return max_range;
-    if (map.at(i, j) == world::CellState::Occupied) return t * res;  // outside reads occupied
+    if (map.at(i, j, outside) == world::CellState::Occupied) return t * res;
   }
 }
 
 std::size_t fillDeadBeams(const world::OccupancyGrid& map, const world::Pose2D& robot_pose,
-                          const world::LidarSpec& spec, std::span<float> ranges) {
+                          const world::LidarSpec& spec, std::span<float> ranges,
+                          bool outside_blocks) {
   if (static_cast<int>(ranges.size()) != spec.beams)
     throw world::InputError("fillDeadBeams: " + std::to_string(ranges.size()) + " ranges for a " +
                             std::to_string(spec.beams) + "-beam LiDAR");
@@ -51,11 +54,37 @@ std::size_t fillDeadBeams(const world::OccupancyGrid& map, const world::Pose2D& 
   for (int k = 0; k < spec.beams; ++k) {
     float& r = ranges[static_cast<std::size_t>(k)];
     if (r != 0.0f) continue;
-    const double d = castGridRay(map, origin, heading + spec.beamAngle(k), spec.max_range);
+    const double d =
+        castGridRay(map, origin, heading + spec.beamAngle(k), spec.max_range, outside_blocks);
     r = static_cast<float>(std::clamp(d, spec.min_range, spec.max_range));
     ++filled;
   }
   return filled;
+}
+
+ScanMemory::ScanMemory(const world::OccupancyGrid& extent)
+    : grid_(extent.width(), extent.height(), extent.resolution(), extent.origin()) {}
+
+void ScanMemory::clear() {
+  for (const world::CellIndex& c : marked_) grid_.set(c, world::CellState::Free);
+  marked_.clear();
+}
+
+void ScanMemory::insert(const world::Pose2D& robot_pose, const world::LidarSpec& spec,
+                        std::span<const float> ranges) {
+  const world::Vec2 origin = robot_pose.transform(spec.mount.position());
+  const double heading = robot_pose.theta + spec.mount.theta;
+  const double nudge = 0.5 * grid_.resolution();
+  const int n = std::min(spec.beams, static_cast<int>(ranges.size()));
+  for (int k = 0; k < n; ++k) {
+    const double r = ranges[static_cast<std::size_t>(k)];
+    if (!(r > 0.0) || r >= spec.max_range - 1e-6) continue;
+    const double a = heading + spec.beamAngle(k);
+    const auto c = grid_.cellAt(origin + (r + nudge) * world::Vec2{std::cos(a), std::sin(a)});
+    if (!c || grid_.at(*c) == world::CellState::Occupied) continue;
+    grid_.set(*c, world::CellState::Occupied);
+    marked_.push_back(*c);
+  }
 }
 
 }  // namespace hybridnav::mapping

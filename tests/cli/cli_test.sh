@@ -109,6 +109,18 @@ expect_bad_input explore-time-limit explore --scene "$scene" --time-limit -5
 printf 't,x,y\n0,1,zz\n' >"$tmp/bad.csv"
 expect_bad_input bad-trajectory score --scene "$scene" --trajectory "$tmp/bad.csv"
 
+# --- the shipped local policy on a few held-out episodes, damaged, with the scan memory
+if "$hn" eval --policy "$src/data/policies/td3_local.safetensors" \
+    --config "$src/data/configs/td3_local.yaml" --episodes 4 \
+    --corruption 'sectors:fraction=25%,k=2' --fill memory --json >"$tmp/evalnav.json" 2>"$tmp/err"; then
+  expect_contains eval-nav "$tmp/evalnav.json" '"episodes":4'
+  expect_contains eval-nav "$tmp/evalnav.json" '"fill":"memory"'
+else
+  bad "eval-nav: $(cat "$tmp/err")"
+fi
+expect_bad_input eval-bad-fill eval --policy "$src/data/policies/td3_local.safetensors" \
+  --config "$src/data/configs/td3_local.yaml" --fill magic
+
 # --- train, resume, eval and td3-bench on Pendulum with tiny networks
 cat >"$tmp/tiny.yaml" <<'YAML'
 td3: {actor_hidden: [16], critic_hidden: [16], batch_size: 16, buffer_size: 1000, warmup_steps: 100}

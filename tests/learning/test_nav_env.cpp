@@ -165,6 +165,22 @@ TEST(NavEnv, PathFractionTracksWaypointsInTrainingAndLocalGoalsInEvaluation) {
                world::InputError);
 }
 
+TEST(NavEnv, MemoryFillHandsThePolicyNoDeadBeams) {
+  const std::string damaged = learning::withCorruption(
+      std::string(roomEnvYaml()).replace(roomEnvYaml().find("damaged: zero"), 13, "damaged: mask"),
+      "sectors:fraction=25%,k=2");
+  auto validity = [](learning::Environment& e) -> Eigen::VectorXf {
+    Eigen::VectorXf obs = e.reset(3);
+    for (int k = 0; k < 20; ++k) obs = e.step(Eigen::Vector2f(0.0f, 1.0f)).obs;  // turn
+    return obs.segment(12, 12);  // the validity channel of the 12 bins
+  };
+  auto raw = learning::makeEnvironment(damaged, ".");
+  EXPECT_LT(validity(*raw.train).minCoeff(), 1.0f);  // dead sectors show
+  auto filled = learning::makeEnvironment(learning::withDeadBeamFill(damaged, "memory"), ".");
+  EXPECT_EQ(validity(*filled.train).minCoeff(), 1.0f);
+  EXPECT_THROW(learning::withDeadBeamFill(damaged, "magic"), world::InputError);
+}
+
 TEST(NavEnv, CollisionEndsTheEpisodeWithThePenalty) {
   auto env = learning::makeEnvironment(roomEnvYaml(), test::sourcePath("data/configs"));
   learning::Environment& e = *env.train;

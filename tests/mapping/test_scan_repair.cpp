@@ -50,3 +50,34 @@ TEST(ScanRepair, DeadBeamsGetTheRangesTheExactLidarMeasuresOnTheSameMap) {
   std::vector<float> wrong(10, 0.0f);
   EXPECT_THROW(mapping::fillDeadBeams(*grid, pose, spec, wrong), world::InputError);
 }
+
+TEST(ScanMemory, FillsDeadBeamsWithObstaclesSeenFromEarlierPoses) {
+  const auto grid = roomWithPillar();
+  world::LidarSpec spec;
+  spec.beams = 360;
+  spec.max_range = 4.0;
+  const world::Lidar lidar(spec, grid);
+  mapping::ScanMemory memory(*grid);
+  // A first scan from the room's left part sees the pillar's west face and the walls.
+  const world::Pose2D first{1.0, 1.75, 0.0};
+  std::vector<float> scan(360);
+  lidar.scan(first, {}, scan);
+  memory.insert(first, spec, scan);
+  // From a pose 0.3 m further on, the beams toward the pillar are dead.
+  const world::Pose2D later{1.3, 1.75, 0.0};
+  std::vector<float> truth(360);
+  lidar.scan(later, {}, truth);
+  scan = truth;
+  for (int k = 170; k < 190; ++k) scan[static_cast<std::size_t>(k)] = 0.0f;  // straight ahead
+  EXPECT_EQ(memory.fill(later, spec, scan), 20u);
+  for (int k = 170; k < 190; ++k) {
+    // The exact range to the pillar (at x = 3.0) within a cell and a half of the true one.
+    EXPECT_NEAR(scan[static_cast<std::size_t>(k)], truth[static_cast<std::size_t>(k)], 0.075)
+        << "beam " << k;
+  }
+  // Nothing seen yet: an empty memory reads max_range; clear() forgets.
+  memory.clear();
+  for (int k = 170; k < 190; ++k) scan[static_cast<std::size_t>(k)] = 0.0f;
+  memory.fill(later, spec, scan);
+  EXPECT_EQ(scan[180], 4.0f);
+}

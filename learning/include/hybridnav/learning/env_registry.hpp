@@ -31,4 +31,8 @@ EnvironmentHandle makeEnvironment(const std::string& env_yaml,
 /// or never when `spec` is empty or "none" (to evaluate one policy clean and damaged).
 std::string withCorruption(const std::string& env_yaml, const std::string& spec);
 
+/// \brief The env: block with env.corruption.fill set to `fill` (none or memory: dead beams
+/// filled from a ScanMemory of the episode's earlier scans). InputError on another value.
+std::string withDeadBeamFill(const std::string& env_yaml, const std::string& fill);
+
 }  // namespace hybridnav::learning

@@ -8,8 +8,13 @@
 
 #include "hybridnav/learning/environment.hpp"
 #include "hybridnav/learning/observation.hpp"
+#include "hybridnav/mapping/scan_repair.hpp"
 #include "hybridnav/world/scene.hpp"
 #include "hybridnav/world/scene_io.hpp"
+
+namespace hybridnav::world {
+struct StepResult;
+}
 
 namespace hybridnav::learning {
 
@@ -71,7 +76,10 @@ struct NavEnvConfig {
   double waypoint_switch_radius = 0.6;   ///< PathWaypoints (m)
   double corruption_probability = 0.0;   ///< episodes with a damaged sensor
   std::vector<std::string> corruptions;  ///< specs drawn uniformly for those episodes
-  std::uint64_t scene_seed = 1;          ///< seed of the generated layouts (eval: another)
+  /// \brief Dead beams reach the policy as the ranges of a ScanMemory of the episode's own
+  /// earlier scans (what a robot without a map can know), instead of as 0.
+  bool fill_dead_from_memory = false;
+  std::uint64_t scene_seed = 1;  ///< seed of the generated layouts (eval: another)
   void validate() const;
 };
 
@@ -103,6 +111,7 @@ class NavEnv final : public Environment {
   void buildPools();
   double remainingDistance() const;
   void recordOutcome(bool success);
+  Eigen::VectorXf observe(const world::StepResult& st);
 
   NavEnvConfig config_;
   std::vector<std::vector<std::unique_ptr<Pooled>>> pools_;  // per stage
@@ -116,6 +125,8 @@ class NavEnv final : public Environment {
   double last_distance_ = 0.0;
   int steps_ = 0;
   bool corrupted_ = false;
+  std::optional<mapping::ScanMemory> memory_;  // fill_dead_from_memory
+  std::vector<float> filled_;
 };
 
 /// \brief Parses the `env:` block of a training config (type: navigation) into a config.
