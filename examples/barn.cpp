@@ -10,7 +10,19 @@
 
 int main(int argc, char** argv) try {
   using namespace hybridnav;
-  const int index = argc > 1 ? std::stoi(argv[1]) : 0;
+  int index = 0;
+  if (argc > 1) {
+    std::size_t used = 0;
+    try {
+      index = std::stoi(argv[1], &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || argv[1][used] != '\0' || index < 0 || index > 299) {
+      std::cerr << "barn: INDEX must be a BARN world number 0-299, got '" << argv[1] << "'\n";
+      return 2;
+    }
+  }
   const std::filesystem::path dir = argc > 2 ? argv[2] : HYBRIDNAV_SHARED_DATA_DIR "/barn";
   const world::Scene scene = world::loadBarnScene(dir, index);
   learning::Td3Controller td3 = examples::shippedController(scene);

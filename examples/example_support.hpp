@@ -23,10 +23,11 @@ inline std::filesystem::path dataDir() {
   return HYBRIDNAV_EXAMPLES_DATA_DIR;
 }
 
-/// \brief The shipped TD3 local policy as a controller for this scene's LiDAR.
+/// \brief The shipped TD3 local policy (the clean-trained one of the pair, the navigation
+/// default) as a controller for this scene's LiDAR.
 inline learning::Td3Controller shippedController(const world::Scene& scene) {
   const learning::LoadedPolicy policy =
-      learning::loadPolicy(dataDir() / "policies" / "td3_local.safetensors");
+      learning::loadPolicy(dataDir() / "policies" / "td3_clean.safetensors");
   const learning::NavSpec spec = learning::NavSpec::fromJson(policy.spec_json);
   spec.requireSensor(scene.lidar);
   return learning::Td3Controller(policy.actor, spec);

@@ -151,6 +151,10 @@ int runNavigate(int argc, char** argv) {
       .option("corruption", "sensor corruption spec, e.g. sectors:fraction=25%,k=2")
       .flag("raw-scan",
             "hand damaged beams to the controller as 0 (default: filled from the robot's map)")
+      .option("spacing", "waypoint spacing along the path in m (default: 1.5 for td3, else 0.5)")
+      .option("switch-radius",
+              "a waypoint this close counts as reached, m (default: 0.6 for td3, else 0.4)")
+      .option("margin", "planned paths keep the robot radius plus this free, m", "0.15")
       .option("runs", "runs per scene (generated scenes: a new layout per run)", "1")
       .option("seed", "seed of the first run", "1")
       .option("png", "picture of the first run")
@@ -177,6 +181,13 @@ int runNavigate(int argc, char** argv) {
   const std::vector<RunScene> scenes = runScenes(args, runs, seed);
 
   ControllerFactory make_controller(args.get("controller"), args.get("policy"));
+  planning::WaypointConfig waypoints = make_controller.waypoints();
+  if (args.has("spacing")) waypoints.spacing = args.getDouble("spacing");
+  if (args.has("switch-radius")) waypoints.switch_radius = args.getDouble("switch-radius");
+  if (!(waypoints.spacing > 0.0) || !(waypoints.switch_radius > 0.0))
+    throw UsageError("--spacing and --switch-radius must be positive");
+  const double margin = args.getDouble("margin");
+  if (!(margin >= 0.0)) throw UsageError("--margin must be >= 0, got " + args.get("margin"));
   std::vector<bench::RunRow> rows;
   Progress progress("navigate", static_cast<long>(scenes.size()), "runs");
   for (std::size_t k = 0; k < scenes.size(); ++k) {
@@ -194,7 +205,8 @@ int runNavigate(int argc, char** argv) {
     nav_config.map_mode =
         map_mode == "known" ? planning::MapMode::Known : planning::MapMode::Unknown;
     nav_config.use_global_plan = make_controller.usesGlobalPlan();
-    nav_config.waypoints = make_controller.waypoints();
+    nav_config.waypoints = waypoints;
+    nav_config.clearance_margin = margin;
     nav_config.fill_dead_beams = !args.has("raw-scan");
     planning::Navigator navigator(*planner, *controller, nav_config);
     const planning::NavigationResult result = navigator.run(sim, scenes[k].sim_seed);

@@ -15,8 +15,10 @@ namespace hybridnav::cli {
 /// \brief The local controllers the command line offers, by name.
 std::string controllerNames();
 
-/// \brief The policy the td3 controllers use when --policy is not given.
-inline constexpr const char* kShippedPolicy = "data/policies/td3_local.safetensors";
+/// \brief The policy the td3 controllers use when --policy is not given: the clean-trained one
+/// of the shipped pair, ahead in every navigation measure (the navigator fills dead beams
+/// from its map, so damage reaches it only with --raw-scan).
+inline constexpr const char* kShippedPolicy = "data/policies/td3_clean.safetensors";
 
 /// \brief Builds the named controller for each scene (the policy file is read once).
 class ControllerFactory {
