@@ -285,6 +285,38 @@ StepResult NavEnv::step(const Eigen::Ref<const Eigen::VectorXf>& action) {
   return out;
 }
 
+std::string NavEnv::persistentState() const {
+  std::string state = std::to_string(stage_) + ":";
+  for (std::uint8_t r : recent_) state += r ? '1' : '0';
+  return state;
+}
+
+void NavEnv::restorePersistentState(const std::string& state) {
+  if (state.empty()) {  // a checkpoint from before the curriculum was saved: the start
+    stage_ = config_.start_stage;
+    recent_.clear();
+    return;
+  }
+  const std::size_t colon = state.find(':');
+  int stage = -1;
+  try {
+    std::size_t used = 0;
+    stage = std::stoi(state.substr(0, colon), &used);
+    if (used != colon) stage = -1;
+  } catch (const std::exception&) {
+    stage = -1;
+  }
+  const std::string outcomes = colon == std::string::npos ? "" : state.substr(colon + 1);
+  if (colon == std::string::npos || stage < 0 || stage >= static_cast<int>(config_.stages.size()) ||
+      outcomes.find_first_not_of("01") != std::string::npos ||
+      static_cast<int>(outcomes.size()) > config_.advance_window)
+    throw InputError("navigation env: bad curriculum state '" + state.substr(0, 40) + "' for " +
+                     std::to_string(config_.stages.size()) + " stages");
+  stage_ = stage;
+  recent_.assign(outcomes.begin(), outcomes.end());
+  for (auto& r : recent_) r = r == '1' ? 1 : 0;
+}
+
 void NavEnv::recordOutcome(bool success) {
   recent_.push_back(success);
   if (static_cast<int>(recent_.size()) > config_.advance_window) recent_.erase(recent_.begin());

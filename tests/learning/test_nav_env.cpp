@@ -45,6 +45,22 @@ stages:
 )";
 }
 
+/// The room with a second stage of goals 4-5 m away; five successes in a row move it on.
+std::string twoStageYaml() {
+  std::string yaml = roomEnvYaml();
+  yaml.replace(yaml.find("stages:"), 7,
+               "curriculum: {advance_success_rate: 0.8, window: 5}\nstages:");
+  yaml += R"(  - goal_min_distance: 4.0
+    goal_max_distance: 5.0
+    scenes:
+      - generator: {type: random, seed: 3, width: 8, height: 8, resolution: 0.05, boxes: 0,
+                    circles: 0, min_start_goal_distance: 3}
+        robot: {footprint: circle, radius: 0.2}
+        lidar: {beams: 36, fov_deg: 360, min_range: 0.1, max_range: 6.0}
+)";
+  return yaml;
+}
+
 }  // namespace
 
 TEST(ObservationBuilder, BinsAreTheNormalisedMinimumPerBin) {
@@ -219,17 +235,7 @@ TEST(Td3Controller, RejectsAnActorOfTheWrongSize) {
 
 TEST(NavEnv, CurriculumAdvancesOnTheRunningSuccessRate) {
   // Stage 0: goals 2-3 m; stage 1: goals 4-5 m. Five successes in a row move it on.
-  std::string yaml = roomEnvYaml();
-  yaml.replace(yaml.find("stages:"), 7,
-               "curriculum: {advance_success_rate: 0.8, window: 5}\nstages:");
-  yaml += R"(  - goal_min_distance: 4.0
-    goal_max_distance: 5.0
-    scenes:
-      - generator: {type: random, seed: 3, width: 8, height: 8, resolution: 0.05, boxes: 0,
-                    circles: 0, min_start_goal_distance: 3}
-        robot: {footprint: circle, radius: 0.2}
-        lidar: {beams: 36, fov_deg: 360, min_range: 0.1, max_range: 6.0}
-)";
+  const std::string yaml = twoStageYaml();
   auto env = learning::makeEnvironment(yaml, test::sourcePath("data/configs"));
   auto& nav = dynamic_cast<learning::NavEnv&>(*env.train);
   EXPECT_EQ(dynamic_cast<learning::NavEnv&>(*env.eval).stage(), 1);  // evaluation: the last stage
@@ -252,4 +258,21 @@ TEST(NavEnv, CurriculumAdvancesOnTheRunningSuccessRate) {
   nav.reset(999);
   const double d = world::distance(nav.pose().position(), nav.goal().position());
   EXPECT_GE(d, 4.0 - 0.05);
+}
+
+TEST(NavEnv, CurriculumStateRoundTripsForExactResume) {
+  auto a = learning::makeEnvironment(twoStageYaml(), test::sourcePath("data/configs"));
+  auto b = learning::makeEnvironment(twoStageYaml(), test::sourcePath("data/configs"));
+  auto& nav = dynamic_cast<learning::NavEnv&>(*a.train);
+  EXPECT_EQ(nav.persistentState(), "0:");
+  nav.restorePersistentState("1:01");
+  EXPECT_EQ(nav.stage(), 1);
+  EXPECT_EQ(nav.persistentState(), "1:01");
+  b.train->restorePersistentState(nav.persistentState());
+  EXPECT_EQ(nav.reset(7), b.train->reset(7));  // the same episode of the same stage
+  EXPECT_GE(world::distance(nav.pose().position(), nav.goal().position()), 4.0 - 0.05);
+  nav.restorePersistentState("");  // checkpoints without a curriculum state: the start
+  EXPECT_EQ(nav.stage(), 0);
+  for (const char* bad : {"2:", "x:1", "0:012", "0:111111", "1"})
+    EXPECT_THROW(nav.restorePersistentState(bad), world::InputError) << bad;
 }

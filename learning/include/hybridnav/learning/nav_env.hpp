@@ -99,6 +99,10 @@ class NavEnv final : public Environment {
   Eigen::VectorXf reset(std::uint64_t seed) override;
   StepResult step(const Eigen::Ref<const Eigen::VectorXf>& action) override;
 
+  /// \brief The curriculum: stage and the outcomes of its recent episodes ("" = the start).
+  std::string persistentState() const override;
+  void restorePersistentState(const std::string& state) override;
+
   const NavEnvConfig& config() const { return config_; }
   int stage() const { return stage_; }
   /// \brief Whether the current episode's sensor is damaged.
