@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <variant>
 
 #include "commands.hpp"
@@ -27,36 +26,10 @@ struct RunScene {
   std::uint64_t sim_seed = 0;
 };
 
-std::vector<int> parseWorlds(const std::string& spec) {
-  std::vector<int> out;
-  if (spec == "test" || spec == "all") {
-    for (int k = 0; k < 300; ++k)
-      if (spec == "all" || k % 6 == 0) out.push_back(k);
-    return out;
-  }
-  std::stringstream s(spec);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    std::size_t used = 0;
-    int v = -1;
-    try {
-      v = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || v < 0 || v >= 300)
-      throw UsageError("--worlds: '" + item +
-                       "' is not a BARN world index 0-299 (or use test|all)");
-    out.push_back(v);
-  }
-  if (out.empty()) throw UsageError("--worlds is empty");
-  return out;
-}
-
 std::vector<RunScene> runScenes(const Args& args, long runs, std::uint64_t seed) {
   std::vector<RunScene> out;
   if (args.has("barn")) {
-    for (int w : parseWorlds(args.get("worlds")))
+    for (int w : world::parseBarnWorlds(args.get("worlds"), "--worlds"))
       for (long r = 0; r < runs; ++r)
         out.push_back(
             {world::loadBarnScene(args.get("barn"), w), seed + static_cast<std::uint64_t>(r)});
@@ -140,7 +113,7 @@ int runNavigate(int argc, char** argv) {
   Args args;
   args.option("scene", "scene YAML")
       .option("barn", "BARN dataset folder (instead of --scene)")
-      .option("worlds", "BARN worlds: test (index % 6 == 0), all, or N,M,...", "test")
+      .option("worlds", "BARN worlds: test (index % 6 == 0), train, all, or N,M,A-B", "test")
       .option("controller", "local controller: " + controllerNames(), "td3")
       .option("policy",
               std::string("trained policy (safetensors) for the td3 controllers (default ") +

@@ -195,36 +195,6 @@ ScenarioSet loadMovingAiScenarios(const std::filesystem::path& map_file,
   return set;
 }
 
-std::vector<int> parseBarnWorlds(std::string_view spec, std::string_view field) {
-  std::vector<int> out;
-  if (spec == "test") {
-    for (int k = 0; k < 300; k += 6) out.push_back(k);
-    return out;
-  }
-  if (spec == "all") {
-    for (int k = 0; k < 300; ++k) out.push_back(k);
-    return out;
-  }
-  std::size_t start = 0;
-  while (start <= spec.size()) {
-    const std::size_t comma = std::min(spec.find(',', start), spec.size());
-    const std::string_view item = spec.substr(start, comma - start);
-    const auto dash = item.find('-');
-    if (dash == std::string_view::npos) {
-      out.push_back(parseNonNegative(item, field, spec));
-    } else {
-      const int a = parseNonNegative(item.substr(0, dash), field, spec);
-      const int b = parseNonNegative(item.substr(dash + 1), field, spec);
-      if (a > b) throw InputError(std::string(field) + ": empty range '" + std::string(item) + "'");
-      for (int k = a; k <= b; ++k) out.push_back(k);
-    }
-    start = comma + 1;
-  }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
-}
-
 ScenarioSet loadBarnScenarios(const std::filesystem::path& barn_dir, const std::vector<int>& worlds,
                               double robot_radius) {
   if (!(robot_radius > 0.0) || !std::isfinite(robot_radius))

@@ -7,6 +7,7 @@
 
 #include "hybridnav/learning/nav_env.hpp"
 #include "hybridnav/learning/pendulum.hpp"
+#include "hybridnav/world/barn.hpp"
 #include "hybridnav/world/corruption.hpp"
 #include "hybridnav/world/error.hpp"
 
@@ -41,16 +42,29 @@ void read(const YAML::Node& node, const char* key, T& out, const std::string& wh
   }
 }
 
-world::LoadedScene sceneEntry(const YAML::Node& node, const std::filesystem::path& base,
-                              const std::string& where) {
+/// One entry of a stage's scene list: {file: F}, {barn: DIR, worlds: SPEC} (several scenes)
+/// or an inline scene.
+std::vector<world::LoadedScene> sceneEntry(const YAML::Node& node,
+                                           const std::filesystem::path& base,
+                                           const std::string& where) {
   if (node.IsMap() && node["file"] && node.size() == 1) {
     std::filesystem::path p = node["file"].as<std::string>();
     if (p.is_relative()) p = base / p;
-    return world::loadSceneFile(p);
+    return {world::loadSceneFile(p)};
+  }
+  if (node.IsMap() && node["barn"]) {
+    requireKeys(node, where, {"barn", "worlds"});
+    std::filesystem::path dir = node["barn"].as<std::string>();
+    if (dir.is_relative()) dir = base / dir;
+    const std::string spec = node["worlds"] ? node["worlds"].as<std::string>() : "train";
+    std::vector<world::LoadedScene> out;
+    for (int w : world::parseBarnWorlds(spec, where + ".worlds"))
+      out.push_back({world::loadBarnScene(dir, w), world::MapFileSource{dir}});
+    return out;
   }
   YAML::Emitter e;
   e << node;
-  return world::parseScene(e.c_str(), base / (where + ".yaml"));
+  return {world::parseScene(e.c_str(), base / (where + ".yaml"))};
 }
 
 NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) {
@@ -143,7 +157,8 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
     const YAML::Node scenes = stages[k]["scenes"];
     if (!scenes || !scenes.IsSequence()) throw InputError(where + ".scenes must be a list");
     for (std::size_t j = 0; j < scenes.size(); ++j)
-      s.scenes.push_back(sceneEntry(scenes[j], base, where + ".scenes[" + std::to_string(j) + "]"));
+      for (auto& scene : sceneEntry(scenes[j], base, where + ".scenes[" + std::to_string(j) + "]"))
+        s.scenes.push_back(std::move(scene));
     c.stages.push_back(std::move(s));
   }
   // The policy's sensor is the first scene's; every other scene must match it.

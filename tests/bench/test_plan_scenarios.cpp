@@ -157,7 +157,10 @@ TEST(PlanScenarios, BarnWorldLists) {
   EXPECT_EQ(test_split.back(), 294);
   EXPECT_EQ(bench::parseBarnWorlds("all").size(), 300u);
   EXPECT_EQ(bench::parseBarnWorlds("12,3-5,4"), (std::vector<int>{3, 4, 5, 12}));
-  for (const char* bad : {"", "1,,2", "a", "5-3", "-1", "1-"})
+  const auto train = bench::parseBarnWorlds("train");  // the other 250, never a test world
+  ASSERT_EQ(train.size(), 250u);
+  for (int k : train) EXPECT_NE(k % 6, 0);
+  for (const char* bad : {"", "1,,2", "a", "5-3", "-1", "1-", "300", "299-300"})
     test::expectInputError([&] { bench::parseBarnWorlds(bad, "--worlds"); }, {"--worlds"});
 }
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 
 #include "hybridnav/learning/env_registry.hpp"
@@ -275,4 +276,27 @@ TEST(NavEnv, CurriculumStateRoundTripsForExactResume) {
   EXPECT_EQ(nav.stage(), 0);
   for (const char* bad : {"2:", "x:1", "0:012", "0:111111", "1"})
     EXPECT_THROW(nav.restorePersistentState(bad), world::InputError) << bad;
+}
+
+TEST(NavEnv, BarnWorldsAsTrainingScenes) {
+  const auto barn = test::sharedData("barn");
+  if (!std::filesystem::exists(barn)) GTEST_SKIP() << "no shared data at " << barn;
+  const std::string yaml = R"(type: navigation
+observation: {bins: 20, frames: 1, damaged: mask}
+stages:
+  - goal_min_distance: 1.0
+    goal_max_distance: 3.0
+    scenes:
+      - barn: )" + barn.string() +
+                           R"(
+        worlds: 1-3,7
+)";
+  auto env = learning::makeEnvironment(yaml, ".");
+  const auto& nav = dynamic_cast<learning::NavEnv&>(*env.train);
+  ASSERT_EQ(nav.config().stages.front().scenes.size(), 4u);
+  EXPECT_EQ(nav.config().stages.front().scenes[3].scene.name, "barn_7");
+  env.train->reset(1);
+  EXPECT_THROW(
+      learning::makeEnvironment(std::string(yaml).replace(yaml.find("1-3,7"), 5, "299-300"), "."),
+      world::InputError);
 }

@@ -3,6 +3,7 @@
 #include "hybridnav/world/barn.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -199,6 +200,42 @@ Scene barnScene(const BarnWorld& world, const BarnSceneConfig& config) {
 Scene loadBarnScene(const std::filesystem::path& barn_dir, int index,
                     const BarnSceneConfig& config) {
   return barnScene(loadBarnWorld(barn_dir, index), config);
+}
+
+std::vector<int> parseBarnWorlds(std::string_view spec, std::string_view field) {
+  std::vector<int> out;
+  if (spec == "test" || spec == "train" || spec == "all") {
+    for (int k = 0; k < kBarnWorlds; ++k)
+      if (spec == "all" || (k % 6 == 0) == (spec == "test")) out.push_back(k);
+    return out;
+  }
+  auto number = [&](std::string_view text) {
+    int v = -1;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < 0 ||
+        v >= kBarnWorlds)
+      throw InputError(std::string(field) + ": expected a BARN world 0-" +
+                       std::to_string(kBarnWorlds - 1) + " (or test, train, all), got '" +
+                       std::string(text) + "' in '" + std::string(spec) + "'");
+    return v;
+  };
+  std::size_t start = 0;
+  while (start <= spec.size()) {
+    const std::size_t comma = std::min(spec.find(',', start), spec.size());
+    const std::string_view item = spec.substr(start, comma - start);
+    const auto dash = item.find('-');
+    if (dash == std::string_view::npos) {
+      out.push_back(number(item));
+    } else {
+      const int a = number(item.substr(0, dash)), b = number(item.substr(dash + 1));
+      if (a > b) throw InputError(std::string(field) + ": empty range '" + std::string(item) + "'");
+      for (int k = a; k <= b; ++k) out.push_back(k);
+    }
+    start = comma + 1;
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 }  // namespace hybridnav::world

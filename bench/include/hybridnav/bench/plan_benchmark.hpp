@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hybridnav/planning/global_planner.hpp"
+#include "hybridnav/world/barn.hpp"
 #include "hybridnav/world/collision.hpp"
 #include "hybridnav/world/geometry.hpp"
 #include "hybridnav/world/occupancy_grid.hpp"
@@ -99,9 +100,8 @@ ScenarioSet loadMovingAiScenarios(const std::filesystem::path& map_file,
                                   const std::filesystem::path& scen_file,
                                   const MovingAiSelection& selection = {});
 
-/// \brief BARN world indices from "test" (index % 6 == 0: 0, 6, ..., 294), "all" (0..299)
-/// or a list "N,M,..." with ranges "A-B". Throws InputError naming `field` on anything else.
-std::vector<int> parseBarnWorlds(std::string_view spec, std::string_view field = "worlds");
+/// \brief BARN world indices (world::parseBarnWorlds).
+using world::parseBarnWorlds;
 
 /// \brief BARN worlds (world::loadBarnScene with its default 0.05 m grid): the planners get the
 /// rasterised grid, paths are swept against the exact cylinders and walls (a free grid of the

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string_view>
 #include <vector>
 
 #include "hybridnav/world/geometry.hpp"
@@ -79,6 +80,14 @@ OccupancyGrid loadBarnGrid(const std::filesystem::path& npy_path);
 /// The grid covers x in [-4.5 - side_margin, side_margin], y in [0, goal.y + goal_margin];
 /// beyond the obstacle field (y > 9.6 m) the world is open, as in Gazebo.
 Scene barnScene(const BarnWorld& world, const BarnSceneConfig& config = {});
+
+/// \brief Number of worlds in the BARN dataset (indices 0..299).
+inline constexpr int kBarnWorlds = 300;
+
+/// \brief BARN world indices from "test" (index % 6 == 0: 0, 6, ..., 294), "train" (the other
+/// 250), "all" (0..299) or a list "N,M,..." with ranges "A-B", sorted and unique. Throws
+/// InputError naming `field` on anything else or an index above 299.
+std::vector<int> parseBarnWorlds(std::string_view spec, std::string_view field = "worlds");
 
 /// \brief loadBarnWorld followed by barnScene.
 Scene loadBarnScene(const std::filesystem::path& barn_dir, int index,
