@@ -91,6 +91,10 @@ if "$hn" navigate --scene "$scene" --controller pure-pursuit --json --trajectory
 else
   bad "navigate: $(cat "$tmp/err")"
 fi
+expect_bad_input missing-policy navigate --scene "$scene" --policy "$tmp/none.safetensors"
+sed 's/beams: 360/beams: 180/' "$src/data/scenes/office_01.yaml" >"$tmp/office_180.yaml"
+expect_bad_input lidar-mismatch navigate --scene "$tmp/office_180.yaml" \
+  --policy "$src/data/policies/td3_clean.safetensors"
 expect_bad_input unknown-controller navigate --scene "$scene" --controller teleport
 expect_bad_input unknown-planner navigate --scene "$scene" --planner warp
 # --- explore an unknown office floor for a minute of simulated time
