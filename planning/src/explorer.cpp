@@ -1,7 +1,9 @@
 #include "hybridnav/planning/explorer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <string>
 
@@ -134,105 +136,120 @@ double exploredFraction(const OccupancyGrid& belief, const OccupancyGrid& truth,
   return static_cast<double>(known) / static_cast<double>(total);
 }
 
+namespace {
+
+/// The next leg's goal on the current belief, or none (`skipped` tells whether frontiers were
+/// left out because an earlier leg failed to see them).
+struct GoalChoice {
+  std::optional<ExplorationLeg> leg;
+  bool skipped = false;
+};
+
+GoalChoice chooseGoal(const OccupancyGrid& belief, Vec2 robot, const std::vector<Vec2>& failed,
+                      const ExplorationConfig& config, double radius) {
+  const mapping::DistanceMap distance(belief);
+  const std::vector<double> cost = wavefront(belief, distance, robot, radius);
+  const double res = belief.resolution();
+  const int reach = static_cast<int>(std::ceil(config.approach_radius / res));
+
+  // The reachable cell with `clearance` of room nearest `target`, within approach_radius and
+  // in line of sight of it (a frontier in a narrow door is looked through, not driven into).
+  const auto approach = [&](const world::CellIndex& target,
+                            double clearance) -> std::optional<std::pair<Vec2, double>> {
+    const Vec2 t = belief.cellCenter(target);
+    std::optional<std::pair<Vec2, double>> goal;
+    double to_target = kInf;
+    for (int j = target.j - reach; j <= target.j + reach; ++j)
+      for (int i = target.i - reach; i <= target.i + reach; ++i) {
+        if (!belief.inBounds(i, j)) continue;
+        const double route = cost[belief.index(i, j)];
+        const Vec2 p = belief.cellCenter(i, j);
+        const double d = world::distance(p, t);
+        if (!std::isfinite(route) || d > config.approach_radius || d >= to_target ||
+            distance.cellDistance(i, j) - 0.5 * res < clearance || !lineOfSight(belief, p, t))
+          continue;
+        to_target = d;
+        goal.emplace(p, route);
+      }
+    return goal;
+  };
+
+  // Per frontier, two targets: its most central cell and its cell nearest by route.
+  struct Targets {
+    std::size_t size;
+    const world::CellIndex* central;
+    const world::CellIndex* nearest;
+  };
+  const std::vector<mapping::Frontier> frontiers =
+      mapping::findFrontiers(belief, config.min_frontier_cells);
+  std::vector<Targets> targets;
+  for (const mapping::Frontier& f : frontiers) {
+    Targets t{f.size(), &f.cells.front(), nullptr};
+    double to_centroid = kInf, nearest_cost = kInf;
+    for (const world::CellIndex& c : f.cells) {
+      if (const double d = world::distance(belief.cellCenter(c), f.centroid); d < to_centroid) {
+        to_centroid = d;
+        t.central = &c;
+      }
+      if (const double r = cost[belief.index(c.i, c.j)]; r < nearest_cost) {
+        nearest_cost = r;
+        t.nearest = &c;
+      }
+    }
+    targets.push_back(t);
+  }
+
+  // Passes from the most to the least comfortable (central target with room, then with bare
+  // room, then the nearest cell likewise); the first pass that finds any goal decides, by
+  // the shortest route.
+  GoalChoice out;
+  const double roomy = radius + config.goal_clearance_margin, tight = radius + kTightMargin;
+  for (int pass = 0; pass < 4 && !out.leg; ++pass) {
+    const double clearance = pass % 2 == 0 ? roomy : tight;
+    for (const Targets& f : targets) {
+      const world::CellIndex* target = pass < 2 ? f.central : f.nearest;
+      if (!target) continue;
+      const Vec2 t = belief.cellCenter(*target);
+      if (std::any_of(failed.begin(), failed.end(), [&](const Vec2& q) {
+            return world::distance(t, q) < config.revisit_radius;
+          })) {
+        out.skipped = true;
+        continue;
+      }
+      const auto goal = approach(*target, clearance);
+      if (goal && (!out.leg || goal->second < out.leg->path_distance)) {
+        out.leg.emplace();
+        out.leg->goal = goal->first;
+        out.leg->target = t;
+        out.leg->frontier_cells = f.size;
+        out.leg->path_distance = goal->second;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 ExplorationResult explore(GlobalPlanner& planner, LocalController& controller,
                           world::Simulator& sim, ExplorationConfig config, std::uint64_t seed) {
   config.navigator.map_mode = MapMode::Unknown;
   config.validate();
   const double radius = sim.scene().robot.footprint.boundingRadius();
-  const double keep = radius + config.goal_clearance_margin;
   NavigationSession session(planner, controller, config.navigator, sim, seed);
   const Vec2 start = session.state().pose.position();
 
   ExplorationResult out;
   std::vector<Vec2> failed;  // targets whose leg ended without seeing them
   while (!session.episodeOver() && static_cast<int>(out.legs.size()) < config.max_goals) {
-    const OccupancyGrid& belief = session.belief()->grid();
-    const mapping::DistanceMap distance(belief);
-    const std::vector<double> cost =
-        wavefront(belief, distance, session.state().pose.position(), radius);
-
-    // The nearest frontier by route. Its target is the frontier cell closest to its centroid;
-    // the goal is the reachable cell with room for the robot nearest that target, within
-    // approach_radius and in line of sight of it (so a frontier in a narrow door is
-    // looked through from the corridor rather than driven into).
-    ExplorationLeg leg;
-    double best = kInf;
-    const double res = belief.resolution();
-    const int reach = static_cast<int>(std::ceil(config.approach_radius / res));
-    // The goal nearest target t with `clearance` of room, within approach_radius and in sight.
-    const auto approach = [&](const world::CellIndex& target,
-                              double clearance) -> std::optional<std::pair<Vec2, double>> {
-      const Vec2 t = belief.cellCenter(target);
-      std::optional<std::pair<Vec2, double>> goal;
-      double to_target = kInf;
-      for (int j = target.j - reach; j <= target.j + reach; ++j)
-        for (int i = target.i - reach; i <= target.i + reach; ++i) {
-          if (!belief.inBounds(i, j)) continue;
-          const double route = cost[belief.index(i, j)];
-          const Vec2 p = belief.cellCenter(i, j);
-          const double d = world::distance(p, t);
-          if (!std::isfinite(route) || d > config.approach_radius || d >= to_target ||
-              distance.cellDistance(i, j) - 0.5 * res < clearance || !lineOfSight(belief, p, t))
-            continue;
-          to_target = d;
-          goal.emplace(p, route);
-        }
-      return goal;
-    };
-    // Per frontier, two targets: its most central cell and its cell nearest by route.
-    struct Targets {
-      std::size_t size;
-      const world::CellIndex* central;
-      const world::CellIndex* nearest;
-    };
-    const std::vector<mapping::Frontier> frontiers =
-        mapping::findFrontiers(belief, config.min_frontier_cells);
-    std::vector<Targets> targets;
-    for (const mapping::Frontier& f : frontiers) {
-      Targets t{f.size(), &f.cells.front(), nullptr};
-      double to_centroid = kInf, nearest_cost = kInf;
-      for (const world::CellIndex& c : f.cells) {
-        if (const double d = world::distance(belief.cellCenter(c), f.centroid); d < to_centroid) {
-          to_centroid = d;
-          t.central = &c;
-        }
-        if (const double r = cost[belief.index(c.i, c.j)]; r < nearest_cost) {
-          nearest_cost = r;
-          t.nearest = &c;
-        }
-      }
-      targets.push_back(t);
-    }
-    // Passes from the most to the least comfortable; the first that finds any goal decides,
-    // by the shortest route.
-    bool skipped = false;
-    for (int pass = 0; pass < 4 && !std::isfinite(best); ++pass) {
-      const double clearance = pass % 2 == 0 ? keep : radius + kTightMargin;
-      for (const Targets& f : targets) {
-        const world::CellIndex* target = pass < 2 ? f.central : f.nearest;
-        if (!target) continue;
-        const Vec2 t = belief.cellCenter(*target);
-        bool failed_before = false;
-        for (const Vec2& q : failed)
-          failed_before = failed_before || world::distance(t, q) < config.revisit_radius;
-        if (failed_before) {
-          skipped = true;
-          continue;
-        }
-        const auto goal = approach(*target, clearance);
-        if (goal && goal->second < best) {
-          best = goal->second;
-          leg.goal = goal->first;
-          leg.target = t;
-          leg.frontier_cells = f.size;
-          leg.path_distance = goal->second;
-        }
-      }
-    }
-    if (!std::isfinite(best)) {
-      out.complete = !skipped;
+    GoalChoice choice = chooseGoal(session.belief()->grid(), session.state().pose.position(),
+                                   failed, config, radius);
+    if (!choice.leg) {
+      out.complete = !choice.skipped;
       break;
     }
+    ExplorationLeg& leg = *choice.leg;
+    // The leg ends once the target's surroundings are seen (checked when the belief changed).
     std::uint64_t version = session.belief()->version();
     const auto seen = [&] {
       if (session.belief()->version() == version) return false;
