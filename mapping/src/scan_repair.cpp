@@ -9,9 +9,8 @@
 namespace hybridnav::mapping {
 
 double castGridRay(const world::OccupancyGrid& map, world::Vec2 origin, double angle,
-                   double max_range, bool outside_blocks) {
-  const world::CellState outside =
-      outside_blocks ? world::CellState::Occupied : world::CellState::Free;
+                   double max_range) {
+  constexpr world::CellState outside = world::CellState::Free;  // as the LiDAR sees it
   const double res = map.resolution();
   const world::Vec2 o = map.origin();
   const double dx = std::cos(angle), dy = std::sin(angle);
@@ -43,8 +42,7 @@ double castGridRay(const world::OccupancyGrid& map, world::Vec2 origin, double a
 }
 
 std::size_t fillDeadBeams(const world::OccupancyGrid& map, const world::Pose2D& robot_pose,
-                          const world::LidarSpec& spec, std::span<float> ranges,
-                          bool outside_blocks) {
+                          const world::LidarSpec& spec, std::span<float> ranges) {
   if (static_cast<int>(ranges.size()) != spec.beams)
     throw world::InputError("fillDeadBeams: " + std::to_string(ranges.size()) + " ranges for a " +
                             std::to_string(spec.beams) + "-beam LiDAR");
@@ -54,8 +52,7 @@ std::size_t fillDeadBeams(const world::OccupancyGrid& map, const world::Pose2D& 
   for (int k = 0; k < spec.beams; ++k) {
     float& r = ranges[static_cast<std::size_t>(k)];
     if (r != 0.0f) continue;
-    const double d =
-        castGridRay(map, origin, heading + spec.beamAngle(k), spec.max_range, outside_blocks);
+    const double d = castGridRay(map, origin, heading + spec.beamAngle(k), spec.max_range);
     r = static_cast<float>(std::clamp(d, spec.min_range, spec.max_range));
     ++filled;
   }

@@ -47,6 +47,9 @@ TEST(ScanRepair, DeadBeamsGetTheRangesTheExactLidarMeasuresOnTheSameMap) {
     for (int i = 1; i < 99; ++i) unknown.set(i, j, world::CellState::Unknown);
   EXPECT_NEAR(mapping::castGridRay(unknown, {2.5, 2.0}, 0.0, 10.0), 2.45, 1e-9);
   EXPECT_EQ(mapping::castGridRay(unknown, {2.5, 2.0}, 0.0, 1.0), 1.0);
+  // Beyond the map's edge is open space, as for the LiDAR.
+  const world::OccupancyGrid open(20, 20, 0.1);
+  EXPECT_EQ(mapping::castGridRay(open, {1.0, 1.0}, 0.3, 6.0), 6.0);
   std::vector<float> wrong(10, 0.0f);
   EXPECT_THROW(mapping::fillDeadBeams(*grid, pose, spec, wrong), world::InputError);
 }

@@ -14,24 +14,22 @@ namespace hybridnav::mapping {
 ///
 /// Each dead beam is cast through `map` from the sensor pose (robot pose with the spec's
 /// mount) with an exact cell walk (Amanatides & Woo 1987): the range is the distance to the
-/// first occupied cell (or to the edge of the map when `outside_blocks`), clamped to
-/// [min_range, max_range]; unknown cells let the beam through. Live beams are left alone. Returns
-/// how many beams were filled. This is how the hybrid lets its map stand in for a broken sensor
-/// sector: with the known map, or the belief built so far while driving.
+/// first occupied cell, clamped to [min_range, max_range]; unknown cells and the space
+/// outside the map let the beam through (the LiDAR's convention). Live beams are left alone.
+/// Returns how many beams were filled. This is how the hybrid lets its map stand in for a broken
+/// sensor sector: with the known map, or the belief built so far while driving.
 std::size_t fillDeadBeams(const world::OccupancyGrid& map, const world::Pose2D& robot_pose,
-                          const world::LidarSpec& spec, std::span<float> ranges,
-                          bool outside_blocks = true);
+                          const world::LidarSpec& spec, std::span<float> ranges);
 
 /// \brief The range along one ray through the map (m), as fillDeadBeams casts it.
 double castGridRay(const world::OccupancyGrid& map, world::Vec2 origin, double angle,
-                   double max_range, bool outside_blocks = true);
+                   double max_range);
 
 /// \brief What the robot's own scans have shown so far, to fill its dead beams without a map.
 ///
 /// A grid over a fixed window in which the end point of every live beam short of max_range
 /// (nudged half a cell into the obstacle) is marked occupied; fill() casts the dead beams of
-/// a later scan through it (fillDeadBeams; the window's edge is not an obstacle). Obstacles
-/// never seen read as max_range. Static
+/// a later scan through it (fillDeadBeams). Obstacles never seen read as max_range. Static
 /// worlds only: nothing is ever cleared except by clear().
 class ScanMemory {
  public:
@@ -42,7 +40,7 @@ class ScanMemory {
               std::span<const float> ranges);
   std::size_t fill(const world::Pose2D& robot_pose, const world::LidarSpec& spec,
                    std::span<float> ranges) const {
-    return fillDeadBeams(grid_, robot_pose, spec, ranges, /*outside_blocks=*/false);
+    return fillDeadBeams(grid_, robot_pose, spec, ranges);
   }
   const world::OccupancyGrid& grid() const { return grid_; }
 
