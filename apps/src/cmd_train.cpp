@@ -209,10 +209,8 @@ int runEval(int argc, char** argv) {
   if (args.has("help")) {
     std::cout << "usage: hybridnav eval --policy P --config FILE [--episodes N] [--seed S] "
                  "[--corruption SPEC] [--fill none|memory] [--json]\n\nRuns the policy's "
-                 "deterministic action on the "
-                 "evaluation "
-                 "environment of the config's env:\nblock; the policy's observation/action spec "
-                 "must match it.\n\n"
+                 "deterministic action on the evaluation environment of the config's env:\n"
+                 "block; the policy's observation/action spec must match it.\n\n"
               << args.help();
     return 0;
   }

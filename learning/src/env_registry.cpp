@@ -16,6 +16,27 @@ namespace {
 
 using world::InputError;
 
+YAML::Node loadEnvYaml(const std::string& env_yaml) {
+  try {
+    return YAML::Load(env_yaml);
+  } catch (const YAML::Exception& e) {
+    throw InputError(std::string("env: malformed YAML: ") + e.what());
+  }
+}
+
+std::string emit(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << node;
+  return out.c_str();
+}
+
+/// Whether a dead-beam fill setting asks for the scan memory ("none" or "memory").
+bool fillFromMemory(const std::string& fill, const std::string& field) {
+  if (fill != "none" && fill != "memory")
+    throw InputError(field + " must be none or memory, got '" + fill + "'");
+  return fill == "memory";
+}
+
 /// Offset between the training layouts' seed and the held-out evaluation layouts' seed.
 constexpr std::uint64_t kEvalSceneSeedOffset = 1'000'003;
 
@@ -134,9 +155,7 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
     read(k, "probability", c.corruption_probability, "env.corruption");
     std::string fill = "none";
     read(k, "fill", fill, "env.corruption");
-    if (fill != "none" && fill != "memory")
-      throw InputError("env.corruption.fill must be none or memory, got '" + fill + "'");
-    c.fill_dead_from_memory = fill == "memory";
+    c.fill_dead_from_memory = fillFromMemory(fill, "env.corruption.fill");
     read(k, "specs", c.corruptions, "env.corruption");
     for (const auto& spec : c.corruptions) world::Corruption::parse(spec);  // fail early
   }
@@ -173,12 +192,7 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
 }  // namespace
 
 std::string withCorruption(const std::string& env_yaml, const std::string& spec) {
-  YAML::Node node;
-  try {
-    node = YAML::Load(env_yaml);
-  } catch (const YAML::Exception& e) {
-    throw InputError(std::string("env: malformed YAML: ") + e.what());
-  }
+  YAML::Node node = loadEnvYaml(env_yaml);
   // The config's fill setting stays: it is part of the robot, not of the damage.
   const YAML::Node old = node["corruption"];
   const std::string fill = old && old["fill"] ? old["fill"].as<std::string>() : "none";
@@ -192,44 +206,24 @@ std::string withCorruption(const std::string& env_yaml, const std::string& spec)
     c["fill"] = fill;
     node["corruption"] = c;
   }
-  YAML::Emitter out;
-  out << node;
-  return out.c_str();
+  return emit(node);
 }
 
 std::string withDeadBeamFill(const std::string& env_yaml, const std::string& fill) {
-  if (fill != "none" && fill != "memory")
-    throw InputError("dead-beam fill must be none or memory, got '" + fill + "'");
-  YAML::Node node;
-  try {
-    node = YAML::Load(env_yaml);
-  } catch (const YAML::Exception& e) {
-    throw InputError(std::string("env: malformed YAML: ") + e.what());
-  }
+  fillFromMemory(fill, "dead-beam fill");
+  YAML::Node node = loadEnvYaml(env_yaml);
   node["corruption"]["fill"] = fill;
-  YAML::Emitter out;
-  out << node;
-  return out.c_str();
+  return emit(node);
 }
 
 NavEnvConfig parseNavEnvConfig(const std::string& env_yaml, const std::filesystem::path& base_dir) {
-  YAML::Node node;
-  try {
-    node = YAML::Load(env_yaml);
-  } catch (const YAML::Exception& e) {
-    throw InputError(std::string("env: malformed YAML: ") + e.what());
-  }
+  YAML::Node node = loadEnvYaml(env_yaml);
   return parseNav(node, base_dir);
 }
 
 EnvironmentHandle makeEnvironment(const std::string& env_yaml,
                                   const std::filesystem::path& base_dir) {
-  YAML::Node node;
-  try {
-    node = YAML::Load(env_yaml);
-  } catch (const YAML::Exception& e) {
-    throw InputError(std::string("env: malformed YAML: ") + e.what());
-  }
+  YAML::Node node = loadEnvYaml(env_yaml);
   const std::string type = node["type"] ? node["type"].as<std::string>() : "";
   EnvironmentHandle h;
   if (type == "pendulum") {

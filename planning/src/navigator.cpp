@@ -98,7 +98,6 @@ struct NavigationSession::Impl {
     PlanRequest request;
     request.time_limit = config.plan_time_limit;
     request.robot_radius = radius;
-    request.clearance_margin = config.clearance_margin;
     auto attempt = [&](double margin) {
       request.clearance_margin = margin;
       PlanResult r = planner->plan(from, goal, request);
