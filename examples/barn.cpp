@@ -4,24 +4,20 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "example_support.hpp"
 #include "hybridnav/world/barn.hpp"
+#include "hybridnav/world/error.hpp"
 
 int main(int argc, char** argv) try {
   using namespace hybridnav;
   int index = 0;
   if (argc > 1) {
-    std::size_t used = 0;
-    try {
-      index = std::stoi(argv[1], &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || argv[1][used] != '\0' || index < 0 || index > 299) {
-      std::cerr << "barn: INDEX must be a BARN world number 0-299, got '" << argv[1] << "'\n";
-      return 2;
-    }
+    const std::vector<int> worlds = world::parseBarnWorlds(argv[1], "INDEX");
+    if (worlds.size() != 1)
+      throw world::InputError(std::string("INDEX: one BARN world, got '") + argv[1] + "'");
+    index = worlds.front();
   }
   const std::filesystem::path dir = argc > 2 ? argv[2] : HYBRIDNAV_SHARED_DATA_DIR "/barn";
   const world::Scene scene = world::loadBarnScene(dir, index);

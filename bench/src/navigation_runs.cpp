@@ -55,6 +55,22 @@ RunSummary summarize(const std::vector<RunRow>& rows) {
   return s;
 }
 
+namespace {
+
+/// The driven trajectory, coloured by the applied forward speed.
+void drawDriven(SceneCanvas& canvas, const world::Scene& scene,
+                const planning::NavigationResult& result) {
+  std::vector<world::Pose2D> poses;
+  std::vector<double> speeds;
+  for (std::size_t k = 0; k < result.trajectory.size(); ++k) {
+    poses.push_back(result.trajectory[k].pose);
+    speeds.push_back(k < result.twists.size() ? result.twists[k].v : 0.0);
+  }
+  canvas.drawTrajectory(poses, speeds, scene.robot.limits.v_max);
+}
+
+}  // namespace
+
 void drawRun(SceneCanvas& canvas, const world::Scene& scene,
              const planning::NavigationResult& result, const RunRow& row) {
   canvas.drawMap();
@@ -76,15 +92,10 @@ void drawRun(SceneCanvas& canvas, const world::Scene& scene,
   std::vector<world::Vec2> waypoints;
   for (const auto& p : result.waypoints) waypoints.push_back(p.position());
   canvas.drawPoints(waypoints, {0.1, 0.3, 0.9}, 2.0);
-  std::vector<world::Pose2D> poses;
-  std::vector<double> speeds;
-  for (std::size_t k = 0; k < result.trajectory.size(); ++k) {
-    poses.push_back(result.trajectory[k].pose);
-    speeds.push_back(k < result.twists.size() ? result.twists[k].v : 0.0);
-  }
-  canvas.drawTrajectory(poses, speeds, scene.robot.limits.v_max);
+  drawDriven(canvas, scene, result);
   canvas.drawStartGoal();
-  if (!poses.empty()) canvas.drawRobot(poses.back(), scene.robot.footprint, {0.2, 0.2, 0.2});
+  if (!result.trajectory.empty())
+    canvas.drawRobot(result.trajectory.back().pose, scene.robot.footprint, {0.2, 0.2, 0.2});
   canvas.drawMarkers(row.score.contacts, {0.9, 0.0, 0.0});
   char caption[200];
   std::snprintf(caption, sizeof caption,
@@ -100,25 +111,19 @@ void drawExploration(SceneCanvas& canvas, const world::Scene& scene,
   const planning::NavigationResult& nav = result.navigation;
   canvas.drawGrid(result.map ? result.map->grid() : *scene.grid);
   for (const auto& snap : nav.scans) canvas.drawScan(snap.pose, scene.lidar, snap.ranges);
-  std::vector<world::Pose2D> poses;
-  std::vector<double> speeds;
-  for (std::size_t k = 0; k < nav.trajectory.size(); ++k) {
-    poses.push_back(nav.trajectory[k].pose);
-    speeds.push_back(k < nav.twists.size() ? nav.twists[k].v : 0.0);
-  }
-  canvas.drawTrajectory(poses, speeds, scene.robot.limits.v_max);
+  drawDriven(canvas, scene, nav);
   std::vector<world::Vec2> goals;
   for (const auto& leg : result.legs) goals.push_back(leg.goal);
   canvas.drawPoints(goals, {0.1, 0.3, 0.9}, 4.0);
-  if (!poses.empty()) {
-    canvas.drawRobot(poses.front(), scene.robot.footprint, {0.1, 0.65, 0.2});
-    canvas.drawRobot(poses.back(), scene.robot.footprint, {0.2, 0.2, 0.2});
+  if (!nav.trajectory.empty()) {
+    canvas.drawRobot(nav.trajectory.front().pose, scene.robot.footprint, {0.1, 0.65, 0.2});
+    canvas.drawRobot(nav.trajectory.back().pose, scene.robot.footprint, {0.2, 0.2, 0.2});
   }
   canvas.drawMarkers(contacts, {0.9, 0.0, 0.0});
   char caption[200];
   std::snprintf(caption, sizeof caption, "%s  explored %.1f %%  %zu goals  %.1f s  %s",
                 scene.name.c_str(), 100.0 * result.explored_fraction, result.legs.size(),
-                poses.empty() ? 0.0 : nav.trajectory.back().t,
+                nav.trajectory.empty() ? 0.0 : nav.trajectory.back().t,
                 result.complete ? "no reachable frontier left" : "stopped early");
   canvas.drawCaption(caption);
 }

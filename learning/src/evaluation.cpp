@@ -15,6 +15,17 @@ EpisodeOutcome outcomeOf(const StepResult& last_step) {
   return EpisodeOutcome::Other;
 }
 
+ReturnStats returnStats(const std::vector<double>& returns) {
+  if (returns.empty()) return {};
+  const double n = static_cast<double>(returns.size());
+  double sum = 0.0;
+  for (double r : returns) sum += r;
+  const double mean = sum / n;
+  double sq = 0.0;
+  for (double r : returns) sq += (r - mean) * (r - mean);
+  return {mean, std::sqrt(sq / n)};
+}
+
 Evaluation evaluate(Mlp& actor, Environment& env, int episodes, std::uint64_t first_seed) {
   if (episodes < 1)
     throw world::InputError("evaluation episodes must be >= 1, got " + std::to_string(episodes));
@@ -46,12 +57,9 @@ Evaluation evaluate(Mlp& actor, Environment& env, int episodes, std::uint64_t fi
     }
     ev.returns.push_back(total);
   }
-  double sum = 0.0;
-  for (double r : ev.returns) sum += r;
-  ev.mean_return = sum / episodes;
-  double sq = 0.0;
-  for (double r : ev.returns) sq += (r - ev.mean_return) * (r - ev.mean_return);
-  ev.std_return = std::sqrt(sq / episodes);
+  const ReturnStats stats = returnStats(ev.returns);
+  ev.mean_return = stats.mean;
+  ev.std_return = stats.std;
   ev.success_rate = double(success) / episodes;
   ev.collision_rate = double(collision) / episodes;
   ev.timeout_rate = double(timeout) / episodes;

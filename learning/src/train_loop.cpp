@@ -2,9 +2,9 @@
 #include "hybridnav/learning/train_loop.hpp"
 
 #include <chrono>
-#include <cmath>
 #include <string>
 
+#include "hybridnav/learning/evaluation.hpp"
 #include "hybridnav/learning/replay_buffer.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/random.hpp"
@@ -27,12 +27,9 @@ EvalResult evaluatePolicy(Td3Agent& agent, Environment& env, int episodes, std::
     }
     result.returns.push_back(total);
   }
-  double sum = 0.0;
-  for (double r : result.returns) sum += r;
-  result.mean_return = sum / episodes;
-  double sq = 0.0;
-  for (double r : result.returns) sq += (r - result.mean_return) * (r - result.mean_return);
-  result.std_return = std::sqrt(sq / episodes);
+  const ReturnStats stats = returnStats(result.returns);
+  result.mean_return = stats.mean;
+  result.std_return = stats.std;
   return result;
 }
 

@@ -22,6 +22,13 @@ enum class EpisodeOutcome : std::uint8_t {
 /// \brief Success if the step reports it, else collision, else timeout when truncated.
 EpisodeOutcome outcomeOf(const StepResult& last_step);
 
+/// \brief Mean and population standard deviation of episode returns (0, 0 when empty).
+struct ReturnStats {
+  double mean = 0.0;
+  double std = 0.0;
+};
+ReturnStats returnStats(const std::vector<double>& returns);
+
 /// \brief Statistics of deterministic evaluation episodes.
 struct Evaluation {
   int episodes = 0;
