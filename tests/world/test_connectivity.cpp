@@ -1,0 +1,82 @@
+// inflate, clearance and connected: the primitives behind the generators' guarantees.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "hybridnav/world/error.hpp"
+#include "hybridnav/world/generators.hpp"
+#include "hybridnav/world/random.hpp"
+#include "world/independent_checks.hpp"
+
+using namespace hybridnav::world;
+using namespace hybridnav::test;
+
+// ---- Connectivity primitives ----
+
+namespace {
+
+// A 4 m x 2 m room split by a wall at x = 2 with one gap of `gap` cells centred at y = 1.
+OccupancyGrid wallWithGap(int gap) {
+  OccupancyGrid g(80, 40, 0.05);
+  for (int j = 0; j < 40; ++j) {
+    const bool in_gap = j >= 20 - gap / 2 && j < 20 - gap / 2 + gap;
+    if (!in_gap) g.set(40, j, CellState::Occupied);
+  }
+  return g;
+}
+
+}  // namespace
+
+TEST(Connectivity, GapWidthDecidesWhetherADiscPasses) {
+  // A disc of radius 0.2 needs a 0.4 m gap; the centre lattice lets 9 cells (0.45 m) through,
+  // not 8 (0.40 m: the free centres are 0.025 m off the gap's middle).
+  EXPECT_TRUE(connected(wallWithGap(9), {1.0, 1.0}, {3.0, 1.0}, 0.2));
+  EXPECT_FALSE(connected(wallWithGap(8), {1.0, 1.0}, {3.0, 1.0}, 0.2));
+  EXPECT_TRUE(connected(wallWithGap(8), {1.0, 1.0}, {3.0, 1.0}, 0.17));
+  EXPECT_FALSE(connected(wallWithGap(0), {1.0, 1.0}, {3.0, 1.0}, 0.01));
+  EXPECT_TRUE(connected(wallWithGap(0), {1.0, 1.0}, {1.5, 0.5}, 0.2));
+  EXPECT_FALSE(connected(wallWithGap(9), {1.0, 1.0}, {5.0, 1.0}, 0.2));  // outside the grid
+  EXPECT_FALSE(connected(wallWithGap(9), {1.0, 0.1}, {3.0, 1.0}, 0.2));  // too near the edge
+}
+
+TEST(Connectivity, UnknownCellsBlockUnlessTreatedAsFree) {
+  OccupancyGrid g(40, 20, 0.1);
+  for (int j = 0; j < 20; ++j) g.set(20, j, CellState::Unknown);
+  EXPECT_FALSE(connected(g, {0.5, 1.0}, {3.5, 1.0}, 0.2));
+  EXPECT_TRUE(connected(g, {0.5, 1.0}, {3.5, 1.0}, 0.2, true));
+}
+
+TEST(Connectivity, InflateMatchesBruteForceOnRandomGrids) {
+  for (int seed = 0; seed < 5; ++seed) {
+    Rng rng(seed);
+    OccupancyGrid g(60, 45, 0.05, {-1.0, 2.0});
+    for (int j = 0; j < 45; ++j)
+      for (int i = 0; i < 60; ++i)
+        if (rng.bernoulli(0.04)) g.set(i, j, CellState::Occupied);
+    for (double r : {0.0, 0.05, 0.12, 0.2, 0.33}) {
+      const OccupancyGrid inflated = inflate(g, r);
+      const std::vector<char> ok = bruteTraversable(g, r);
+      for (int j = 0; j < 45; ++j)
+        for (int i = 0; i < 60; ++i)
+          ASSERT_EQ(inflated.isFree(i, j), static_cast<bool>(ok[g.index(i, j)]))
+              << "cell " << i << ", " << j << ", radius " << r << ", seed " << seed;
+    }
+  }
+}
+
+TEST(Connectivity, ClearanceIsTheDistanceToTheNearestCellSquare) {
+  OccupancyGrid g(100, 100, 0.1);
+  g.set(50, 50, CellState::Occupied);  // square [5.0, 5.1] x [5.0, 5.1]
+  EXPECT_NEAR(clearance(g, {4.0, 5.05}, 10.0), 1.0, 1e-12);
+  EXPECT_NEAR(clearance(g, {4.7, 4.6}, 10.0), 0.5, 1e-12);  // to the corner (5.0, 5.0)
+  EXPECT_NEAR(clearance(g, {5.05, 5.05}, 10.0), 0.0, 1e-12);
+  EXPECT_NEAR(clearance(g, {1.0, 5.0}, 10.0), 1.0, 1e-12);  // the left edge is nearer
+  EXPECT_NEAR(clearance(g, {2.5, 5.05}, 0.3), 0.3, 1e-12);  // capped
+  EXPECT_EQ(clearance(g, {-1.0, 5.0}, 1.0), 0.0);
+}
