@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 namespace hybridnav::cli {
@@ -55,6 +56,17 @@ std::string Args::get(const std::string& name) const {
 std::string Args::require(const std::string& name) const {
   if (!has(name)) throw UsageError("missing required option --" + name);
   return get(name);
+}
+
+void Args::requireOutputFolders(std::initializer_list<const char*> names) const {
+  for (const char* name : names) {
+    if (!has(name)) continue;
+    const std::filesystem::path folder = std::filesystem::path(get(name)).parent_path();
+    std::error_code ec;
+    if (!folder.empty() && !std::filesystem::is_directory(folder, ec))
+      throw UsageError("option --" + std::string(name) + ": folder '" + folder.string() +
+                       "' does not exist");
+  }
 }
 
 double Args::getDouble(const std::string& name) const {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -34,6 +35,9 @@ class Args {
   double getDouble(const std::string& name) const;
   long getInt(const std::string& name) const;
   bool isSet(const std::string& name) const { return has(name); }
+  /// \brief For each of these options that was given, the folder it names a file in must
+  /// exist; UsageError naming the option otherwise (checked before any long run).
+  void requireOutputFolders(std::initializer_list<const char*> names) const;
   /// \brief Option help lines for --help.
   std::string help() const;
 

@@ -37,6 +37,7 @@ int runExplore(int argc, char** argv) {
               << args.help();
     return 0;
   }
+  args.requireOutputFolders({"out", "png"});
   world::Scene scene = world::loadScene(args.require("scene"));
   if (args.has("time-limit")) {
     scene.time_limit = args.getDouble("time-limit");

@@ -145,6 +145,7 @@ int runNavigate(int argc, char** argv) {
   }
   if (args.has("barn") == args.has("scene"))
     throw UsageError("give exactly one of --scene or --barn");
+  args.requireOutputFolders({"png", "trajectory"});
   const long runs = args.getInt("runs");
   if (runs < 1) throw UsageError("--runs must be >= 1");
   const std::string map_mode = args.get("map");

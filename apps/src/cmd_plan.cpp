@@ -177,6 +177,7 @@ int runPlanBench(int argc, char** argv) {
       .flag("quiet", "no progress on stderr")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
+  args.requireOutputFolders({"db", "log"});
   if (args.has("help")) {
     std::cout << kPlanBenchUsage << args.help() << "\nplanners: " << [] {
       std::string s;
@@ -296,6 +297,7 @@ int runPlan(int argc, char** argv) {
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
+  args.requireOutputFolders({"png"});
   if (args.has("help")) {
     std::cout << "usage: hybridnav plan (--scene FILE | --map FILE --start x,y[,yaw] --goal "
                  "x,y[,yaw] | --barn DIR --world N)\n"

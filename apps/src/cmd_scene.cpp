@@ -141,6 +141,7 @@ int runRender(int argc, char** argv) {
       .option("scale", "pixels per metre", "40")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
+  args.requireOutputFolders({"png", "svg"});
   if (args.has("help")) {
     std::cout
         << "usage: hybridnav render --scene FILE --png OUT [--svg OUT] [--corruption SPEC]\n\n"

@@ -121,6 +121,7 @@ int runTrain(int argc, char** argv) {
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
+  args.requireOutputFolders({"out", "checkpoint", "log"});
   if (args.has("help")) {
     std::cout << "usage: hybridnav train --config FILE --out POLICY [--steps N] [--seed S]\n"
                  "           [--resume CKPT | --init POLICY] [--checkpoint CKPT] [--log CSV] "

@@ -108,6 +108,8 @@ if "$hn" explore --scene "$src/data/scenes/explore_01.yaml" --controller pure-pu
 else
   bad "explore: $(cat "$tmp/err")"
 fi
+expect_bad_input explore-out-folder explore --scene "$scene" --out "$tmp/no/such/map.bt"
+expect_bad_input navigate-png-folder navigate --scene "$scene" --png "$tmp/no/such/run.png"
 expect_bad_input explore-e2e explore --scene "$scene" --controller e2e-td3
 expect_bad_input explore-time-limit explore --scene "$scene" --time-limit -5
 printf 't,x,y\n0,1,zz\n' >"$tmp/bad.csv"
