@@ -24,3 +24,17 @@ pkg_check_modules(CAIRO IMPORTED_TARGET cairo)
 # OpenBLAS for the learning module's large float matrix products (cblas_sgemm, CPU dispatch
 # at run time). pkg-config points at Debian's openblas-pthread variant and its cblas.h.
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+
+# oneDNN (libdnnl-dev) for the float matrix products when present: its sgemm picks its own ISA
+# at run time. Found by library and header (its CMake package drags in OpenCL). Threads with
+# OpenMP (libgomp), whose team size the learning module sets per calling thread.
+find_library(HYBRIDNAV_DNNL_LIBRARY NAMES dnnl)
+find_path(HYBRIDNAV_DNNL_INCLUDE_DIR NAMES dnnl.h)
+find_package(OpenMP COMPONENTS CXX QUIET)
+if(HYBRIDNAV_DNNL_LIBRARY AND HYBRIDNAV_DNNL_INCLUDE_DIR AND OpenMP_CXX_FOUND
+   AND NOT TARGET hybridnav_dnnl)
+  add_library(hybridnav_dnnl INTERFACE IMPORTED)
+  set_target_properties(hybridnav_dnnl PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${HYBRIDNAV_DNNL_INCLUDE_DIR}"
+    INTERFACE_LINK_LIBRARIES "${HYBRIDNAV_DNNL_LIBRARY};OpenMP::OpenMP_CXX")
+endif()

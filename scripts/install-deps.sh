@@ -14,7 +14,7 @@ packages=(
   libyaml-cpp-dev
   libcairo2-dev
   libsqlite3-dev
-  libopenblas-dev
+  libopenblas-dev libdnnl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -2,11 +2,13 @@
 // of policy files, and update throughput.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
 #include "commands.hpp"
+#include "hybridnav/learning/blas.hpp"
 #include "hybridnav/learning/env_registry.hpp"
 #include "hybridnav/learning/evaluation.hpp"
 #include "hybridnav/learning/policy.hpp"
@@ -118,6 +120,10 @@ int runTrain(int argc, char** argv) {
       .option("init", "fine-tune from this policy (actor) or checkpoint (actor and critics)")
       .option("checkpoint", "checkpoint file to write (default with --resume: that file)")
       .option("log", "CSV training log (overrides trainer.log)")
+      .option("workers",
+              "threads that step the environment copies (trainer.envs) and compute the "
+              "gradient chunks (td3.gradient_chunks); the result is the same for any number "
+              "(overrides trainer.workers)")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
@@ -151,6 +157,8 @@ int runTrain(int argc, char** argv) {
   if (args.has("steps")) config.trainer.steps = positive(args, "steps");
   if (args.has("seed")) config.trainer.seed = seedOption(args, "seed");
   if (args.has("log")) config.trainer.log = args.get("log");
+  if (args.has("workers"))
+    config.trainer.workers = static_cast<int>(std::min<long>(positive(args, "workers"), 1 << 20));
   if (args.has("checkpoint")) {
     config.trainer.checkpoint = args.get("checkpoint");
   } else if (args.has("resume")) {
@@ -256,6 +264,9 @@ int runTd3Bench(int argc, char** argv) {
       .option("obs", "observation size", "24")
       .option("action", "action size", "2")
       .option("seconds", "minimum timed duration (s)", "2")
+      .option("kernel",
+              "float GEMM kernel: auto (the build's fastest), onednn or openblas "
+              "(default: $HYBRIDNAV_GEMM, else auto)")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
@@ -268,6 +279,7 @@ int runTd3Bench(int argc, char** argv) {
               << args.help();
     return 0;
   }
+  if (args.has("kernel")) learning::setGemmKernel(args.get("kernel"));
   const std::vector<int> hidden = parseWidths(args.get("hidden"));
   const long batch = positive(args, "batch"), obs = positive(args, "obs"),
              action = positive(args, "action");
@@ -295,13 +307,14 @@ int runTd3Bench(int argc, char** argv) {
                      .set("seconds", r.seconds)
                      .set("gflops", r.gflops)
                      .set("blas_core", r.blas_core)
+                     .set("gemm_kernel", r.gemm_kernel)
                      .set("blas_threads", r.blas_threads)
                      .dump()
               << '\n';
     return 0;
   }
   std::cout << "TD3 updates, actor " << arch << ", twin critics, batch " << batch << ", "
-            << r.blas_threads << " BLAS thread(s), OpenBLAS core " << r.blas_core << '\n';
+            << r.blas_threads << " thread(s), float products on " << r.gemm_kernel << '\n';
   Table t({"what", "value", "unit"});
   t.add({"updates", fmt("%.0f", r.updates_per_second), "updates/s"});
   t.add({"matrix products", fmt("%.1f", r.gflops), "GFLOP/s"});

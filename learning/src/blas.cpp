@@ -1,58 +1,105 @@
-// OpenBLAS glue: thread policy and the two GEMM entry points the networks use.
-#include <cblas.h>
+// The float GEMM kernel in use: selection by name, the environment default, and dispatch.
+#include "hybridnav/learning/blas.hpp"
 
-#include <algorithm>
+#include <atomic>
 #include <cstdlib>
-#include <string>
+#include <mutex>
 
 #include "gemm.hpp"
-#include "hybridnav/learning/blas.hpp"
+#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::learning {
 namespace {
 
-void configureOnce() {
-  static const bool configured = [] {
-    if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) openblas_set_num_threads(1);
-    return true;
-  }();
-  (void)configured;
+struct Kernel {
+  const char* name;
+  detail::SgemmFn sgemm;
+  std::string (*describe)();
+};
+
+// Fastest first (README, "Training speed"): the first entry is the build's "auto".
+constexpr Kernel kKernels[] = {
+#ifdef HYBRIDNAV_HAVE_ONEDNN
+    {"onednn", detail::onednnSgemm, detail::onednnDescription},
+#endif
+    {"openblas", detail::openblasSgemm, detail::openblasDescription},
+};
+
+const Kernel* find(const std::string& name) {
+  if (name == "auto") return &kKernels[0];
+  for (const Kernel& k : kKernels)
+    if (name == k.name) return &k;
+  return nullptr;
 }
 
-CBLAS_TRANSPOSE op(bool trans) {
-  return trans ? CblasTrans : CblasNoTrans;
+std::atomic<const Kernel*> g_kernel{nullptr};
+
+const Kernel& current() {
+  const Kernel* k = g_kernel.load(std::memory_order_acquire);
+  if (k) return *k;
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const char* env = std::getenv("HYBRIDNAV_GEMM");
+    const Kernel* chosen = env ? find(env) : nullptr;
+    const Kernel* expected = nullptr;
+    g_kernel.compare_exchange_strong(expected, chosen ? chosen : &kKernels[0]);
+  });
+  return *g_kernel.load(std::memory_order_acquire);
 }
 
 }  // namespace
 
+std::vector<std::string> gemmKernels() {
+  std::vector<std::string> names;
+  for (const Kernel& k : kKernels) names.emplace_back(k.name);
+  return names;
+}
+
+std::string gemmKernel() {
+  return current().name;
+}
+
+void setGemmKernel(const std::string& name) {
+  const Kernel* k = find(name);
+  if (!k) {
+    std::string list = "auto";
+    for (const Kernel& known : kKernels) list += std::string(", ") + known.name;
+    throw world::InputError("gemm kernel: unknown or not built '" + name + "' (available: " + list +
+                            ")");
+  }
+  current();  // the environment default is settled first, so it cannot override this choice
+  g_kernel.store(k, std::memory_order_release);
+}
+
+std::string gemmKernelDescription() {
+  return current().describe();
+}
+
 void setBlasThreads(int threads) {
-  configureOnce();
-  openblas_set_num_threads(std::max(1, threads));
+  detail::openblasSetThreads(threads);
+#ifdef HYBRIDNAV_HAVE_ONEDNN
+  detail::onednnSetThreads(threads);
+#endif
 }
 
 int blasThreads() {
-  configureOnce();
-  return openblas_get_num_threads();
+  return detail::openblasThreads();
 }
 
 std::string blasCoreName() {
-  return openblas_get_corename();
+  return detail::openblasCoreName();
 }
 
 namespace detail {
 
 void gemm(bool trans_a, bool trans_b, int m, int n, int k, float alpha, const float* a, int lda,
           const float* b, int ldb, float beta, float* c, int ldc) {
-  configureOnce();
-  cblas_sgemm(CblasColMajor, op(trans_a), op(trans_b), m, n, k, alpha, a, lda, b, ldb, beta, c,
-              ldc);
+  current().sgemm(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
 }
 
 void gemm(bool trans_a, bool trans_b, int m, int n, int k, double alpha, const double* a, int lda,
           const double* b, int ldb, double beta, double* c, int ldc) {
-  configureOnce();
-  cblas_dgemm(CblasColMajor, op(trans_a), op(trans_b), m, n, k, alpha, a, lda, b, ldb, beta, c,
-              ldc);
+  openblasDgemm(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
 }
 
 }  // namespace detail

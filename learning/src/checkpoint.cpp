@@ -103,6 +103,47 @@ void requireSame(const std::string& have, const std::string& want, const std::st
                    " in the " + have_name + ", " + d->there + " in the " + want_name);
 }
 
+/// Tensor names of slot e: slot 0 keeps the names of one-environment checkpoints.
+std::string slotName(std::size_t e, const std::string& field) {
+  return e == 0 ? "trainer." + field : "slot" + std::to_string(e) + "." + field;
+}
+
+std::string slotRngName(std::size_t e) {
+  return e == 0 ? "rng.episodes" : "rng.episodes" + std::to_string(e);
+}
+
+template <class Slot>
+void addSlot(SafeTensors& st, std::size_t e, const Slot& slot, int action_dim) {
+  addRng(st, slotRngName(e), slot.episode_rng);
+  addScalar<std::uint64_t>(st, slotName(e, "episode_seed"), slot.seed);
+  addScalar<double>(st, slotName(e, "episode_return"), slot.episode_return);
+  const auto act = static_cast<std::int64_t>(action_dim);
+  st.add<float>(slotName(e, "episode_actions"),
+                {static_cast<std::int64_t>(slot.actions.size()) / act, act}, slot.actions);
+  st.add<float>(slotName(e, "obs"), {slot.obs.size()},
+                std::span<const float>(slot.obs.data(), static_cast<std::size_t>(slot.obs.size())));
+  st.add<std::uint8_t>(slotName(e, "env_state"), {static_cast<std::int64_t>(slot.env_state.size())},
+                       bytesOf(slot.env_state));
+}
+
+/// Reads slot e's bookkeeping; returns the observation it had when saved.
+template <class Slot>
+Eigen::VectorXf readSlot(const SafeTensors& st, std::size_t e, Slot& slot, int action_dim,
+                         int observation_dim) {
+  readRng(st, slotRngName(e), slot.episode_rng);
+  slot.seed = readScalar<std::uint64_t>(st, slotName(e, "episode_seed"));
+  slot.episode_return = readScalar<double>(st, slotName(e, "episode_return"));
+  const std::string actions_name = slotName(e, "episode_actions");
+  const TensorData& actions = st.require(actions_name);
+  if (actions.shape.size() != 2 || actions.shape[1] != action_dim)
+    throw InputError(st.source() + ": tensor '" + actions_name + "' has shape " +
+                     shapeText(actions.shape));
+  slot.actions = st.read<float>(actions_name, actions.shape);
+  const std::vector<float> obs = st.read<float>(slotName(e, "obs"), {observation_dim});
+  slot.env_state = stringOf(st.readAny<std::uint8_t>(slotName(e, "env_state")));
+  return Eigen::Map<const Eigen::VectorXf>(obs.data(), observation_dim);
+}
+
 }  // namespace
 
 void Trainer::saveCheckpoint(const std::filesystem::path& path) const {
@@ -119,7 +160,6 @@ void Trainer::saveCheckpoint(const std::filesystem::path& path) const {
   addScalar<std::int64_t>(st, "agent.updates", agent_.updates());
   addRng(st, "rng.agent", agent_.rng());
   addRng(st, "rng.sample", sample_rng_);
-  addRng(st, "rng.episodes", episode_rng_);
 
   const std::int64_t n = buffer_.size();
   addColumns(st, "buffer.obs", buffer_.observations(), n);
@@ -139,16 +179,9 @@ void Trainer::saveCheckpoint(const std::filesystem::path& path) const {
   addScalar<std::int64_t>(st, "trainer.step", step_);
   addScalar<std::int64_t>(st, "trainer.episodes", episodes_);
   addScalar<std::uint8_t>(st, "trainer.from_policy", from_policy_ ? 1 : 0);
-  addScalar<std::uint64_t>(st, "trainer.episode_seed", episode_seed_);
-  addScalar<double>(st, "trainer.episode_return", episode_return_);
-  const auto act = static_cast<std::int64_t>(agent_.actionDim());
-  st.add<float>("trainer.episode_actions",
-                {static_cast<std::int64_t>(episode_actions_.size()) / act, act}, episode_actions_);
-  st.add<float>("trainer.obs", {obs_.size()},
-                std::span<const float>(obs_.data(), static_cast<std::size_t>(obs_.size())));
+  addScalar<std::int64_t>(st, "trainer.envs", static_cast<std::int64_t>(slots_.size()));
+  for (std::size_t e = 0; e < slots_.size(); ++e) addSlot(st, e, slots_[e], agent_.actionDim());
   const std::string eval_state = env_.eval->persistentState();
-  st.add<std::uint8_t>("trainer.env_state", {static_cast<std::int64_t>(env_state_.size())},
-                       bytesOf(env_state_));
   st.add<std::uint8_t>("trainer.eval_env_state", {static_cast<std::int64_t>(eval_state.size())},
                        bytesOf(eval_state));
 
@@ -197,7 +230,6 @@ void Trainer::resume(const std::filesystem::path& path) {
   agent_.setUpdates(readScalar<std::int64_t>(st, "agent.updates"));
   readRng(st, "rng.agent", agent_.rng());
   readRng(st, "rng.sample", sample_rng_);
-  readRng(st, "rng.episodes", episode_rng_);
 
   const std::int64_t capacity = buffer_.capacity();
   if (readScalar<std::int64_t>(st, "buffer.capacity") != capacity)
@@ -226,37 +258,32 @@ void Trainer::resume(const std::filesystem::path& path) {
   step_ = readScalar<std::int64_t>(st, "trainer.step");
   episodes_ = readScalar<std::int64_t>(st, "trainer.episodes");
   from_policy_ = readScalar<std::uint8_t>(st, "trainer.from_policy") != 0;
-  episode_seed_ = readScalar<std::uint64_t>(st, "trainer.episode_seed");
-  episode_return_ = readScalar<double>(st, "trainer.episode_return");
-  const TensorData& actions = st.require("trainer.episode_actions");
-  if (actions.shape.size() != 2 || actions.shape[1] != act_dim)
-    throw InputError(where + ": tensor 'trainer.episode_actions' has shape " +
-                     shapeText(actions.shape));
-  episode_actions_ = st.read<float>("trainer.episode_actions", actions.shape);
-  const std::vector<float> obs = st.read<float>("trainer.obs", {obs_dim});
-  env_state_ = stringOf(st.readAny<std::uint8_t>("trainer.env_state"));
-
-  // Rebuild the current episode: same persistent state, same seed, same actions.
+  const std::int64_t envs =
+      st.find("trainer.envs") ? readScalar<std::int64_t>(st, "trainer.envs") : 1;
+  if (envs != static_cast<std::int64_t>(slots_.size()))
+    throw InputError(where + ": written for trainer.envs = " + std::to_string(envs) +
+                     ", the config has " + std::to_string(slots_.size()));
+  std::vector<SlotStart> starts(slots_.size());
+  std::vector<Eigen::VectorXf> saved_obs(slots_.size());
+  for (std::size_t e = 0; e < slots_.size(); ++e) {
+    saved_obs[e] = readSlot(st, e, slots_[e], act_dim, obs_dim);
+    starts[e] = {true, slots_[e].env_state, slots_[e].seed, slots_[e].actions};
+  }
+  // Rebuild the current episodes: same persistent state, same seed, same actions.
   try {
-    env_.train->restorePersistentState(env_state_);
     env_.eval->restorePersistentState(stringOf(st.readAny<std::uint8_t>("trainer.eval_env_state")));
+    startSlots(starts);
   } catch (const InputError& e) {
     throw InputError(where + ": " + e.what());
   }
-  obs_ = env_.train->reset(episode_seed_);
-  for (std::size_t i = 0; i < episode_actions_.size(); i += static_cast<std::size_t>(act_dim)) {
-    StepResult s =
-        env_.train->step(Eigen::Map<const Eigen::VectorXf>(&episode_actions_[i], act_dim));
-    if (s.terminated || s.truncated)
+  for (std::size_t e = 0; e < slots_.size(); ++e) {
+    const Eigen::VectorXf& obs = slots_[e].obs;
+    if (obs.size() != obs_dim ||
+        std::memcmp(obs.data(), saved_obs[e].data(), obs.size() * sizeof(float)))
       throw InputError(where +
-                       ": replaying the current episode ended it early; the environment "
-                       "does not repeat under reset(seed) and the same actions");
-    obs_ = std::move(s.obs);
+                       ": replaying the current episode gives a different observation; the "
+                       "environment does not repeat under reset(seed) and the same actions");
   }
-  if (obs_.size() != obs_dim || std::memcmp(obs_.data(), obs.data(), obs.size() * sizeof(float)))
-    throw InputError(where +
-                     ": replaying the current episode gives a different observation; the "
-                     "environment does not repeat under reset(seed) and the same actions");
 
   const std::vector<double> returns = st.readAny<double>("stats.returns");
   const std::vector<std::uint8_t> outcomes =

@@ -229,6 +229,7 @@ EnvironmentHandle makeEnvironment(const std::string& env_yaml,
   if (type == "pendulum") {
     h.train = std::make_unique<PendulumEnv>();
     h.eval = std::make_unique<PendulumEnv>();
+    h.make_train = [] { return std::make_unique<PendulumEnv>(); };
     h.spec_json = R"({"env":"pendulum","observation_dim":3,"action_dim":1})";
     return h;
   }
@@ -240,6 +241,7 @@ EnvironmentHandle makeEnvironment(const std::string& env_yaml,
     eval.start_stage = static_cast<int>(eval.stages.size()) - 1;  // the full task, held
     eval.advance = false;
     eval.path_goal_fraction = 0.0;  // held out: local goals
+    h.make_train = [config] { return std::make_unique<NavEnv>(config); };
     h.train = std::make_unique<NavEnv>(std::move(config));
     h.eval = std::make_unique<NavEnv>(std::move(eval));
     return h;

@@ -255,9 +255,7 @@ void BasicMlp<Scalar>::build() {
   output_dim_ = dim;
   params_ = Vector::Zero(offset);
   grads_ = Vector::Zero(offset);
-  acts_.assign(ops_.size() + 1, Matrix());
-  deltas_.assign(ops_.size() + 1, Matrix());
-  cols_.assign(ops_.size(), Matrix());
+  prepare(ws_);
   first_param_op_ = ops_.size();
   for (std::size_t i = 0; i < ops_.size(); ++i) {
     if (ops_[i].kind != Kind::Activation) {
@@ -296,22 +294,31 @@ std::vector<typename BasicMlp<Scalar>::Tensor> BasicMlp<Scalar>::tensors() const
 }
 
 template <class Scalar>
+void BasicMlp<Scalar>::prepare(Workspace& ws) const {
+  if (ws.acts.size() == ops_.size() + 1) return;
+  ws.acts.assign(ops_.size() + 1, Matrix());
+  ws.deltas.assign(ops_.size() + 1, Matrix());
+  ws.cols.assign(ops_.size(), Matrix());
+}
+
+template <class Scalar>
 const typename BasicMlp<Scalar>::Matrix& BasicMlp<Scalar>::forward(
-    const Eigen::Ref<const Matrix>& x) {
+    const Eigen::Ref<const Matrix>& x, Workspace& ws) const {
   if (x.rows() != input_dim_ || x.cols() < 1)
     throw InputError("network forward: input must be " + std::to_string(input_dim_) +
                      " x batch (batch >= 1), got " + std::to_string(x.rows()) + " x " +
                      std::to_string(x.cols()));
-  acts_[0] = x;
-  for (std::size_t i = 0; i < ops_.size(); ++i) forwardOp(i);
-  return acts_.back();
+  prepare(ws);
+  ws.acts[0] = x;
+  for (std::size_t i = 0; i < ops_.size(); ++i) forwardOp(i, ws);
+  return ws.acts.back();
 }
 
 template <class Scalar>
-void BasicMlp<Scalar>::forwardOp(std::size_t i) {
+void BasicMlp<Scalar>::forwardOp(std::size_t i, Workspace& ws) const {
   const Op& op = ops_[i];
-  const Matrix& x = acts_[i];
-  Matrix& y = acts_[i + 1];
+  const Matrix& x = ws.acts[i];
+  Matrix& y = ws.acts[i + 1];
   const int batch = static_cast<int>(x.cols());
   y.resize(op.out, batch);
   const Scalar* w = params_.data() + op.w;
@@ -330,7 +337,7 @@ void BasicMlp<Scalar>::forwardOp(std::size_t i) {
       // im2col: column (l + len_out * b) holds the c_in x kernel patch at position l of sample b.
       const int patch = op.c_in * op.kernel;
       const int positions = op.len_out * batch;
-      Matrix& col = cols_[i];
+      Matrix& col = ws.cols[i];
       col.resize(patch, positions);
       for (int b = 0; b < batch; ++b) {
         for (int l = 0; l < op.len_out; ++l) {
@@ -340,15 +347,15 @@ void BasicMlp<Scalar>::forwardOp(std::size_t i) {
             std::memcpy(dst + c * op.kernel, src + c * op.len, sizeof(Scalar) * op.kernel);
         }
       }
-      conv_scratch_.resize(op.c_out, positions);
-      conv_scratch_.colwise() = params_.segment(op.b, op.c_out);
+      ws.conv_scratch.resize(op.c_out, positions);
+      ws.conv_scratch.colwise() = params_.segment(op.b, op.c_out);
       detail::gemm(true, false, op.c_out, positions, patch, Scalar(1), w, patch, col.data(), patch,
-                   Scalar(1), conv_scratch_.data(), op.c_out);
+                   Scalar(1), ws.conv_scratch.data(), op.c_out);
       // Per sample, (c_out x len_out) -> channel-major rows c * len_out + l.
       const int features = op.c_out * op.len_out;
       for (int b = 0; b < batch; ++b)
         Eigen::Map<Matrix>(y.col(b).data(), op.len_out, op.c_out) =
-            conv_scratch_.middleCols(op.len_out * b, op.len_out).transpose();
+            ws.conv_scratch.middleCols(op.len_out * b, op.len_out).transpose();
       activate(op.act, op.slope, y.data(), op.out, y.data(), op.out, features, batch);
       y.bottomRows(op.pass) = x.bottomRows(op.pass);
       break;
@@ -357,46 +364,52 @@ void BasicMlp<Scalar>::forwardOp(std::size_t i) {
 }
 
 template <class Scalar>
-void BasicMlp<Scalar>::backward(const Eigen::Ref<const Matrix>& dy) {
-  runBackward(dy, true, first_param_op_);
+void BasicMlp<Scalar>::backward(const Eigen::Ref<const Matrix>& dy, Workspace& ws,
+                                Vector& grads) const {
+  if (grads.size() != params_.size()) grads.resize(params_.size());
+  runBackward(dy, ws, grads.data(), first_param_op_);
 }
 
 template <class Scalar>
 const typename BasicMlp<Scalar>::Matrix& BasicMlp<Scalar>::inputGradient(
-    const Eigen::Ref<const Matrix>& dy) {
-  runBackward(dy, false, 0);
-  return deltas_[0];
+    const Eigen::Ref<const Matrix>& dy, Workspace& ws) const {
+  runBackward(dy, ws, nullptr, 0);
+  return ws.deltas[0];
+}
+
+/// Backward from the output down to op `stop`: parameter gradients into `grads` unless it is
+/// null, input gradients of every op above `stop` (and of `stop` itself without grads).
+template <class Scalar>
+void BasicMlp<Scalar>::runBackward(const Eigen::Ref<const Matrix>& dy, Workspace& ws, Scalar* grads,
+                                   std::size_t stop) const {
+  const Matrix* y = ws.acts.empty() ? nullptr : &ws.acts.back();
+  if (!y || y->size() == 0 || dy.rows() != y->rows() || dy.cols() != y->cols())
+    throw InputError("network backward: gradient must be " + std::to_string(y ? y->rows() : 0) +
+                     " x " + std::to_string(y ? y->cols() : 0) +
+                     " (the last forward's output), got " + std::to_string(dy.rows()) + " x " +
+                     std::to_string(dy.cols()));
+  ws.deltas.back() = dy;
+  for (std::size_t i = ops_.size(); i-- > stop;) backwardOp(i, ws, grads, !grads || i > stop);
 }
 
 template <class Scalar>
-void BasicMlp<Scalar>::runBackward(const Eigen::Ref<const Matrix>& dy, bool param_grads,
-                                   std::size_t stop) {
-  const Matrix& y = acts_.back();
-  if (y.size() == 0 || dy.rows() != y.rows() || dy.cols() != y.cols())
-    throw InputError("network backward: gradient must be " + std::to_string(y.rows()) + " x " +
-                     std::to_string(y.cols()) + " (the last forward's output), got " +
-                     std::to_string(dy.rows()) + " x " + std::to_string(dy.cols()));
-  deltas_.back() = dy;
-  for (std::size_t i = ops_.size(); i-- > stop;)
-    backwardOp(i, param_grads, !param_grads || i > stop);
-}
-
-template <class Scalar>
-void BasicMlp<Scalar>::backwardOp(std::size_t i, bool param_grads, bool input_grad) {
+void BasicMlp<Scalar>::backwardOp(std::size_t i, Workspace& ws, Scalar* grads,
+                                  bool input_grad) const {
   const Op& op = ops_[i];
-  const Matrix& x = acts_[i];
-  const Matrix& y = acts_[i + 1];
-  Matrix& dy = deltas_[i + 1];  // consumed here: may be scaled in place
-  Matrix& dx = deltas_[i];
+  const Matrix& x = ws.acts[i];
+  const Matrix& y = ws.acts[i + 1];
+  Matrix& dy = ws.deltas[i + 1];  // consumed here: may be scaled in place
+  Matrix& dx = ws.deltas[i];
   const int batch = static_cast<int>(x.cols());
   const Scalar* w = params_.data() + op.w;
-  Scalar* dw = grads_.data() + op.w;
+  const bool param_grads = grads != nullptr;
+  Scalar* dw = param_grads ? grads + op.w : nullptr;
   switch (op.kind) {
     case Kind::Linear: {
       if (param_grads) {
         detail::gemm(false, true, op.in, op.out, batch, Scalar(1), x.data(), op.in, dy.data(),
                      op.out, Scalar(0), dw, op.in);
-        sumColumns(dy, grads_.segment(op.b, op.out));
+        sumColumns(dy, Eigen::Map<Vector>(grads + op.b, op.out));
       }
       if (input_grad) {
         dx.resize(op.in, batch);
@@ -418,24 +431,24 @@ void BasicMlp<Scalar>::backwardOp(std::size_t i, bool param_grads, bool input_gr
       const int features = op.c_out * op.len_out;
       activationGradient(op.act, op.slope, y.data(), op.out, dy.data(), op.out, dy.data(), op.out,
                          features, batch);
-      conv_scratch_.resize(op.c_out, positions);
+      ws.conv_scratch.resize(op.c_out, positions);
       for (int b = 0; b < batch; ++b)
-        conv_scratch_.middleCols(op.len_out * b, op.len_out) =
+        ws.conv_scratch.middleCols(op.len_out * b, op.len_out) =
             Eigen::Map<const Matrix>(dy.col(b).data(), op.len_out, op.c_out).transpose();
       if (param_grads) {
-        detail::gemm(false, true, patch, op.c_out, positions, Scalar(1), cols_[i].data(), patch,
-                     conv_scratch_.data(), op.c_out, Scalar(0), dw, patch);
-        sumColumns(conv_scratch_, grads_.segment(op.b, op.c_out));
+        detail::gemm(false, true, patch, op.c_out, positions, Scalar(1), ws.cols[i].data(), patch,
+                     ws.conv_scratch.data(), op.c_out, Scalar(0), dw, patch);
+        sumColumns(ws.conv_scratch, Eigen::Map<Vector>(grads + op.b, op.c_out));
       }
       if (input_grad) {
-        dcol_scratch_.resize(patch, positions);
+        ws.dcol_scratch.resize(patch, positions);
         detail::gemm(false, false, patch, positions, op.c_out, Scalar(1), w, patch,
-                     conv_scratch_.data(), op.c_out, Scalar(0), dcol_scratch_.data(), patch);
+                     ws.conv_scratch.data(), op.c_out, Scalar(0), ws.dcol_scratch.data(), patch);
         dx.resize(op.in, batch);
         dx.topRows(op.c_in * op.len).setZero();
         for (int b = 0; b < batch; ++b) {
           for (int l = 0; l < op.len_out; ++l) {
-            const Scalar* src = dcol_scratch_.col(l + op.len_out * b).data();
+            const Scalar* src = ws.dcol_scratch.col(l + op.len_out * b).data();
             Scalar* dst = dx.col(b).data() + l * op.stride;
             for (int c = 0; c < op.c_in; ++c)
               for (int k = 0; k < op.kernel; ++k) dst[c * op.len + k] += src[c * op.kernel + k];

@@ -61,6 +61,10 @@ void Td3Config::validate() const {
   requireAtLeast(warmup_steps, 0, "warmup_steps");
   requireAtLeast(train_freq, 1, "train_freq");
   requireAtLeast(gradient_steps, 0, "gradient_steps");
+  requireAtLeast(gradient_chunks, 1, "gradient_chunks");
+  if (gradient_chunks > batch_size)
+    throw InputError("td3.gradient_chunks (" + std::to_string(gradient_chunks) +
+                     ") exceeds td3.batch_size (" + std::to_string(batch_size) + ")");
 }
 
 Td3Config Td3Config::ddpg() {
@@ -115,6 +119,13 @@ Td3Agent::Td3Agent(int observation_dim, int action_dim, const Td3Config& config,
   actor_optimizer_ = Adam(actor_.numParams(), adam(config_.actor_lr));
   for (const Mlp& critic : critics_)
     critic_optimizers_.emplace_back(critic.numParams(), adam(config_.critic_lr));
+  lanes_.resize(static_cast<std::size_t>(config_.gradient_chunks));
+  for (Lane& lane : lanes_) {
+    lane.critics.resize(critics_.size());
+    lane.critic_targets.resize(critics_.size());
+    lane.critic_grads.resize(critics_.size());
+    lane.squared_error.resize(critics_.size());
+  }
 }
 
 Eigen::VectorXf Td3Agent::act(const Eigen::Ref<const Eigen::VectorXf>& obs) {
@@ -144,59 +155,114 @@ float Td3Agent::explorationSigma(std::int64_t step) const {
                                 (config_.exploration_noise_final - config_.exploration_noise));
 }
 
-const Eigen::MatrixXf& Td3Agent::criticInput(const Eigen::MatrixXf& obs,
+const Eigen::MatrixXf& Td3Agent::criticInput(Lane& lane,
+                                             const Eigen::Ref<const Eigen::MatrixXf>& obs,
                                              const Eigen::Ref<const Eigen::MatrixXf>& action) {
-  state_action_.resize(observation_dim_ + action_dim_, obs.cols());
-  state_action_.topRows(observation_dim_) = obs;
-  state_action_.bottomRows(action_dim_) = action;
-  return state_action_;
+  lane.state_action.resize(observation_dim_ + action_dim_, obs.cols());
+  lane.state_action.topRows(observation_dim_) = obs;
+  lane.state_action.bottomRows(action_dim_) = action;
+  return lane.state_action;
+}
+
+void Td3Agent::drawTargetNoise(int n) {
+  noise_.resize(action_dim_, n);
+  if (config_.target_noise <= 0.0f) return;
+  const float clip = config_.target_noise_clip;
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < action_dim_; ++i)
+      noise_(i, j) =
+          std::clamp(static_cast<float>(config_.target_noise * rng_.normal()), -clip, clip);
+}
+
+void Td3Agent::laneTarget(Lane& lane, const Batch& b, Eigen::Index lo, Eigen::Index len) {
+  const auto next_obs = b.next_obs.middleCols(lo, len);
+  lane.next_action = actor_target_.forward(next_obs, lane.actor_target);
+  if (config_.target_noise > 0.0f)
+    lane.next_action =
+        (lane.next_action + noise_.middleCols(lo, len)).cwiseMax(-1.0f).cwiseMin(1.0f);
+  lane.next_q.resize(numCritics(), len);
+  for (std::size_t k = 0; k < critic_targets_.size(); ++k)
+    lane.next_q.row(static_cast<Eigen::Index>(k)) = critic_targets_[k].forward(
+        criticInput(lane, next_obs, lane.next_action), lane.critic_targets[k]);
+  clippedDoubleQTarget(b.reward.segment(lo, len), b.terminated.segment(lo, len), lane.next_q,
+                       config_.gamma, lane.target);
 }
 
 const Eigen::RowVectorXf& Td3Agent::computeTarget(const Batch& b) {
-  next_action_ = actor_target_.forward(b.next_obs);
-  if (config_.target_noise > 0.0f) {
-    const float clip = config_.target_noise_clip;
-    for (Eigen::Index j = 0; j < next_action_.cols(); ++j)
-      for (Eigen::Index i = 0; i < next_action_.rows(); ++i) {
-        const float noise =
-            std::clamp(static_cast<float>(config_.target_noise * rng_.normal()), -clip, clip);
-        next_action_(i, j) = std::clamp(next_action_(i, j) + noise, -1.0f, 1.0f);
-      }
-  }
-  next_q_.resize(numCritics(), b.size());
-  for (std::size_t k = 0; k < critic_targets_.size(); ++k)
-    next_q_.row(static_cast<Eigen::Index>(k)) =
-        critic_targets_[k].forward(criticInput(b.next_obs, next_action_));
-  clippedDoubleQTarget(b.reward, b.terminated, next_q_, config_.gamma, target_);
+  drawTargetNoise(b.size());
+  laneTarget(lanes_.front(), b, 0, b.size());
+  target_ = lanes_.front().target;
   return target_;
 }
 
-Td3UpdateInfo Td3Agent::update(const Batch& b) {
-  const float n = static_cast<float>(b.size());
+/// Each critic's MSE gradient against the part's target, (2 / n)(q - y) for the whole batch's n.
+void Td3Agent::laneCritics(Lane& lane, const Batch& b, Eigen::Index lo, Eigen::Index len, float n) {
+  lane.target_sum = lane.target.sum();
+  for (std::size_t k = 0; k < critics_.size(); ++k) {
+    const Eigen::MatrixXf& q = critics_[k].forward(
+        criticInput(lane, b.obs.middleCols(lo, len), b.action.middleCols(lo, len)),
+        lane.critics[k]);
+    if (k == 0) lane.q_sum = q.sum();
+    lane.squared_error[k] = (q - lane.target).squaredNorm();
+    lane.dq = (2.0f / n) * (q - lane.target);
+    critics_[k].backward(lane.dq, lane.critics[k], lane.critic_grads[k]);
+  }
+}
+
+/// The actor's gradient of -mean Q1(s, pi(s)) through dQ1/da.
+void Td3Agent::laneActor(Lane& lane, const Batch& b, Eigen::Index lo, Eigen::Index len, float n) {
+  const auto obs = b.obs.middleCols(lo, len);
+  const Eigen::MatrixXf& a = actor_.forward(obs, lane.actor);
+  const Eigen::MatrixXf& q = critics_[0].forward(criticInput(lane, obs, a), lane.critics[0]);
+  lane.q_sum = q.sum();
+  lane.dq.setConstant(1, len, -1.0f / n);
+  actor_.backward(critics_[0].inputGradient(lane.dq, lane.critics[0]).bottomRows(action_dim_),
+                  lane.actor, lane.actor_grads);
+}
+
+Td3UpdateInfo Td3Agent::update(const Batch& b, WorkerPool* pool) {
+  const int n = b.size();
+  const int parts = static_cast<int>(lanes_.size());
+  if (n < parts)
+    throw InputError("td3 update: a batch of " + std::to_string(n) + " cannot be split into " +
+                     std::to_string(parts) + " gradient chunks");
+  const float nf = static_cast<float>(n);
+  const auto lo = [&](int c) { return Eigen::Index(c) * n / parts; };
+  const auto len = [&](int c) { return lo(c + 1) - lo(c); };
   ++updates_;
   Td3UpdateInfo info;
 
-  // Clipped double-Q target with target-policy smoothing; terminal states do not bootstrap.
-  const Eigen::RowVectorXf& y = computeTarget(b);
-  info.mean_target = y.mean();
-
-  // Each critic regresses on y (MSE), with its own Adam state.
+  // Clipped double-Q target with target-policy smoothing (terminal states do not bootstrap),
+  // and each critic's MSE gradient against it, per part of the batch.
+  drawTargetNoise(n);
+  parallelFor(pool, parts, [&](int c) {
+    laneTarget(lanes_[c], b, lo(c), len(c));
+    laneCritics(lanes_[c], b, lo(c), len(c), nf);
+  });
+  float q_sum = 0.0f, target_sum = 0.0f;
+  for (const Lane& lane : lanes_) {
+    q_sum += lane.q_sum;
+    target_sum += lane.target_sum;
+  }
+  info.mean_q = q_sum / nf;
+  info.mean_target = target_sum / nf;
+  // Each critic steps with its own Adam state.
   for (std::size_t k = 0; k < critics_.size(); ++k) {
-    const Eigen::MatrixXf& q = critics_[k].forward(criticInput(b.obs, b.action));
-    if (k == 0) info.mean_q = q.mean();
-    info.critic_loss += (q - y).squaredNorm() / n / static_cast<float>(critics_.size());
-    dq_ = (2.0f / n) * (q - y);
-    critics_[k].backward(dq_);
-    critic_optimizers_[k].step(critics_[k]);
+    float squared_error = 0.0f;
+    for (const Lane& lane : lanes_) squared_error += lane.squared_error[k];
+    info.critic_loss += squared_error / nf / static_cast<float>(critics_.size());
+    for (int c = 1; c < parts; ++c) lanes_[0].critic_grads[k] += lanes_[c].critic_grads[k];
+    critic_optimizers_[k].step(critics_[k].params(), lanes_[0].critic_grads[k]);
   }
 
   // Delayed policy update: ascend Q1(s, pi(s)) through dQ1/da, then move the targets.
   if (updates_ % config_.policy_delay == 0) {
-    const Eigen::MatrixXf& q = critics_[0].forward(criticInput(b.obs, actor_.forward(b.obs)));
-    info.actor_loss = -q.mean();
-    dq_.setConstant(1, b.size(), -1.0f / n);
-    actor_.backward(critics_[0].inputGradient(dq_).bottomRows(action_dim_));
-    actor_optimizer_.step(actor_);
+    parallelFor(pool, parts, [&](int c) { laneActor(lanes_[c], b, lo(c), len(c), nf); });
+    float actor_q = 0.0f;
+    for (const Lane& lane : lanes_) actor_q += lane.q_sum;
+    info.actor_loss = -(actor_q / nf);
+    for (int c = 1; c < parts; ++c) lanes_[0].actor_grads += lanes_[c].actor_grads;
+    actor_optimizer_.step(actor_.params(), lanes_[0].actor_grads);
     polyak(actor_target_, actor_, config_.tau);
     for (std::size_t k = 0; k < critics_.size(); ++k)
       polyak(critic_targets_[k], critics_[k], config_.tau);

@@ -79,6 +79,7 @@ Td3BenchResult td3Bench(int observation_dim, const std::vector<int>& hidden, int
       flopsPerSample(observation_dim, action_dim, hidden, config.num_critics, config.policy_delay) *
       1e-9;
   result.blas_core = blasCoreName();
+  result.gemm_kernel = gemmKernelDescription();
   result.blas_threads = blasThreads();
   return result;
 }

@@ -197,7 +197,8 @@ void parseTd3(const Reader& r, const YAML::Node& n, Td3Config& c) {
             {"buffer_size", i64(c.buffer_size)},
             {"warmup_steps", i64(c.warmup_steps)},
             {"train_freq", i32(c.train_freq)},
-            {"gradient_steps", i32(c.gradient_steps)}});
+            {"gradient_steps", i32(c.gradient_steps)},
+            {"gradient_chunks", i32(c.gradient_chunks)}});
 }
 
 void parseTrainer(const Reader& r, const YAML::Node& n, const std::filesystem::path& base_dir,
@@ -227,7 +228,9 @@ void parseTrainer(const Reader& r, const YAML::Node& n, const std::filesystem::p
             {"log_every", i64(c.log_every)},
             {"stats_window", i32(c.stats_window)},
             {"actor_freeze_updates", i64(c.actor_freeze_updates)},
-            {"seed", u64(c.seed)}});
+            {"seed", u64(c.seed)},
+            {"envs", i32(c.envs)},
+            {"workers", i32(c.workers)}});
 }
 
 std::string intList(const std::vector<int>& v) {
@@ -325,7 +328,8 @@ std::string td3ConfigJson(const Td3Config& c) {
          ",\"buffer_size\":" + std::to_string(c.buffer_size) +
          ",\"warmup_steps\":" + std::to_string(c.warmup_steps) +
          ",\"train_freq\":" + std::to_string(c.train_freq) +
-         ",\"gradient_steps\":" + std::to_string(c.gradient_steps) + "}";
+         ",\"gradient_steps\":" + std::to_string(c.gradient_steps) +
+         ",\"gradient_chunks\":" + std::to_string(c.gradient_chunks) + "}";
 }
 
 std::string trainingConfigJson(const TrainingConfig& c) {
@@ -339,7 +343,7 @@ std::string trainingConfigJson(const TrainingConfig& c) {
       ",\"log\":" + jsonQuote(t.log.string()) + ",\"log_every\":" + std::to_string(t.log_every) +
       ",\"stats_window\":" + std::to_string(t.stats_window) +
       ",\"actor_freeze_updates\":" + std::to_string(t.actor_freeze_updates) +
-      ",\"seed\":" + std::to_string(t.seed) + "}";
+      ",\"seed\":" + std::to_string(t.seed) + ",\"envs\":" + std::to_string(t.envs) + "}";
   return "{\"td3\":" + td3ConfigJson(c.td3) + ",\"trainer\":" + trainer +
          ",\"env\":" + jsonQuote(c.env_yaml) + "}";
 }

@@ -104,9 +104,25 @@ const TrainingConfig& validated(const TrainingConfig& config) {
   return config;
 }
 
-int checkedDim(const EnvironmentHandle& env, bool observation) {
-  if (!env.train || !env.eval) throw InputError("trainer: the environment handle is incomplete");
-  return observation ? env.train->observationDim() : env.train->actionDim();
+constexpr int kMaxEnvs = 1024;
+constexpr int kMaxWorkers = 256;
+
+/// trainer.envs slots in this process: env.train first, then copies from env.make_train.
+std::unique_ptr<Rollouts> localRollouts(EnvironmentHandle& env, const TrainerConfig& trainer,
+                                        WorkerPool* pool) {
+  if (!env.train) throw InputError("trainer: the environment handle is incomplete");
+  std::vector<std::unique_ptr<Environment>> envs;
+  envs.push_back(std::move(env.train));
+  if (trainer.envs > 1 && !env.make_train)
+    throw InputError("trainer.envs = " + std::to_string(trainer.envs) +
+                     " needs an environment that can be copied (EnvironmentHandle::make_train)");
+  for (int e = 1; e < trainer.envs; ++e) envs.push_back(env.make_train());
+  return std::make_unique<LocalRollouts>(std::move(envs), pool);
+}
+
+EnvironmentHandle& checkedHandle(EnvironmentHandle& env) {
+  if (!env.eval) throw InputError("trainer: the environment handle is incomplete");
+  return env;
 }
 
 }  // namespace
@@ -122,6 +138,14 @@ void TrainerConfig::validate() const {
   requireAtLeast(log_every, 1, "log_every");
   requireAtLeast(stats_window, 1, "stats_window");
   requireAtLeast(actor_freeze_updates, 0, "actor_freeze_updates");
+  requireAtLeast(envs, 1, "envs");
+  requireAtLeast(workers, 1, "workers");
+  if (envs > kMaxEnvs)
+    throw InputError("trainer.envs must be <= " + std::to_string(kMaxEnvs) + ", got " +
+                     std::to_string(envs));
+  if (workers > kMaxWorkers)
+    throw InputError("trainer.workers must be <= " + std::to_string(kMaxWorkers) + ", got " +
+                     std::to_string(workers));
 }
 
 void TrainingConfig::validate() const {
@@ -130,31 +154,57 @@ void TrainingConfig::validate() const {
 }
 
 Trainer::Trainer(const TrainingConfig& config)
-    : Trainer(validated(config), buildEnvironment(config), seedStreams(config)) {}
+    : Trainer(validated(config), buildEnvironment(config), nullptr, seedStreams(config)) {}
 
 Trainer::Trainer(const TrainingConfig& config, EnvironmentHandle env)
-    : Trainer(validated(config), std::move(env), seedStreams(config)) {}
+    : Trainer(validated(config), std::move(env), nullptr, seedStreams(config)) {}
 
-// The seed streams are forked in member order: agent, minibatches, training episodes.
-Trainer::Trainer(const TrainingConfig& config, EnvironmentHandle env, world::Rng seeds)
+Trainer::Trainer(const TrainingConfig& config, EnvironmentHandle env,
+                 std::unique_ptr<Rollouts> rollouts)
+    : Trainer(validated(config), std::move(env), std::move(rollouts), seedStreams(config)) {}
+
+Trainer::~Trainer() = default;
+
+// The seed streams are forked in member order: agent, minibatches, training episodes of slot
+// 0, then one stream that the episode seeds of the further slots fork from.
+Trainer::Trainer(const TrainingConfig& config, EnvironmentHandle env,
+                 std::unique_ptr<Rollouts> rollouts, world::Rng seeds)
     : config_(config),
-      env_(std::move(env)),
-      agent_(checkedDim(env_, true), checkedDim(env_, false), config_.td3, seeds.fork()),
+      env_(std::move(checkedHandle(env))),
+      pool_(std::make_unique<WorkerPool>(config_.trainer.workers)),
+      rollouts_(rollouts ? std::move(rollouts) : localRollouts(env_, config_.trainer, pool_.get())),
+      agent_(rollouts_->observationDim(), rollouts_->actionDim(), config_.td3, seeds.fork()),
       buffer_(agent_.observationDim(), agent_.actionDim(), config_.td3.buffer_size),
-      sample_rng_(seeds.fork()),
-      episode_rng_(seeds.fork()) {
+      sample_rng_(seeds.fork()) {
   if (env_.eval->observationDim() != agent_.observationDim() ||
       env_.eval->actionDim() != agent_.actionDim())
     throw InputError("trainer: the evaluation environment's dimensions differ from training");
-  beginEpisode();
+  if (rollouts_->slots() != config_.trainer.envs ||
+      rollouts_->observationDim() != agent_.observationDim() ||
+      rollouts_->actionDim() != agent_.actionDim())
+    throw InputError("trainer: the rollouts hold " + std::to_string(rollouts_->slots()) +
+                     " slots of other dimensions than trainer.envs = " +
+                     std::to_string(config_.trainer.envs) + " of the environment");
+  slots_.resize(static_cast<std::size_t>(config_.trainer.envs));
+  slots_[0].episode_rng = world::Rng(seeds.fork());
+  world::Rng further(seeds.fork());
+  for (std::size_t e = 1; e < slots_.size(); ++e)
+    slots_[e].episode_rng = world::Rng(further.fork());
+  std::vector<SlotStart> starts(slots_.size());
+  for (std::size_t e = 0; e < slots_.size(); ++e)
+    starts[e].seed = slots_[e].episode_rng.uniformIndex(kFirstHeldOutSeed);
+  startSlots(starts);
 }
 
-void Trainer::beginEpisode() {
-  env_state_ = env_.train->persistentState();
-  episode_seed_ = episode_rng_.uniformIndex(kFirstHeldOutSeed);
-  obs_ = env_.train->reset(episode_seed_);
-  episode_actions_.clear();
-  episode_return_ = 0.0;
+void Trainer::startSlots(const std::vector<SlotStart>& starts) {
+  std::vector<SlotStarted> started = rollouts_->start(starts);
+  for (std::size_t e = 0; e < slots_.size(); ++e) {
+    SlotBook& slot = slots_[e];
+    slot.seed = starts[e].seed;
+    slot.env_state = std::move(started[e].state);
+    slot.actions = starts[e].replay;
+    slot.obs = std::move(started[e].obs);
+  }
 }
 
 void Trainer::updateOnce() {
@@ -162,7 +212,7 @@ void Trainer::updateOnce() {
   const std::int64_t freeze = from_policy_ ? config_.trainer.actor_freeze_updates : 0;
   const bool frozen = agent_.updates() < freeze;
   if (frozen) agent_.actorOptimizer().setLearningRate(0.0);
-  const Td3UpdateInfo info = agent_.update(batch_);
+  const Td3UpdateInfo info = agent_.update(batch_, pool_.get());
   if (frozen) {
     agent_.actorOptimizer().setLearningRate(config_.td3.actor_lr);
     if (agent_.updates() == freeze) {
@@ -179,26 +229,66 @@ void Trainer::updateOnce() {
   }
 }
 
-void Trainer::stepOnce() {
-  const bool warm = step_ < config_.td3.warmup_steps;
-  const Eigen::VectorXf action =
-      warm && !from_policy_ ? agent_.randomAction() : agent_.explore(obs_, step_);
-  StepResult s = env_.train->step(action);
-  buffer_.add(obs_, action, static_cast<float>(s.reward), s.obs, s.terminated, s.truncated);
-  episode_actions_.insert(episode_actions_.end(), action.data(), action.data() + action.size());
-  episode_return_ += s.reward;
+/// Actions of the round's first `active` slots, in slot order: uniform during the warm-up,
+/// else one batched actor forward plus exploration noise.
+void Trainer::chooseActions(int active) {
+  const int act = agent_.actionDim();
+  round_obs_.resize(agent_.observationDim(), active);
+  for (int e = 0; e < active; ++e) round_obs_.col(e) = slots_[e].obs;
+  const bool any_policy = from_policy_ || step_ + active > config_.td3.warmup_steps;
+  const Eigen::MatrixXf* policy = any_policy ? &agent_.actor().forward(round_obs_) : nullptr;
+  const double sigma = agent_.explorationSigma(step_);
+  requests_.resize(static_cast<std::size_t>(active));
+  for (int e = 0; e < active; ++e) {
+    SlotRequest& r = requests_[e];
+    if (!from_policy_ && step_ + e < config_.td3.warmup_steps) {
+      r.action = agent_.randomAction();
+    } else {
+      r.action.resize(act);
+      for (int i = 0; i < act; ++i)
+        r.action[i] = std::clamp(
+            (*policy)(i, e) + static_cast<float>(sigma * agent_.rng().normal()), -1.0f, 1.0f);
+    }
+    world::Rng peek = slots_[e].episode_rng;  // the seed the slot resets with if this step ends
+    r.next_seed = peek.uniformIndex(kFirstHeldOutSeed);
+  }
+}
+
+/// Records slot e's step: the transition, the episode's progress and, when it ended, its
+/// outcome and the next episode (whose seed the request carried).
+void Trainer::book(int e, SlotReply& reply) {
+  SlotBook& slot = slots_[e];
+  const SlotRequest& r = requests_[e];
+  StepResult& s = reply.step;
+  buffer_.add(slot.obs, r.action, static_cast<float>(s.reward), s.obs, s.terminated, s.truncated);
+  slot.actions.insert(slot.actions.end(), r.action.data(), r.action.data() + r.action.size());
+  slot.episode_return += s.reward;
   ++step_;
   if (s.terminated || s.truncated) {
-    window_.push_back({episode_return_, outcomeOf(s)});
+    window_.push_back({slot.episode_return, outcomeOf(s)});
     while (window_.size() > static_cast<std::size_t>(config_.trainer.stats_window))
       window_.pop_front();
     ++episodes_;
-    beginEpisode();
+    slot.seed = slot.episode_rng.uniformIndex(kFirstHeldOutSeed);
+    slot.env_state = std::move(reply.state);
+    slot.actions.clear();
+    slot.episode_return = 0.0;
+    slot.obs = std::move(reply.reset_obs);
   } else {
-    obs_ = std::move(s.obs);
+    slot.obs = std::move(s.obs);
   }
-  if (step_ > config_.td3.warmup_steps && step_ % config_.td3.train_freq == 0)
-    for (int g = 0; g < config_.td3.gradient_steps; ++g) updateOnce();
+}
+
+void Trainer::stepRound() {
+  const int active = static_cast<int>(std::min<std::int64_t>(
+      static_cast<std::int64_t>(slots_.size()), config_.trainer.steps - step_));
+  chooseActions(active);
+  rollouts_->step(requests_, replies_);
+  for (int e = 0; e < active; ++e) {
+    book(e, replies_[e]);
+    if (step_ > config_.td3.warmup_steps && step_ % config_.td3.train_freq == 0)
+      for (int g = 0; g < config_.td3.gradient_steps; ++g) updateOnce();
+  }
 }
 
 Evaluation Trainer::evaluateNow() {
@@ -260,16 +350,21 @@ TrainerResult Trainer::run(const ProgressCallback& progress) {
     interval_first = step_;
   };
 
+  // Evaluations, log rows and checkpoints fall at the end of the round in which the step
+  // counter reaches a multiple of their period (every step with one environment).
+  const auto reached = [&](std::int64_t before, std::int64_t every) {
+    return every > 0 && step_ / every != before / every;
+  };
   while (step_ < tc.steps) {
-    stepOnce();
+    const std::int64_t before = step_;
+    stepRound();
     const bool last = step_ == tc.steps;
     const double interval_s = secondsSince(interval_start);
     std::optional<Evaluation> evaluation;
-    if (last || (tc.eval_every > 0 && step_ % tc.eval_every == 0)) evaluation = evaluateNow();
+    if (last || reached(before, tc.eval_every)) evaluation = evaluateNow();
     if (last) final_eval = evaluation;
-    if (evaluation || step_ % tc.log_every == 0) report(std::move(evaluation), interval_s);
-    if (!tc.checkpoint.empty() &&
-        (last || (tc.checkpoint_every > 0 && step_ % tc.checkpoint_every == 0)))
+    if (evaluation || reached(before, tc.log_every)) report(std::move(evaluation), interval_s);
+    if (!tc.checkpoint.empty() && (last || reached(before, tc.checkpoint_every)))
       saveCheckpoint(tc.checkpoint);
   }
   if (!final_eval) {  // nothing left to train (e.g. resumed at the end)

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include "hybridnav/learning/blas.hpp"
+#include "hybridnav/learning/network.hpp"
 #include "hybridnav/learning/td3_bench.hpp"
+#include "hybridnav/world/error.hpp"
+#include "hybridnav/world/random.hpp"
 
 using namespace hybridnav::learning;
 
@@ -19,4 +22,30 @@ TEST(Blas, ThreadCountCanBeSet) {
   setBlasThreads(1);
   EXPECT_EQ(blasThreads(), 1);
   setBlasThreads(before);
+}
+
+TEST(Blas, EveryKernelComputesTheSameProductsAsDoublePrecision) {
+  // A network's forward and backward under each float kernel against the double network.
+  hybridnav::world::Rng rng(4);
+  Mlp net(7, mlpLayers({33, 17}, 3, Relu{}, Tanh{}), rng);
+  const BasicMlp<double> reference = net.cast<double>();
+  Eigen::MatrixXf x(7, 29);
+  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = static_cast<float>(rng.normal());
+  BasicMlp<double> ref = reference;
+  const Eigen::MatrixXd want = ref.forward(x.cast<double>());
+  const Eigen::MatrixXd dy = Eigen::MatrixXd::Constant(3, 29, 0.25);
+  ref.backward(dy);
+  ASSERT_FALSE(gemmKernels().empty());
+  for (const std::string& name : gemmKernels()) {
+    setGemmKernel(name);
+    EXPECT_EQ(gemmKernel(), name);
+    EXPECT_EQ(gemmKernelDescription().rfind(name + " ", 0), 0u) << gemmKernelDescription();
+    const Eigen::MatrixXf got = net.forward(x);
+    EXPECT_LT((got.cast<double>() - want).cwiseAbs().maxCoeff(), 1e-5) << name;
+    net.backward(dy.cast<float>());
+    EXPECT_LT((net.grads().cast<double>() - ref.grads()).cwiseAbs().maxCoeff(), 1e-4) << name;
+  }
+  setGemmKernel("auto");
+  EXPECT_EQ(gemmKernel(), gemmKernels().front());
+  EXPECT_THROW(setGemmKernel("reference-blas"), hybridnav::world::InputError);
 }

@@ -1,15 +1,39 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace hybridnav::learning {
 
-/// \brief Sets the number of OpenBLAS threads used by the network matrix products.
+/// \brief The float matrix-product kernels compiled into this build, fastest first on the
+/// CPUs measured (README, "Training speed"): "onednn" (oneDNN's sgemm, which picks its own
+/// ISA at run time, AVX-512 down to SSE4.1) when the build found oneDNN, then "openblas"
+/// (cblas_sgemm, whose kernel OPENBLAS_CORETYPE can force). The double-precision products of
+/// gradient checks always use OpenBLAS.
+std::vector<std::string> gemmKernels();
+
+/// \brief The kernel the networks' float products use now.
 ///
-/// The learning module runs one BLAS thread per calling thread by default: on first use it
-/// calls openblas_set_num_threads(1) unless the environment variable OPENBLAS_NUM_THREADS is
-/// set, in which case OpenBLAS keeps the count it read from there. Parallel work (several
-/// training workers, benchmark runners) should stay at one BLAS thread each.
+/// On first use it is the environment variable HYBRIDNAV_GEMM if set (a name of
+/// gemmKernels(), or "auto"), otherwise "auto": the build's default, the first of
+/// gemmKernels(). An unknown name in the environment falls back to "auto".
+std::string gemmKernel();
+
+/// \brief Selects the float kernel for every thread: "auto" or a name of gemmKernels();
+/// throws world::InputError listing the available ones otherwise. Results differ between
+/// kernels in the last bits, so a bit-exact rerun needs the same kernel (and CPU).
+void setGemmKernel(const std::string& name);
+
+/// \brief The kernel in use with its version and the code path it chose on this CPU, e.g.
+/// "onednn 2.6.3 (avx512_core_bf16)" or "openblas 0.3.21 (Haswell)".
+std::string gemmKernelDescription();
+
+/// \brief Sets the number of threads each matrix product may use (OpenBLAS's pool and
+/// oneDNN's OpenMP team of the calling thread).
+///
+/// The learning module runs one thread per calling thread by default: parallel work (rollout
+/// workers, benchmark runners) already keeps the cores busy. OpenBLAS keeps the count of
+/// OPENBLAS_NUM_THREADS when that variable is set.
 void setBlasThreads(int threads);
 
 /// \brief The number of threads OpenBLAS currently uses.

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -16,6 +17,9 @@ struct EnvironmentHandle {
   /// \brief Observation/action spec as a JSON object (stored in policy files' metadata and
   /// checked when a policy is loaded for another scene).
   std::string spec_json;
+  /// \brief Builds another training environment equal to `train` as it was constructed (for
+  /// parallel rollouts); empty when the handle was assembled by hand.
+  std::function<std::unique_ptr<Environment>()> make_train;
 };
 
 /// \brief Builds the environment that the `env:` block of a training config describes.

@@ -127,17 +127,35 @@ class BasicMlp {
   Vector& grads() { return grads_; }
   const Vector& grads() const { return grads_; }
 
+  /// \brief The activation caches of one forward/backward pass. A network owns one for the
+  /// calls without a workspace argument; threads that evaluate the same parameters on
+  /// different samples (data-parallel gradients) each bring their own.
+  struct Workspace {
+    std::vector<Matrix> acts;    // acts[i] = input of op i; acts.back() = output
+    std::vector<Matrix> deltas;  // deltas[i] = dL/d acts[i]
+    std::vector<Matrix> cols;    // im2col buffers of conv ops (kept for backward)
+    Matrix conv_scratch;
+    Matrix dcol_scratch;
+  };
+
   /// \brief Output (outputDim x batch) for inputs x (inputDim x batch, batch >= 1). The result
   /// refers to an internal buffer, valid until the next forward().
-  const Matrix& forward(const Eigen::Ref<const Matrix>& x);
+  const Matrix& forward(const Eigen::Ref<const Matrix>& x) { return forward(x, ws_); }
+  /// \brief The same, caching the activations in `ws` instead; the result lives in `ws`.
+  const Matrix& forward(const Eigen::Ref<const Matrix>& x, Workspace& ws) const;
   /// \brief Output of the last forward().
-  const Matrix& output() const { return acts_.back(); }
+  const Matrix& output() const { return ws_.acts.back(); }
   /// \brief Parameter gradients into grads() for dL/dy = dy (outputDim x batch) at the last
   /// forward(); the input gradient is not computed.
-  void backward(const Eigen::Ref<const Matrix>& dy);
+  void backward(const Eigen::Ref<const Matrix>& dy) { backward(dy, ws_, grads_); }
+  /// \brief The same for the forward() that filled `ws`, writing the gradients into `grads`
+  /// (numParams() values, overwritten).
+  void backward(const Eigen::Ref<const Matrix>& dy, Workspace& ws, Vector& grads) const;
   /// \brief dL/dx (inputDim x batch) for dL/dy = dy at the last forward(); grads() untouched.
   /// This is how TD3 gets dQ/da from a critic.
-  const Matrix& inputGradient(const Eigen::Ref<const Matrix>& dy);
+  const Matrix& inputGradient(const Eigen::Ref<const Matrix>& dy) { return inputGradient(dy, ws_); }
+  /// \brief The same for the forward() that filled `ws`; the result lives in `ws`.
+  const Matrix& inputGradient(const Eigen::Ref<const Matrix>& dy, Workspace& ws) const;
 
   /// \brief The same network with parameters converted to another scalar type.
   template <class Other>
@@ -160,9 +178,11 @@ class BasicMlp {
   };
 
   void build();
-  void forwardOp(std::size_t i);
-  void backwardOp(std::size_t i, bool param_grads, bool input_grad);
-  void runBackward(const Eigen::Ref<const Matrix>& dy, bool param_grads, std::size_t stop);
+  void forwardOp(std::size_t i, Workspace& ws) const;
+  void backwardOp(std::size_t i, Workspace& ws, Scalar* grads, bool input_grad) const;
+  void runBackward(const Eigen::Ref<const Matrix>& dy, Workspace& ws, Scalar* grads,
+                   std::size_t stop) const;
+  void prepare(Workspace& ws) const;
 
   int input_dim_ = 0;
   int output_dim_ = 0;
@@ -171,11 +191,7 @@ class BasicMlp {
   Vector params_;
   Vector grads_;
   std::size_t first_param_op_ = 0;
-  std::vector<Matrix> acts_;    // acts_[i] = input of op i; acts_.back() = output
-  std::vector<Matrix> deltas_;  // deltas_[i] = dL/d acts_[i]
-  std::vector<Matrix> cols_;    // im2col buffers of conv ops (kept for backward)
-  Matrix conv_scratch_;
-  Matrix dcol_scratch_;
+  Workspace ws_;
 };
 
 extern template class BasicMlp<float>;

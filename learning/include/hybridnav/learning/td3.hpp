@@ -8,6 +8,7 @@
 #include "hybridnav/learning/adam.hpp"
 #include "hybridnav/learning/network.hpp"
 #include "hybridnav/learning/replay_buffer.hpp"
+#include "hybridnav/learning/worker_pool.hpp"
 #include "hybridnav/world/random.hpp"
 
 namespace hybridnav::learning {
@@ -47,6 +48,10 @@ struct Td3Config {
   std::int64_t warmup_steps = 10'000;  ///< uniform random actions, no updates (SB3 learning_starts)
   int train_freq = 1;                  ///< environment steps between update rounds
   int gradient_steps = 1;              ///< gradient updates per round
+  /// \brief The minibatch is split into this many equal parts whose gradients are computed
+  /// independently (in parallel on the trainer's workers) and summed in order, so the result
+  /// depends on this number but not on the number of threads. 1: one product per layer.
+  int gradient_chunks = 1;
 
   /// \brief Throws InputError naming the field when a value is out of range.
   void validate() const;
@@ -87,8 +92,9 @@ class Td3Agent {
   /// \brief Exploration std after `step` environment steps (linear decay schedule).
   float explorationSigma(std::int64_t step) const;
 
-  /// \brief One gradient step on a batch (Fujimoto's TD3.train()).
-  Td3UpdateInfo update(const Batch& batch);
+  /// \brief One gradient step on a batch (Fujimoto's TD3.train()); the gradient_chunks parts
+  /// of the batch run on `pool` when given (the same result either way).
+  Td3UpdateInfo update(const Batch& batch, WorkerPool* pool = nullptr);
   /// \brief Targets y = r + gamma (1 - terminated) min_k Q'_k(s', clip(pi'(s') + noise, -1, 1)),
   /// noise = clip(N(0, target_noise^2), +-target_noise_clip) drawn per sample and dimension.
   /// The result refers to an internal buffer, valid until the next call.
@@ -120,7 +126,24 @@ class Td3Agent {
   const world::Rng& rng() const { return rng_; }
 
  private:
-  const Eigen::MatrixXf& criticInput(const Eigen::MatrixXf& obs,
+  /// Work buffers of one part (chunk) of the minibatch: its own activation caches and
+  /// gradients, so that parts can run on different threads.
+  struct Lane {
+    Mlp::Workspace actor, actor_target;
+    std::vector<Mlp::Workspace> critics, critic_targets;
+    Eigen::MatrixXf state_action, next_action, next_q, dq;
+    Eigen::RowVectorXf target;
+    std::vector<Eigen::VectorXf> critic_grads;
+    Eigen::VectorXf actor_grads;
+    float q_sum = 0.0f, target_sum = 0.0f;  // over this part
+    std::vector<float> squared_error;       // per critic, over this part
+  };
+
+  void drawTargetNoise(int n);
+  void laneTarget(Lane& lane, const Batch& b, Eigen::Index lo, Eigen::Index len);
+  void laneCritics(Lane& lane, const Batch& b, Eigen::Index lo, Eigen::Index len, float n);
+  void laneActor(Lane& lane, const Batch& b, Eigen::Index lo, Eigen::Index len, float n);
+  const Eigen::MatrixXf& criticInput(Lane& lane, const Eigen::Ref<const Eigen::MatrixXf>& obs,
                                      const Eigen::Ref<const Eigen::MatrixXf>& action);
 
   Td3Config config_;
@@ -132,9 +155,9 @@ class Td3Agent {
   std::vector<Mlp> critics_, critic_targets_;
   Adam actor_optimizer_;
   std::vector<Adam> critic_optimizers_;
-  // Preallocated work buffers of update().
-  Eigen::MatrixXf state_action_, next_action_, next_q_, dq_;
-  Eigen::RowVectorXf target_;
+  std::vector<Lane> lanes_;    // one per gradient chunk
+  Eigen::MatrixXf noise_;      // target smoothing noise of the batch, drawn in column order
+  Eigen::RowVectorXf target_;  // computeTarget()'s result
 };
 
 }  // namespace hybridnav::learning

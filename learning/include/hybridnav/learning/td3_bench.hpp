@@ -13,6 +13,7 @@ struct Td3BenchResult {
   double seconds = 0.0;      ///< timed wall-clock time, s
   double gflops = 0.0;       ///< matrix-product work of the timed updates per second, GFLOP/s
   std::string blas_core;     ///< OpenBLAS kernel in use (OPENBLAS_CORETYPE changes it)
+  std::string gemm_kernel;   ///< gemmKernelDescription(): the float products' kernel
   int blas_threads = 1;
 };
 

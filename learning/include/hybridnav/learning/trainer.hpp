@@ -12,7 +12,9 @@
 #include "hybridnav/learning/env_registry.hpp"
 #include "hybridnav/learning/evaluation.hpp"
 #include "hybridnav/learning/replay_buffer.hpp"
+#include "hybridnav/learning/rollouts.hpp"
 #include "hybridnav/learning/td3.hpp"
+#include "hybridnav/learning/worker_pool.hpp"
 #include "hybridnav/world/random.hpp"
 
 namespace hybridnav::learning {
@@ -31,6 +33,13 @@ struct TrainerConfig {
   int stats_window = 100;                 ///< finished training episodes in the running statistics
   std::int64_t actor_freeze_updates = 0;  ///< after init(): updates that train only the critics
   std::uint64_t seed = 0;  ///< seeds the networks, exploration, minibatches and training episodes
+  /// \brief Environment copies stepped in lock-step: each round every copy takes one step
+  /// with the same actor (one batched forward), then the updates due for those steps run.
+  /// Part of the run's definition: 1 is the classic one-environment loop.
+  int envs = 1;
+  /// \brief Threads that step the copies and compute the td3.gradient_chunks parts of each
+  /// update. The result is bit-identical for any number (lock-step collection).
+  int workers = 1;
 
   /// \brief Throws InputError naming the field when a value is out of range.
   void validate() const;
@@ -103,8 +112,13 @@ class Trainer {
   /// \brief Builds the environment with makeEnvironment(config.env_yaml, config.base_dir) and a
   /// freshly initialised agent; InputError (prefixed with config.source) on bad input.
   explicit Trainer(const TrainingConfig& config);
-  /// \brief The same with an environment built elsewhere (env.train and env.eval required).
+  /// \brief The same with an environment built elsewhere (env.train and env.eval required;
+  /// env.make_train too when trainer.envs > 1).
   Trainer(const TrainingConfig& config, EnvironmentHandle env);
+  /// \brief The same with the training slots somewhere else (e.g. MPI ranks): `rollouts`
+  /// must hold trainer.envs slots of env.train's dimensions; env.train is not stepped.
+  Trainer(const TrainingConfig& config, EnvironmentHandle env, std::unique_ptr<Rollouts> rollouts);
+  ~Trainer();
 
   /// \brief Fine-tuning (e.g. transfer to new scenes): before the first step, takes the actor of
   /// a policy file, or actor and critics of a checkpoint (their optimiser states, buffer and
@@ -145,10 +159,22 @@ class Trainer {
     double q = 0.0, critic_loss = 0.0, actor_loss = 0.0;
     std::int64_t updates = 0, actor_updates = 0;
   };
+  /// The learner's record of one slot's current episode (what a checkpoint needs to rebuild it).
+  struct SlotBook {
+    world::Rng episode_rng;  // draws the slot's training episode seeds
+    std::uint64_t seed = 0;  // reset seed of the current episode
+    std::string env_state;   // the slot's persistentState() before that reset
+    std::vector<float> actions;
+    double episode_return = 0.0;
+    Eigen::VectorXf obs;
+  };
 
-  Trainer(const TrainingConfig& config, EnvironmentHandle env, world::Rng seeds);
-  void beginEpisode();
-  void stepOnce();
+  Trainer(const TrainingConfig& config, EnvironmentHandle env, std::unique_ptr<Rollouts> rollouts,
+          world::Rng seeds);
+  void startSlots(const std::vector<SlotStart>& starts);
+  void chooseActions(int active);
+  void stepRound();
+  void book(int slot, SlotReply& reply);
   void updateOnce();
   Evaluation evaluateNow();
   TrainerStatus status(std::optional<Evaluation> evaluation, double interval_s,
@@ -156,21 +182,21 @@ class Trainer {
 
   TrainingConfig config_;
   EnvironmentHandle env_;
+  std::unique_ptr<WorkerPool> pool_;
+  std::unique_ptr<Rollouts> rollouts_;
   Td3Agent agent_;
   ReplayBuffer buffer_;
   world::Rng sample_rng_;
-  world::Rng episode_rng_;
+  std::vector<SlotBook> slots_;
   Batch batch_;
 
   std::int64_t step_ = 0;
   std::int64_t episodes_ = 0;
   bool from_policy_ = false;  // init() was called: warm-up explores with the loaded actor
-  // The current training episode.
-  Eigen::VectorXf obs_;
-  std::uint64_t episode_seed_ = 0;
-  std::string env_state_;  // train env persistentState() before this episode's reset
-  std::vector<float> episode_actions_;
-  double episode_return_ = 0.0;
+  // The current round.
+  Eigen::MatrixXf round_obs_;
+  std::vector<SlotRequest> requests_;
+  std::vector<SlotReply> replies_;
   // Statistics.
   std::deque<Finished> window_;
   LogSums log_sums_;
