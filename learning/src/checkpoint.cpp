@@ -2,6 +2,7 @@
 #include <bit>
 #include <cstring>
 
+#include "checkpoint_io.hpp"
 #include "hybridnav/learning/json.hpp"
 #include "hybridnav/learning/policy.hpp"
 #include "hybridnav/learning/safetensors.hpp"
@@ -14,65 +15,18 @@ namespace hybridnav::learning {
 
 using world::InputError;
 
+using detail::addAdam;
+using detail::addRng;
+using detail::addScalar;
+using detail::readAdam;
+using detail::readRng;
+using detail::readScalar;
+using detail::stringOf;
+
 namespace {
 
 std::string critic(int k) {
   return "critic" + std::to_string(k);
-}
-
-template <class T>
-void addScalar(SafeTensors& st, const std::string& name, T value) {
-  st.add<T>(name, {}, std::vector<T>{value});
-}
-
-template <class T>
-T readScalar(const SafeTensors& st, const std::string& name) {
-  return st.read<T>(name, {})[0];
-}
-
-std::vector<std::uint8_t> bytesOf(const std::string& s) {
-  return {s.begin(), s.end()};
-}
-
-std::string stringOf(const std::vector<std::uint8_t>& v) {
-  return {v.begin(), v.end()};
-}
-
-void addRng(SafeTensors& st, const std::string& name, const world::Rng& rng) {
-  const world::Rng::State s = rng.state();
-  st.add<std::uint64_t>(
-      name, {6},
-      std::vector<std::uint64_t>{s.words[0], s.words[1], s.words[2], s.words[3],
-                                 std::bit_cast<std::uint64_t>(s.spare), s.has_spare ? 1u : 0u});
-}
-
-void readRng(const SafeTensors& st, const std::string& name, world::Rng& rng) {
-  const std::vector<std::uint64_t> v = st.read<std::uint64_t>(name, {6});
-  if ((v[0] | v[1] | v[2] | v[3]) == 0 || v[5] > 1)
-    throw InputError(st.source() + ": tensor '" + name + "' is not a valid generator state");
-  world::Rng::State s;
-  for (int i = 0; i < 4; ++i) s.words[i] = v[static_cast<std::size_t>(i)];
-  s.spare = std::bit_cast<double>(v[4]);
-  s.has_spare = v[5] == 1;
-  rng.setState(s);
-}
-
-void addAdam(SafeTensors& st, const std::string& name, const Adam& adam) {
-  const auto n = static_cast<std::size_t>(adam.firstMoment().size());
-  st.add<float>(name + ".m", {static_cast<std::int64_t>(n)},
-                std::span<const float>(adam.firstMoment().data(), n));
-  st.add<float>(name + ".v", {static_cast<std::int64_t>(n)},
-                std::span<const float>(adam.secondMoment().data(), n));
-  addScalar<std::int64_t>(st, name + ".step", adam.steps());
-}
-
-void readAdam(const SafeTensors& st, const std::string& name, Adam& adam) {
-  const std::int64_t n = adam.firstMoment().size();
-  const std::vector<float> m = st.read<float>(name + ".m", {n});
-  const std::vector<float> v = st.read<float>(name + ".v", {n});
-  adam.setState(Eigen::Map<const Eigen::VectorXf>(m.data(), n),
-                Eigen::Map<const Eigen::VectorXf>(v.data(), n),
-                readScalar<std::int64_t>(st, name + ".step"));
 }
 
 /// The first n columns of a column-major matrix as an [n, rows] row-major tensor.
@@ -101,47 +55,6 @@ void requireSame(const std::string& have, const std::string& want, const std::st
   const std::string name = d->path.empty() ? field : field + "." + d->path;
   throw InputError(where + ": written for a different " + what + ": " + name + " is " + d->here +
                    " in the " + have_name + ", " + d->there + " in the " + want_name);
-}
-
-/// Tensor names of slot e: slot 0 keeps the names of one-environment checkpoints.
-std::string slotName(std::size_t e, const std::string& field) {
-  return e == 0 ? "trainer." + field : "slot" + std::to_string(e) + "." + field;
-}
-
-std::string slotRngName(std::size_t e) {
-  return e == 0 ? "rng.episodes" : "rng.episodes" + std::to_string(e);
-}
-
-template <class Slot>
-void addSlot(SafeTensors& st, std::size_t e, const Slot& slot, int action_dim) {
-  addRng(st, slotRngName(e), slot.episode_rng);
-  addScalar<std::uint64_t>(st, slotName(e, "episode_seed"), slot.seed);
-  addScalar<double>(st, slotName(e, "episode_return"), slot.episode_return);
-  const auto act = static_cast<std::int64_t>(action_dim);
-  st.add<float>(slotName(e, "episode_actions"),
-                {static_cast<std::int64_t>(slot.actions.size()) / act, act}, slot.actions);
-  st.add<float>(slotName(e, "obs"), {slot.obs.size()},
-                std::span<const float>(slot.obs.data(), static_cast<std::size_t>(slot.obs.size())));
-  st.add<std::uint8_t>(slotName(e, "env_state"), {static_cast<std::int64_t>(slot.env_state.size())},
-                       bytesOf(slot.env_state));
-}
-
-/// Reads slot e's bookkeeping; returns the observation it had when saved.
-template <class Slot>
-Eigen::VectorXf readSlot(const SafeTensors& st, std::size_t e, Slot& slot, int action_dim,
-                         int observation_dim) {
-  readRng(st, slotRngName(e), slot.episode_rng);
-  slot.seed = readScalar<std::uint64_t>(st, slotName(e, "episode_seed"));
-  slot.episode_return = readScalar<double>(st, slotName(e, "episode_return"));
-  const std::string actions_name = slotName(e, "episode_actions");
-  const TensorData& actions = st.require(actions_name);
-  if (actions.shape.size() != 2 || actions.shape[1] != action_dim)
-    throw InputError(st.source() + ": tensor '" + actions_name + "' has shape " +
-                     shapeText(actions.shape));
-  slot.actions = st.read<float>(actions_name, actions.shape);
-  const std::vector<float> obs = st.read<float>(slotName(e, "obs"), {observation_dim});
-  slot.env_state = stringOf(st.readAny<std::uint8_t>(slotName(e, "env_state")));
-  return Eigen::Map<const Eigen::VectorXf>(obs.data(), observation_dim);
 }
 
 }  // namespace
@@ -179,11 +92,10 @@ void Trainer::saveCheckpoint(const std::filesystem::path& path) const {
   addScalar<std::int64_t>(st, "trainer.step", step_);
   addScalar<std::int64_t>(st, "trainer.episodes", episodes_);
   addScalar<std::uint8_t>(st, "trainer.from_policy", from_policy_ ? 1 : 0);
-  addScalar<std::int64_t>(st, "trainer.envs", static_cast<std::int64_t>(slots_.size()));
-  for (std::size_t e = 0; e < slots_.size(); ++e) addSlot(st, e, slots_[e], agent_.actionDim());
+  slots_.save(st);
   const std::string eval_state = env_.eval->persistentState();
   st.add<std::uint8_t>("trainer.eval_env_state", {static_cast<std::int64_t>(eval_state.size())},
-                       bytesOf(eval_state));
+                       detail::bytesOf(eval_state));
 
   std::vector<double> returns;
   std::vector<std::uint8_t> outcomes;
@@ -258,32 +170,12 @@ void Trainer::resume(const std::filesystem::path& path) {
   step_ = readScalar<std::int64_t>(st, "trainer.step");
   episodes_ = readScalar<std::int64_t>(st, "trainer.episodes");
   from_policy_ = readScalar<std::uint8_t>(st, "trainer.from_policy") != 0;
-  const std::int64_t envs =
-      st.find("trainer.envs") ? readScalar<std::int64_t>(st, "trainer.envs") : 1;
-  if (envs != static_cast<std::int64_t>(slots_.size()))
-    throw InputError(where + ": written for trainer.envs = " + std::to_string(envs) +
-                     ", the config has " + std::to_string(slots_.size()));
-  std::vector<SlotStart> starts(slots_.size());
-  std::vector<Eigen::VectorXf> saved_obs(slots_.size());
-  for (std::size_t e = 0; e < slots_.size(); ++e) {
-    saved_obs[e] = readSlot(st, e, slots_[e], act_dim, obs_dim);
-    starts[e] = {true, slots_[e].env_state, slots_[e].seed, slots_[e].actions};
-  }
-  // Rebuild the current episodes: same persistent state, same seed, same actions.
   try {
     env_.eval->restorePersistentState(stringOf(st.readAny<std::uint8_t>("trainer.eval_env_state")));
-    startSlots(starts);
   } catch (const InputError& e) {
     throw InputError(where + ": " + e.what());
   }
-  for (std::size_t e = 0; e < slots_.size(); ++e) {
-    const Eigen::VectorXf& obs = slots_[e].obs;
-    if (obs.size() != obs_dim ||
-        std::memcmp(obs.data(), saved_obs[e].data(), obs.size() * sizeof(float)))
-      throw InputError(where +
-                       ": replaying the current episode gives a different observation; the "
-                       "environment does not repeat under reset(seed) and the same actions");
-  }
+  slots_.restore(st, obs_dim, act_dim);
 
   const std::vector<double> returns = st.readAny<double>("stats.returns");
   const std::vector<std::uint8_t> outcomes =

@@ -175,36 +175,25 @@ Trainer::Trainer(const TrainingConfig& config, EnvironmentHandle env,
       rollouts_(rollouts ? std::move(rollouts) : localRollouts(env_, config_.trainer, pool_.get())),
       agent_(rollouts_->observationDim(), rollouts_->actionDim(), config_.td3, seeds.fork()),
       buffer_(agent_.observationDim(), agent_.actionDim(), config_.td3.buffer_size),
-      sample_rng_(seeds.fork()) {
+      sample_rng_(seeds.fork()),
+      slots_(*rollouts_, slotStreams(seeds, config_.trainer.envs)) {
   if (env_.eval->observationDim() != agent_.observationDim() ||
       env_.eval->actionDim() != agent_.actionDim())
     throw InputError("trainer: the evaluation environment's dimensions differ from training");
-  if (rollouts_->slots() != config_.trainer.envs ||
-      rollouts_->observationDim() != agent_.observationDim() ||
-      rollouts_->actionDim() != agent_.actionDim())
+  if (rollouts_->slots() != config_.trainer.envs)
     throw InputError("trainer: the rollouts hold " + std::to_string(rollouts_->slots()) +
-                     " slots of other dimensions than trainer.envs = " +
-                     std::to_string(config_.trainer.envs) + " of the environment");
-  slots_.resize(static_cast<std::size_t>(config_.trainer.envs));
-  slots_[0].episode_rng = world::Rng(seeds.fork());
-  world::Rng further(seeds.fork());
-  for (std::size_t e = 1; e < slots_.size(); ++e)
-    slots_[e].episode_rng = world::Rng(further.fork());
-  std::vector<SlotStart> starts(slots_.size());
-  for (std::size_t e = 0; e < slots_.size(); ++e)
-    starts[e].seed = slots_[e].episode_rng.uniformIndex(kFirstHeldOutSeed);
-  startSlots(starts);
+                     " slots, trainer.envs is " + std::to_string(config_.trainer.envs));
+  slots_.startFresh();
 }
 
-void Trainer::startSlots(const std::vector<SlotStart>& starts) {
-  std::vector<SlotStarted> started = rollouts_->start(starts);
-  for (std::size_t e = 0; e < slots_.size(); ++e) {
-    SlotBook& slot = slots_[e];
-    slot.seed = starts[e].seed;
-    slot.env_state = std::move(started[e].state);
-    slot.actions = starts[e].replay;
-    slot.obs = std::move(started[e].obs);
-  }
+/// Slot 0 draws from the third stream (as the one-environment loop did); the further slots
+/// fork theirs from a fourth.
+std::vector<world::Rng> Trainer::slotStreams(world::Rng& seeds, int envs) {
+  std::vector<world::Rng> streams;
+  streams.emplace_back(seeds.fork());
+  world::Rng further(seeds.fork());
+  for (int e = 1; e < envs; ++e) streams.emplace_back(further.fork());
+  return streams;
 }
 
 void Trainer::updateOnce() {
@@ -229,53 +218,26 @@ void Trainer::updateOnce() {
   }
 }
 
-/// Actions of the round's first `active` slots, in slot order: uniform during the warm-up,
-/// else one batched actor forward plus exploration noise.
+/// Requests for the round's first `active` slots, in slot order: uniform actions during the
+/// warm-up, else one batched actor forward plus exploration noise.
 void Trainer::chooseActions(int active) {
   const int act = agent_.actionDim();
   round_obs_.resize(agent_.observationDim(), active);
-  for (int e = 0; e < active; ++e) round_obs_.col(e) = slots_[e].obs;
+  for (int e = 0; e < active; ++e) round_obs_.col(e) = slots_.obs(e);
   const bool any_policy = from_policy_ || step_ + active > config_.td3.warmup_steps;
   const Eigen::MatrixXf* policy = any_policy ? &agent_.actor().forward(round_obs_) : nullptr;
   const double sigma = agent_.explorationSigma(step_);
   requests_.resize(static_cast<std::size_t>(active));
   for (int e = 0; e < active; ++e) {
-    SlotRequest& r = requests_[e];
+    Eigen::VectorXf action(act);
     if (!from_policy_ && step_ + e < config_.td3.warmup_steps) {
-      r.action = agent_.randomAction();
+      action = agent_.randomAction();
     } else {
-      r.action.resize(act);
       for (int i = 0; i < act; ++i)
-        r.action[i] = std::clamp(
-            (*policy)(i, e) + static_cast<float>(sigma * agent_.rng().normal()), -1.0f, 1.0f);
+        action[i] = std::clamp((*policy)(i, e) + static_cast<float>(sigma * agent_.rng().normal()),
+                               -1.0f, 1.0f);
     }
-    world::Rng peek = slots_[e].episode_rng;  // the seed the slot resets with if this step ends
-    r.next_seed = peek.uniformIndex(kFirstHeldOutSeed);
-  }
-}
-
-/// Records slot e's step: the transition, the episode's progress and, when it ended, its
-/// outcome and the next episode (whose seed the request carried).
-void Trainer::book(int e, SlotReply& reply) {
-  SlotBook& slot = slots_[e];
-  const SlotRequest& r = requests_[e];
-  StepResult& s = reply.step;
-  buffer_.add(slot.obs, r.action, static_cast<float>(s.reward), s.obs, s.terminated, s.truncated);
-  slot.actions.insert(slot.actions.end(), r.action.data(), r.action.data() + r.action.size());
-  slot.episode_return += s.reward;
-  ++step_;
-  if (s.terminated || s.truncated) {
-    window_.push_back({slot.episode_return, outcomeOf(s)});
-    while (window_.size() > static_cast<std::size_t>(config_.trainer.stats_window))
-      window_.pop_front();
-    ++episodes_;
-    slot.seed = slot.episode_rng.uniformIndex(kFirstHeldOutSeed);
-    slot.env_state = std::move(reply.state);
-    slot.actions.clear();
-    slot.episode_return = 0.0;
-    slot.obs = std::move(reply.reset_obs);
-  } else {
-    slot.obs = std::move(s.obs);
+    requests_[e] = slots_.request(e, std::move(action));
   }
 }
 
@@ -285,7 +247,17 @@ void Trainer::stepRound() {
   chooseActions(active);
   rollouts_->step(requests_, replies_);
   for (int e = 0; e < active; ++e) {
-    book(e, replies_[e]);
+    const SlotRequest& r = requests_[e];
+    const StepResult& s = replies_[e].step;
+    buffer_.add(slots_.obs(e), r.action, static_cast<float>(s.reward), s.obs, s.terminated,
+                s.truncated);
+    ++step_;
+    if (const auto done = slots_.book(e, r, replies_[e])) {
+      window_.push_back({done->episode_return, done->outcome});
+      while (window_.size() > static_cast<std::size_t>(config_.trainer.stats_window))
+        window_.pop_front();
+      ++episodes_;
+    }
     if (step_ > config_.td3.warmup_steps && step_ % config_.td3.train_freq == 0)
       for (int g = 0; g < config_.td3.gradient_steps; ++g) updateOnce();
   }

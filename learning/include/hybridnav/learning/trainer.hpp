@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hybridnav/learning/env_registry.hpp"
+#include "hybridnav/learning/episode_slots.hpp"
 #include "hybridnav/learning/evaluation.hpp"
 #include "hybridnav/learning/replay_buffer.hpp"
 #include "hybridnav/learning/rollouts.hpp"
@@ -171,10 +172,9 @@ class Trainer {
 
   Trainer(const TrainingConfig& config, EnvironmentHandle env, std::unique_ptr<Rollouts> rollouts,
           world::Rng seeds);
-  void startSlots(const std::vector<SlotStart>& starts);
+  static std::vector<world::Rng> slotStreams(world::Rng& seeds, int envs);
   void chooseActions(int active);
   void stepRound();
-  void book(int slot, SlotReply& reply);
   void updateOnce();
   Evaluation evaluateNow();
   TrainerStatus status(std::optional<Evaluation> evaluation, double interval_s,
@@ -187,7 +187,7 @@ class Trainer {
   Td3Agent agent_;
   ReplayBuffer buffer_;
   world::Rng sample_rng_;
-  std::vector<SlotBook> slots_;
+  EpisodeSlots slots_;
   Batch batch_;
 
   std::int64_t step_ = 0;

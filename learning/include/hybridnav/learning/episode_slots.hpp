@@ -1,0 +1,67 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hybridnav/learning/evaluation.hpp"
+#include "hybridnav/learning/rollouts.hpp"
+#include "hybridnav/world/random.hpp"
+
+namespace hybridnav::learning {
+
+class SafeTensors;
+
+/// \brief A training episode that ended: its return and how.
+struct FinishedEpisode {
+  double episode_return = 0.0;
+  EpisodeOutcome outcome = EpisodeOutcome::Other;
+};
+
+/// \brief The learner's record of every rollout slot's current episode: seed, persistent
+/// state before the reset, actions so far, return and observation. It draws each slot's
+/// training seeds (below kFirstHeldOutSeed) from the slot's own stream, tells the slots which
+/// seed to reset with, and holds exactly what a checkpoint needs to rebuild every episode on
+/// resume (restore the state, reset with the seed, replay the actions).
+class EpisodeSlots {
+ public:
+  /// \brief One seed stream per slot; rollouts.slots() must equal streams.size().
+  EpisodeSlots(Rollouts& rollouts, std::vector<world::Rng> streams);
+
+  int size() const { return static_cast<int>(slots_.size()); }
+  /// \brief Starts every slot on a fresh episode with its stream's next seed.
+  void startFresh();
+  /// \brief The current observation of slot e.
+  const Eigen::VectorXf& obs(int e) const { return slots_[static_cast<std::size_t>(e)].obs; }
+  /// \brief The request for slot e: `action`, and the seed its next episode will get.
+  SlotRequest request(int e, Eigen::VectorXf action) const;
+  /// \brief Records slot e's reply to `request`; returns the episode when it ended (then
+  /// obs(e) is the next episode's first observation).
+  std::optional<FinishedEpisode> book(int e, const SlotRequest& request, SlotReply& reply);
+
+  /// \brief Adds every slot's record to a checkpoint (slot 0 under the one-environment names:
+  /// rng.episodes, trainer.episode_seed, ...).
+  void save(SafeTensors& st) const;
+  /// \brief Reads the records of a checkpoint written by save() for as many slots and rebuilds
+  /// every episode in the rollouts; InputError (naming the file) when the count differs or a
+  /// replay does not give the saved observation.
+  void restore(const SafeTensors& st, int observation_dim, int action_dim);
+
+ private:
+  struct Slot {
+    world::Rng episode_rng;
+    std::uint64_t seed = 0;
+    std::string env_state;
+    std::vector<float> actions;
+    double episode_return = 0.0;
+    Eigen::VectorXf obs;
+  };
+  void start(const std::vector<SlotStart>& starts);
+
+  Rollouts* rollouts_;
+  std::vector<Slot> slots_;
+};
+
+}  // namespace hybridnav::learning

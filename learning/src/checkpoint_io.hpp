@@ -1,0 +1,71 @@
+// Private: the small tensor helpers that checkpoints of every trainer share.
+#pragma once
+
+#include <bit>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hybridnav/learning/adam.hpp"
+#include "hybridnav/learning/safetensors.hpp"
+#include "hybridnav/world/error.hpp"
+#include "hybridnav/world/random.hpp"
+
+namespace hybridnav::learning::detail {
+
+template <class T>
+void addScalar(SafeTensors& st, const std::string& name, T value) {
+  st.add<T>(name, {}, std::vector<T>{value});
+}
+
+template <class T>
+T readScalar(const SafeTensors& st, const std::string& name) {
+  return st.read<T>(name, {})[0];
+}
+
+inline std::vector<std::uint8_t> bytesOf(const std::string& s) {
+  return {s.begin(), s.end()};
+}
+
+inline std::string stringOf(const std::vector<std::uint8_t>& v) {
+  return {v.begin(), v.end()};
+}
+
+inline void addRng(SafeTensors& st, const std::string& name, const world::Rng& rng) {
+  const world::Rng::State s = rng.state();
+  st.add<std::uint64_t>(
+      name, {6},
+      std::vector<std::uint64_t>{s.words[0], s.words[1], s.words[2], s.words[3],
+                                 std::bit_cast<std::uint64_t>(s.spare), s.has_spare ? 1u : 0u});
+}
+
+inline void readRng(const SafeTensors& st, const std::string& name, world::Rng& rng) {
+  const std::vector<std::uint64_t> v = st.read<std::uint64_t>(name, {6});
+  if ((v[0] | v[1] | v[2] | v[3]) == 0 || v[5] > 1)
+    throw world::InputError(st.source() + ": tensor '" + name + "' is not a valid generator state");
+  world::Rng::State s;
+  for (int i = 0; i < 4; ++i) s.words[i] = v[static_cast<std::size_t>(i)];
+  s.spare = std::bit_cast<double>(v[4]);
+  s.has_spare = v[5] == 1;
+  rng.setState(s);
+}
+
+inline void addAdam(SafeTensors& st, const std::string& name, const Adam& adam) {
+  const auto n = static_cast<std::size_t>(adam.firstMoment().size());
+  st.add<float>(name + ".m", {static_cast<std::int64_t>(n)},
+                std::span<const float>(adam.firstMoment().data(), n));
+  st.add<float>(name + ".v", {static_cast<std::int64_t>(n)},
+                std::span<const float>(adam.secondMoment().data(), n));
+  addScalar<std::int64_t>(st, name + ".step", adam.steps());
+}
+
+inline void readAdam(const SafeTensors& st, const std::string& name, Adam& adam) {
+  const std::int64_t n = adam.firstMoment().size();
+  const std::vector<float> m = st.read<float>(name + ".m", {n});
+  const std::vector<float> v = st.read<float>(name + ".v", {n});
+  adam.setState(Eigen::Map<const Eigen::VectorXf>(m.data(), n),
+                Eigen::Map<const Eigen::VectorXf>(v.data(), n),
+                readScalar<std::int64_t>(st, name + ".step"));
+}
+
+}  // namespace hybridnav::learning::detail
