@@ -99,7 +99,7 @@ void Trainer::saveCheckpoint(const std::filesystem::path& path) const {
 
   std::vector<double> returns;
   std::vector<std::uint8_t> outcomes;
-  for (const Finished& f : window_) {
+  for (const FinishedEpisode& f : window_.episodes()) {
     returns.push_back(f.episode_return);
     outcomes.push_back(static_cast<std::uint8_t>(f.outcome));
   }
@@ -180,14 +180,13 @@ void Trainer::resume(const std::filesystem::path& path) {
   const std::vector<double> returns = st.readAny<double>("stats.returns");
   const std::vector<std::uint8_t> outcomes =
       st.read<std::uint8_t>("stats.outcomes", {static_cast<std::int64_t>(returns.size())});
-  window_.clear();
+  std::deque<FinishedEpisode> window;
   for (std::size_t i = 0; i < returns.size(); ++i) {
     if (outcomes[i] > static_cast<std::uint8_t>(EpisodeOutcome::Other))
       throw InputError(where + ": tensor 'stats.outcomes' holds an unknown outcome");
-    window_.push_back({returns[i], static_cast<EpisodeOutcome>(outcomes[i])});
+    window.push_back({returns[i], static_cast<EpisodeOutcome>(outcomes[i])});
   }
-  while (window_.size() > static_cast<std::size_t>(config_.trainer.stats_window))
-    window_.pop_front();
+  window_.assign(std::move(window));
   const std::vector<double> sums = st.read<double>("log.sums", {3});
   const std::vector<std::int64_t> counts = st.read<std::int64_t>("log.counts", {2});
   log_sums_ = {sums[0], sums[1], sums[2], counts[0], counts[1]};

@@ -25,6 +25,34 @@ std::string slotRngName(std::size_t e) {
 
 }  // namespace
 
+void EpisodeWindow::push(const FinishedEpisode& e) {
+  window_.push_back(e);
+  while (window_.size() > static_cast<std::size_t>(capacity_)) window_.pop_front();
+}
+
+void EpisodeWindow::assign(std::deque<FinishedEpisode> episodes) {
+  window_ = std::move(episodes);
+  while (window_.size() > static_cast<std::size_t>(capacity_)) window_.pop_front();
+}
+
+EpisodeWindow::Stats EpisodeWindow::stats() const {
+  Stats s;
+  if (window_.empty()) return s;
+  int success = 0, collision = 0, timeout = 0;
+  for (const FinishedEpisode& f : window_) {
+    s.mean_return += f.episode_return;
+    success += f.outcome == EpisodeOutcome::Success;
+    collision += f.outcome == EpisodeOutcome::Collision;
+    timeout += f.outcome == EpisodeOutcome::Timeout;
+  }
+  const double n = double(window_.size());
+  s.mean_return /= n;
+  s.success_rate = success / n;
+  s.collision_rate = collision / n;
+  s.timeout_rate = timeout / n;
+  return s;
+}
+
 EpisodeSlots::EpisodeSlots(Rollouts& rollouts, std::vector<world::Rng> streams)
     : rollouts_(&rollouts) {
   if (static_cast<int>(streams.size()) != rollouts.slots())

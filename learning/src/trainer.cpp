@@ -10,9 +10,15 @@
 #include "hybridnav/learning/train_config.hpp"
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
+#include "trainer_support.hpp"
 
 namespace hybridnav::learning {
 
+using detail::buildEnvironment;
+using detail::checkedHandle;
+using detail::localRollouts;
+using detail::secondsSince;
+using detail::validated;
 using world::InputError;
 
 namespace {
@@ -23,106 +29,31 @@ void requireAtLeast(std::int64_t value, std::int64_t lo, const char* field) {
                      ", got " + std::to_string(value));
 }
 
-double secondsSince(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
 constexpr const char* kCsvHeader =
     "step,episode_return,success_rate,collision_rate,timeout_rate,mean_q,actor_loss,critic_loss,"
     "steps_per_s,eval_return,eval_success";
 
-std::string cell(std::optional<double> v) {
-  if (!v) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", *v);
-  return buf;
-}
-
-/// The CSV log: created with its header, or on resume cut back to the rows up to the resumed
-/// step; then one appended and flushed row per report.
-class CsvLog {
- public:
-  CsvLog(const std::filesystem::path& path, std::int64_t resumed_step) {
-    if (path.empty()) return;
-    std::string kept = std::string(kCsvHeader) + "\n";
-    if (resumed_step > 0 && std::filesystem::exists(path)) {
-      std::istringstream in(world::readFile(path));
-      std::string line;
-      if (std::getline(in, line) && line == kCsvHeader) {
-        while (std::getline(in, line)) {
-          const std::int64_t step = std::atoll(line.c_str());
-          if (step <= resumed_step && !line.empty()) kept += line + "\n";
-        }
-      }
-    }
-    world::writeFileAtomic(path, kept);
-    out_.open(path, std::ios::app);
-    if (!out_) throw InputError(path.string() + ": cannot append to the training log");
-  }
-
-  void row(const TrainerStatus& s) {
-    if (!out_.is_open()) return;
-    std::optional<double> eval_return, eval_success;
-    if (s.evaluation) {
-      eval_return = s.evaluation->mean_return;
-      eval_success = s.evaluation->success_rate;
-    }
-    const bool any = s.mean_return.has_value();
-    out_ << s.step << ',' << cell(s.mean_return) << ','
-         << cell(any ? std::optional(s.success_rate) : std::nullopt) << ','
-         << cell(any ? std::optional(s.collision_rate) : std::nullopt) << ','
-         << cell(any ? std::optional(s.timeout_rate) : std::nullopt) << ',' << cell(s.mean_q) << ','
-         << cell(s.actor_loss) << ',' << cell(s.critic_loss) << ',' << cell(s.steps_per_s) << ','
-         << cell(eval_return) << ',' << cell(eval_success) << '\n';
-    out_.flush();
-  }
-
- private:
-  std::ofstream out_;
-};
-
-world::Rng seedStreams(const TrainingConfig& config) {
-  return world::Rng(config.trainer.seed);
-}
-
-EnvironmentHandle buildEnvironment(const TrainingConfig& config) {
-  try {
-    return makeEnvironment(config.env_yaml, config.base_dir);
-  } catch (const InputError& e) {
-    throw InputError((config.source.empty() ? std::string("config") : config.source) + ": " +
-                     e.what());
-  }
-}
-
-const TrainingConfig& validated(const TrainingConfig& config) {
-  try {
-    config.validate();
-  } catch (const InputError& e) {
-    if (config.source.empty()) throw;
-    throw InputError(config.source + ": " + e.what());
-  }
-  return config;
-}
-
 constexpr int kMaxEnvs = 1024;
 constexpr int kMaxWorkers = 256;
 
-/// trainer.envs slots in this process: env.train first, then copies from env.make_train.
-std::unique_ptr<Rollouts> localRollouts(EnvironmentHandle& env, const TrainerConfig& trainer,
-                                        WorkerPool* pool) {
-  if (!env.train) throw InputError("trainer: the environment handle is incomplete");
-  std::vector<std::unique_ptr<Environment>> envs;
-  envs.push_back(std::move(env.train));
-  if (trainer.envs > 1 && !env.make_train)
-    throw InputError("trainer.envs = " + std::to_string(trainer.envs) +
-                     " needs an environment that can be copied (EnvironmentHandle::make_train)");
-  for (int e = 1; e < trainer.envs; ++e) envs.push_back(env.make_train());
-  return std::make_unique<LocalRollouts>(std::move(envs), pool);
+std::vector<std::string> csvRow(const TrainerStatus& s) {
+  using detail::csvCell;
+  std::optional<double> eval_return, eval_success;
+  if (s.evaluation) {
+    eval_return = s.evaluation->mean_return;
+    eval_success = s.evaluation->success_rate;
+  }
+  const auto rate = [&](double v) { return s.mean_return ? std::optional(v) : std::nullopt; };
+  return {std::to_string(s.step),        csvCell(s.mean_return),
+          csvCell(rate(s.success_rate)), csvCell(rate(s.collision_rate)),
+          csvCell(rate(s.timeout_rate)), csvCell(s.mean_q),
+          csvCell(s.actor_loss),         csvCell(s.critic_loss),
+          csvCell(s.steps_per_s),        csvCell(eval_return),
+          csvCell(eval_success)};
 }
 
-EnvironmentHandle& checkedHandle(EnvironmentHandle& env) {
-  if (!env.eval) throw InputError("trainer: the environment handle is incomplete");
-  return env;
+world::Rng seedStreams(const TrainingConfig& config) {
+  return world::Rng(config.trainer.seed);
 }
 
 }  // namespace
@@ -176,7 +107,8 @@ Trainer::Trainer(const TrainingConfig& config, EnvironmentHandle env,
       agent_(rollouts_->observationDim(), rollouts_->actionDim(), config_.td3, seeds.fork()),
       buffer_(agent_.observationDim(), agent_.actionDim(), config_.td3.buffer_size),
       sample_rng_(seeds.fork()),
-      slots_(*rollouts_, slotStreams(seeds, config_.trainer.envs)) {
+      slots_(*rollouts_, detail::slotStreams(seeds, config_.trainer.envs)),
+      window_(config_.trainer.stats_window) {
   if (env_.eval->observationDim() != agent_.observationDim() ||
       env_.eval->actionDim() != agent_.actionDim())
     throw InputError("trainer: the evaluation environment's dimensions differ from training");
@@ -184,16 +116,6 @@ Trainer::Trainer(const TrainingConfig& config, EnvironmentHandle env,
     throw InputError("trainer: the rollouts hold " + std::to_string(rollouts_->slots()) +
                      " slots, trainer.envs is " + std::to_string(config_.trainer.envs));
   slots_.startFresh();
-}
-
-/// Slot 0 draws from the third stream (as the one-environment loop did); the further slots
-/// fork theirs from a fourth.
-std::vector<world::Rng> Trainer::slotStreams(world::Rng& seeds, int envs) {
-  std::vector<world::Rng> streams;
-  streams.emplace_back(seeds.fork());
-  world::Rng further(seeds.fork());
-  for (int e = 1; e < envs; ++e) streams.emplace_back(further.fork());
-  return streams;
 }
 
 void Trainer::updateOnce() {
@@ -253,9 +175,7 @@ void Trainer::stepRound() {
                 s.truncated);
     ++step_;
     if (const auto done = slots_.book(e, r, replies_[e])) {
-      window_.push_back({done->episode_return, done->outcome});
-      while (window_.size() > static_cast<std::size_t>(config_.trainer.stats_window))
-        window_.pop_front();
+      window_.push(*done);
       ++episodes_;
     }
     if (step_ > config_.td3.warmup_steps && step_ % config_.td3.train_freq == 0)
@@ -275,24 +195,8 @@ TrainerStatus Trainer::status(std::optional<Evaluation> evaluation, double inter
   s.total_steps = config_.trainer.steps;
   s.episodes = episodes_;
   s.updates = agent_.updates();
-  s.steps_per_s = interval_s > 0.0 ? double(interval_steps) / interval_s : 0.0;
-  s.eta_s = s.steps_per_s > 0.0 ? double(s.total_steps - s.step) / s.steps_per_s : 0.0;
-  s.elapsed_s = elapsed_s;
-  if (!window_.empty()) {
-    double sum = 0.0;
-    int success = 0, collision = 0, timeout = 0;
-    for (const Finished& f : window_) {
-      sum += f.episode_return;
-      success += f.outcome == EpisodeOutcome::Success;
-      collision += f.outcome == EpisodeOutcome::Collision;
-      timeout += f.outcome == EpisodeOutcome::Timeout;
-    }
-    const double n = double(window_.size());
-    s.mean_return = sum / n;
-    s.success_rate = success / n;
-    s.collision_rate = collision / n;
-    s.timeout_rate = timeout / n;
-  }
+  detail::fillTiming(s, interval_s, interval_steps, elapsed_s);
+  detail::fillWindow(window_, s);
   if (log_sums_.updates > 0) {
     s.mean_q = log_sums_.q / double(log_sums_.updates);
     s.critic_loss = log_sums_.critic_loss / double(log_sums_.updates);
@@ -306,7 +210,7 @@ TrainerStatus Trainer::status(std::optional<Evaluation> evaluation, double inter
 TrainerResult Trainer::run(const ProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   const TrainerConfig& tc = config_.trainer;
-  CsvLog log(tc.log, step_);
+  detail::CsvLog log(tc.log, kCsvHeader, step_);
   auto interval_start = start;
   std::int64_t interval_first = step_;
   std::optional<Evaluation> final_eval;
@@ -315,7 +219,7 @@ TrainerResult Trainer::run(const ProgressCallback& progress) {
   const auto report = [&](std::optional<Evaluation> evaluation, double interval_s) {
     const TrainerStatus s =
         status(std::move(evaluation), interval_s, step_ - interval_first, secondsSince(start));
-    log.row(s);
+    log.row(csvRow(s));
     if (progress) progress(s);
     log_sums_ = {};
     interval_start = std::chrono::steady_clock::now();
@@ -325,7 +229,7 @@ TrainerResult Trainer::run(const ProgressCallback& progress) {
   // Evaluations, log rows and checkpoints fall at the end of the round in which the step
   // counter reaches a multiple of their period (every step with one environment).
   const auto reached = [&](std::int64_t before, std::int64_t every) {
-    return every > 0 && step_ / every != before / every;
+    return detail::reached(before, step_, every);
   };
   while (step_ < tc.steps) {
     const std::int64_t before = step_;

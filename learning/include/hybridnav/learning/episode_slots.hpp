@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,26 @@ class SafeTensors;
 struct FinishedEpisode {
   double episode_return = 0.0;
   EpisodeOutcome outcome = EpisodeOutcome::Other;
+};
+
+/// \brief The last `capacity` finished training episodes, for running statistics.
+class EpisodeWindow {
+ public:
+  explicit EpisodeWindow(int capacity) : capacity_(capacity) {}
+  void push(const FinishedEpisode& e);
+  /// \brief Replaces the contents (a checkpoint's), keeping the last `capacity`.
+  void assign(std::deque<FinishedEpisode> episodes);
+  const std::deque<FinishedEpisode>& episodes() const { return window_; }
+  bool empty() const { return window_.empty(); }
+  /// \brief Mean return and the rates of successes, collisions and timeouts (0 when empty).
+  struct Stats {
+    double mean_return = 0.0, success_rate = 0.0, collision_rate = 0.0, timeout_rate = 0.0;
+  };
+  Stats stats() const;
+
+ private:
+  int capacity_;
+  std::deque<FinishedEpisode> window_;
 };
 
 /// \brief The learner's record of every rollout slot's current episode: seed, persistent

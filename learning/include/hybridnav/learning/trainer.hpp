@@ -152,10 +152,6 @@ class Trainer {
   const TrainingConfig& config() const { return config_; }
 
  private:
-  struct Finished {
-    double episode_return;
-    EpisodeOutcome outcome;
-  };
   struct LogSums {
     double q = 0.0, critic_loss = 0.0, actor_loss = 0.0;
     std::int64_t updates = 0, actor_updates = 0;
@@ -172,7 +168,6 @@ class Trainer {
 
   Trainer(const TrainingConfig& config, EnvironmentHandle env, std::unique_ptr<Rollouts> rollouts,
           world::Rng seeds);
-  static std::vector<world::Rng> slotStreams(world::Rng& seeds, int envs);
   void chooseActions(int active);
   void stepRound();
   void updateOnce();
@@ -198,7 +193,7 @@ class Trainer {
   std::vector<SlotRequest> requests_;
   std::vector<SlotReply> replies_;
   // Statistics.
-  std::deque<Finished> window_;
+  EpisodeWindow window_;
   LogSums log_sums_;
 };
 
