@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
@@ -12,6 +13,7 @@
 #include "hybridnav/learning/env_registry.hpp"
 #include "hybridnav/learning/evaluation.hpp"
 #include "hybridnav/learning/policy.hpp"
+#include "hybridnav/learning/ppo_trainer.hpp"
 #include "hybridnav/learning/td3_bench.hpp"
 #include "hybridnav/learning/train_config.hpp"
 #include "hybridnav/learning/trainer.hpp"
@@ -112,7 +114,10 @@ std::uint64_t seedOption(const Args& args, const std::string& name) {
 int runTrain(int argc, char** argv) {
   Args args;
   args.option("config", "training config YAML (td3:, trainer:, env: blocks)")
-      .option("env", "built-in config instead of --config: pendulum (RL Zoo TD3, 20000 steps)")
+      .option("env",
+              "built-in config instead of --config: pendulum (RL Zoo settings: TD3 20000 "
+              "steps, or PPO 100000 steps with --algo ppo)")
+      .option("algo", "td3 or ppo (default: the config's; with --env pendulum: td3)")
       .option("out", "policy file to write (safetensors); required with --config")
       .option("steps", "total environment steps (overrides trainer.steps)")
       .option("seed", "seed of the run (overrides trainer.seed)")
@@ -145,14 +150,30 @@ int runTrain(int argc, char** argv) {
   if (args.has("resume") && args.has("init"))
     throw UsageError("--resume and --init exclude each other");
   learning::TrainingConfig config;
+  std::optional<learning::Algorithm> algo;
+  if (args.has("algo")) {
+    try {
+      algo = learning::parseAlgorithm(args.get("algo"), "--algo");
+    } catch (const world::InputError& e) {
+      throw UsageError(e.what());
+    }
+    if (*algo == learning::Algorithm::Appo)
+      throw UsageError(
+          "--algo appo: asynchronous PPO trains per-task workers; use "
+          "hybridnav study laser-nav or a config with algorithm: appo");
+  }
   if (args.has("config")) {
     if (!args.has("out")) throw UsageError("missing required option --out (the policy file)");
     config = learning::loadTrainingConfig(args.get("config"));
+    if (algo && *algo != config.algorithm)
+      throw UsageError("--algo " + args.get("algo") + ": the config trains " +
+                       learning::algorithmName(config.algorithm));
   } else {
     if (args.get("env") != "pendulum")
       throw UsageError("--env: unknown built-in environment '" + args.get("env") +
                        "' (built-in: pendulum; other environments need --config)");
-    config = learning::pendulumTrainingConfig();
+    config = algo == learning::Algorithm::Ppo ? learning::pendulumPpoTrainingConfig()
+                                              : learning::pendulumTrainingConfig();
   }
   if (args.has("steps")) config.trainer.steps = positive(args, "steps");
   if (args.has("seed")) config.trainer.seed = seedOption(args, "seed");
@@ -165,12 +186,12 @@ int runTrain(int argc, char** argv) {
     config.trainer.checkpoint = args.get("resume");
   }
 
-  learning::Trainer trainer(config);
-  if (args.has("init")) trainer.init(args.get("init"));
-  if (args.has("resume")) trainer.resume(args.get("resume"));
+  const std::unique_ptr<learning::TrainingRun> trainer = learning::makeTrainingRun(config);
+  if (args.has("init")) trainer->init(args.get("init"));
+  if (args.has("resume")) trainer->resume(args.get("resume"));
   TrainProgress progress;
-  const learning::TrainerResult result = trainer.run(std::ref(progress));
-  if (args.has("out")) trainer.savePolicy(args.get("out"));
+  const learning::TrainerResult result = trainer->run(std::ref(progress));
+  if (args.has("out")) trainer->savePolicy(args.get("out"));
 
   const Evaluation& e = result.final_eval;
   if (args.has("json")) {
@@ -179,6 +200,7 @@ int runTrain(int argc, char** argv) {
                      .set("steps", static_cast<long>(result.steps))
                      .set("updates", static_cast<long>(result.updates))
                      .set("episodes", static_cast<long>(result.episodes))
+                     .set("algorithm", learning::algorithmName(config.algorithm))
                      .set("seed", static_cast<unsigned long long>(config.trainer.seed))
                      .set("seconds", result.seconds)
                      .set("mean_return", e.mean_return)

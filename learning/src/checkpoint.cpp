@@ -44,19 +44,6 @@ Eigen::MatrixXf readColumns(const SafeTensors& st, const std::string& name, Eige
   return m;
 }
 
-/// Throws when two JSON texts differ, naming the first differing field, e.g. "ckpt: written
-/// for a different td3 configuration: td3.gamma is 0.98 in the checkpoint, 0.99 in the config".
-void requireSame(const std::string& have, const std::string& want, const std::string& where,
-                 const std::string& what, const std::string& field, const std::string& have_name,
-                 const std::string& want_name) {
-  const auto d =
-      firstDifference(JsonValue::parse(have, where + ": metadata"), JsonValue::parse(want, what));
-  if (!d) return;
-  const std::string name = d->path.empty() ? field : field + "." + d->path;
-  throw InputError(where + ": written for a different " + what + ": " + name + " is " + d->here +
-                   " in the " + have_name + ", " + d->there + " in the " + want_name);
-}
-
 }  // namespace
 
 void Trainer::saveCheckpoint(const std::filesystem::path& path) const {
@@ -125,10 +112,10 @@ void Trainer::resume(const std::filesystem::path& path) {
   const std::string where = path.string();
   if (st.metadataValue("kind") != "checkpoint")
     throw InputError(where + ": not a training checkpoint (metadata 'kind' is not 'checkpoint')");
-  requireSame(st.requireMetadata("spec"), env_.spec_json, where, "environment", "spec",
-              "checkpoint", "environment");
-  requireSame(st.requireMetadata("td3"), td3ConfigJson(config_.td3), where, "td3 configuration",
-              "td3", "checkpoint", "config");
+  detail::requireSameJson(st.requireMetadata("spec"), env_.spec_json, where, "environment", "spec",
+                          "checkpoint", "environment");
+  detail::requireSameJson(st.requireMetadata("td3"), td3ConfigJson(config_.td3), where,
+                          "td3 configuration", "td3", "checkpoint", "config");
 
   detail::readNetwork(st, "actor", agent_.actor());
   detail::readNetwork(st, "actor_target", agent_.actorTarget());
@@ -198,9 +185,9 @@ void Trainer::init(const std::filesystem::path& path) {
     throw InputError(where + ": init() must come before training starts");
   const LoadedPolicy policy = loadPolicy(path);
   requireSpec(policy, env_.spec_json);
-  requireSame(detail::architectureJson(policy.actor), detail::architectureJson(agent_.actor()),
-              where, "actor network (td3.actor_hidden, td3.encoder)", "architecture", "file",
-              "config");
+  detail::requireSameJson(
+      detail::architectureJson(policy.actor), detail::architectureJson(agent_.actor()), where,
+      "actor network (td3.actor_hidden, td3.encoder)", "architecture", "file", "config");
   agent_.actor().params() = policy.actor.params();
   agent_.actorTarget().params() = policy.actor.params();
   if (policy.metadata.count("kind") && policy.metadata.at("kind") == "checkpoint") {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hybridnav/learning/adam.hpp"
+#include "hybridnav/learning/json.hpp"
 #include "hybridnav/learning/safetensors.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/random.hpp"
@@ -66,6 +67,21 @@ inline void readAdam(const SafeTensors& st, const std::string& name, Adam& adam)
   adam.setState(Eigen::Map<const Eigen::VectorXf>(m.data(), n),
                 Eigen::Map<const Eigen::VectorXf>(v.data(), n),
                 readScalar<std::int64_t>(st, name + ".step"));
+}
+
+/// Throws when two JSON texts differ, naming the first differing field, e.g. "ckpt: written
+/// for a different td3 configuration: td3.gamma is 0.98 in the checkpoint, 0.99 in the config".
+inline void requireSameJson(const std::string& have, const std::string& want,
+                            const std::string& where, const std::string& what,
+                            const std::string& field, const std::string& have_name,
+                            const std::string& want_name) {
+  const auto d =
+      firstDifference(JsonValue::parse(have, where + ": metadata"), JsonValue::parse(want, what));
+  if (!d) return;
+  const std::string name = d->path.empty() ? field : field + "." + d->path;
+  throw world::InputError(where + ": written for a different " + what + ": " + name + " is " +
+                          d->here + " in the " + have_name + ", " + d->there + " in the " +
+                          want_name);
 }
 
 }  // namespace hybridnav::learning::detail

@@ -256,8 +256,12 @@ PpoLossInfo PpoAgent::update(const PpoBatch& batch) {
       batch.size() < 1)
     throw InputError("ppo update: a batch of " + std::to_string(batch.obs.rows()) + " x " +
                      std::to_string(batch.size()) + " observations does not fit the agent");
-  const PpoLossInfo info = ppoLoss(actor_, log_std_, critic_, batch, config_, actor_grads_,
-                                   log_std_grads_, critic_grads_);
+  PpoLossInfo info = ppoLoss(actor_, log_std_, critic_, batch, config_, actor_grads_,
+                             log_std_grads_, critic_grads_);
+  if (config_.target_kl > 0.0f && info.approx_kl > 1.5 * config_.target_kl) {
+    info.applied = false;  // SB3: the epochs of this update stop before the step
+    return info;
+  }
   if (config_.max_grad_norm > 0.0f) {
     // torch.nn.utils.clip_grad_norm_ over every parameter of the policy.
     const double norm =

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -201,6 +202,53 @@ void parseTd3(const Reader& r, const YAML::Node& n, Td3Config& c) {
             {"gradient_chunks", i32(c.gradient_chunks)}});
 }
 
+void parsePpo(const Reader& r, const YAML::Node& n, PpoConfig& c) {
+  const auto f32 = [&](float& out) {
+    return [&r, &out](const YAML::Node& v, const std::string& f) {
+      out = static_cast<float>(r.number(v, f));
+    };
+  };
+  const auto f64 = [&](double& out) {
+    return [&r, &out](const YAML::Node& v, const std::string& f) { out = r.number(v, f); };
+  };
+  const auto i32 = [&](int& out) {
+    return [&r, &out](const YAML::Node& v, const std::string& f) { out = r.integer32(v, f); };
+  };
+  const auto flag = [&](bool& out) {
+    return [&r, &out](const YAML::Node& v, const std::string& f) {
+      const std::string s = r.scalar(v, f);
+      if (s != "true" && s != "false") r.fail(f, "must be true or false, got '" + s + "'");
+      out = s == "true";
+    };
+  };
+  r.fields(n, "ppo",
+           {{"actor_hidden", [&](auto& v, auto& f) { c.actor_hidden = r.widths(v, f); }},
+            {"critic_hidden", [&](auto& v, auto& f) { c.critic_hidden = r.widths(v, f); }},
+            {"activation",
+             [&](auto& v, auto& f) {
+               c.activation = parseActivation(r, v, f);
+               if (c.activation != Activation::Tanh && c.activation != Activation::Relu)
+                 r.fail(f, "must be tanh or relu");
+             }},
+            {"log_std_init", f64(c.log_std_init)},
+            {"ortho_init", flag(c.ortho_init)},
+            {"steps_per_env", i32(c.steps_per_env)},
+            {"gamma", f32(c.gamma)},
+            {"gae_lambda", f32(c.gae_lambda)},
+            {"epochs", i32(c.epochs)},
+            {"minibatch_size", i32(c.minibatch_size)},
+            {"clip_range", f32(c.clip_range)},
+            {"clip_range_vf", f32(c.clip_range_vf)},
+            {"ent_coef", f32(c.ent_coef)},
+            {"vf_coef", f32(c.vf_coef)},
+            {"max_grad_norm", f32(c.max_grad_norm)},
+            {"normalize_advantage", flag(c.normalize_advantage)},
+            {"target_kl", f32(c.target_kl)},
+            {"learning_rate", f64(c.learning_rate)},
+            {"anneal_lr", flag(c.anneal_lr)},
+            {"adam_eps", f64(c.adam_eps)}});
+}
+
 void parseTrainer(const Reader& r, const YAML::Node& n, const std::filesystem::path& base_dir,
                   TrainerConfig& c) {
   const auto i64 = [&](std::int64_t& out) {
@@ -233,6 +281,10 @@ void parseTrainer(const Reader& r, const YAML::Node& n, const std::filesystem::p
             {"workers", i32(c.workers)}});
 }
 
+std::string boolText(bool b) {
+  return b ? "true" : "false";
+}
+
 std::string intList(const std::vector<int>& v) {
   std::string s = "[";
   for (std::size_t i = 0; i < v.size(); ++i) {
@@ -257,11 +309,22 @@ TrainingConfig parseTrainingConfig(const std::string& yaml, const std::string& s
   config.source = source;
   config.base_dir = base_dir;
   const Reader r(source);
-  bool has_env = false;
+  bool has_env = false, has_td3 = false, has_ppo = false;
+  std::optional<std::string> algorithm;
   try {
     r.fields(root, "",
              {{"description", [&](auto& v, auto& f) { r.scalar(v, f); }},
-              {"td3", [&](auto& v, auto&) { parseTd3(r, v, config.td3); }},
+              {"algorithm", [&](auto& v, auto& f) { algorithm = r.scalar(v, f); }},
+              {"td3",
+               [&](auto& v, auto&) {
+                 parseTd3(r, v, config.td3);
+                 has_td3 = true;
+               }},
+              {"ppo",
+               [&](auto& v, auto&) {
+                 parsePpo(r, v, config.ppo);
+                 has_ppo = true;
+               }},
               {"trainer", [&](auto& v, auto&) { parseTrainer(r, v, base_dir, config.trainer); }},
               {"env", [&](auto& v, auto&) {
                  if (!v.IsMap() || !v["type"])
@@ -273,6 +336,14 @@ TrainingConfig parseTrainingConfig(const std::string& yaml, const std::string& s
     throw InputError(source + ": " + e.what());
   }
   if (!has_env) throw InputError(source + ": missing the 'env' block (e.g. env: {type: pendulum})");
+  if (has_td3 && has_ppo) throw InputError(source + ": give a td3: or a ppo: block, not both");
+  config.algorithm = has_ppo ? Algorithm::Ppo : Algorithm::Td3;
+  if (algorithm) config.algorithm = parseAlgorithm(*algorithm, source + ": field 'algorithm'");
+  if (config.algorithm == Algorithm::Td3 && has_ppo)
+    throw InputError(source + ": algorithm td3 needs a td3: block, not ppo:");
+  if (config.algorithm != Algorithm::Td3 && has_td3)
+    throw InputError(source + ": algorithm " + algorithmName(config.algorithm) +
+                     " needs a ppo: block, not td3:");
   try {
     config.validate();
   } catch (const InputError& e) {
@@ -295,6 +366,29 @@ TrainingConfig pendulumTrainingConfig() {
   c.trainer.eval_episodes = 10;
   c.env_yaml = "type: pendulum";
   c.source = "built-in pendulum config";
+  return c;
+}
+
+TrainingConfig pendulumPpoTrainingConfig() {
+  TrainingConfig c;
+  c.algorithm = Algorithm::Ppo;
+  PpoConfig& p = c.ppo;  // rl-baselines3-zoo hyperparams/ppo.yml, Pendulum-v1, without gSDE
+  p.steps_per_env = 1024;
+  p.gae_lambda = 0.95f;
+  p.gamma = 0.9f;
+  p.epochs = 10;
+  p.ent_coef = 0.0f;
+  p.learning_rate = 1e-3;
+  p.clip_range = 0.2f;
+  // SB3 starts at log std 0 in torque units (std 1 N m); actions here are torque / 2.
+  p.log_std_init = std::log(0.5);
+  c.trainer.envs = 4;
+  c.trainer.steps = 100'000;
+  c.trainer.eval_every = 20'000;
+  c.trainer.eval_episodes = 10;
+  c.trainer.log_every = 4096;
+  c.env_yaml = "type: pendulum";
+  c.source = "built-in pendulum PPO config";
   return c;
 }
 
@@ -332,6 +426,33 @@ std::string td3ConfigJson(const Td3Config& c) {
          ",\"gradient_chunks\":" + std::to_string(c.gradient_chunks) + "}";
 }
 
+Algorithm parseAlgorithm(const std::string& name, const std::string& where) {
+  if (name == "td3") return Algorithm::Td3;
+  if (name == "ppo") return Algorithm::Ppo;
+  if (name == "appo") return Algorithm::Appo;
+  throw InputError(where + " must be td3, ppo or appo, got '" + name + "'");
+}
+
+std::string ppoConfigJson(const PpoConfig& c) {
+  return "{\"actor_hidden\":" + intList(c.actor_hidden) +
+         ",\"critic_hidden\":" + intList(c.critic_hidden) + ",\"activation\":\"" +
+         activationText(c.activation) + "\",\"log_std_init\":" + jsonNumber(c.log_std_init) +
+         ",\"ortho_init\":" + boolText(c.ortho_init) +
+         ",\"steps_per_env\":" + std::to_string(c.steps_per_env) +
+         ",\"gamma\":" + jsonNumber(c.gamma) + ",\"gae_lambda\":" + jsonNumber(c.gae_lambda) +
+         ",\"epochs\":" + std::to_string(c.epochs) +
+         ",\"minibatch_size\":" + std::to_string(c.minibatch_size) +
+         ",\"clip_range\":" + jsonNumber(c.clip_range) +
+         ",\"clip_range_vf\":" + jsonNumber(c.clip_range_vf) +
+         ",\"ent_coef\":" + jsonNumber(c.ent_coef) + ",\"vf_coef\":" + jsonNumber(c.vf_coef) +
+         ",\"max_grad_norm\":" + jsonNumber(c.max_grad_norm) +
+         ",\"normalize_advantage\":" + boolText(c.normalize_advantage) +
+         ",\"target_kl\":" + jsonNumber(c.target_kl) +
+         ",\"learning_rate\":" + jsonNumber(c.learning_rate) +
+         ",\"anneal_lr\":" + boolText(c.anneal_lr) + ",\"adam_eps\":" + jsonNumber(c.adam_eps) +
+         "}";
+}
+
 std::string trainingConfigJson(const TrainingConfig& c) {
   const TrainerConfig& t = c.trainer;
   const std::string trainer =
@@ -344,8 +465,11 @@ std::string trainingConfigJson(const TrainingConfig& c) {
       ",\"stats_window\":" + std::to_string(t.stats_window) +
       ",\"actor_freeze_updates\":" + std::to_string(t.actor_freeze_updates) +
       ",\"seed\":" + std::to_string(t.seed) + ",\"envs\":" + std::to_string(t.envs) + "}";
-  return "{\"td3\":" + td3ConfigJson(c.td3) + ",\"trainer\":" + trainer +
-         ",\"env\":" + jsonQuote(c.env_yaml) + "}";
+  const std::string algo = c.algorithm == Algorithm::Td3
+                               ? "\"td3\":" + td3ConfigJson(c.td3)
+                               : "\"algorithm\":\"" + std::string(algorithmName(c.algorithm)) +
+                                     "\",\"ppo\":" + ppoConfigJson(c.ppo);
+  return "{" + algo + ",\"trainer\":" + trainer + ",\"env\":" + jsonQuote(c.env_yaml) + "}";
 }
 
 }  // namespace hybridnav::learning

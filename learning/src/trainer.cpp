@@ -56,6 +56,13 @@ world::Rng seedStreams(const TrainingConfig& config) {
   return world::Rng(config.trainer.seed);
 }
 
+const TrainingConfig& td3Only(const TrainingConfig& config) {
+  if (config.algorithm != Algorithm::Td3)
+    throw InputError(config.source + ": the TD3 trainer needs a td3: configuration, this one is " +
+                     algorithmName(config.algorithm));
+  return validated(config);
+}
+
 }  // namespace
 
 void TrainerConfig::validate() const {
@@ -79,20 +86,35 @@ void TrainerConfig::validate() const {
                      std::to_string(workers));
 }
 
+const char* algorithmName(Algorithm a) {
+  switch (a) {
+    case Algorithm::Td3:
+      return "td3";
+    case Algorithm::Ppo:
+      return "ppo";
+    case Algorithm::Appo:
+      return "appo";
+  }
+  return "td3";
+}
+
 void TrainingConfig::validate() const {
-  td3.validate();
+  if (algorithm == Algorithm::Td3)
+    td3.validate();
+  else
+    ppo.validate();
   trainer.validate();
 }
 
 Trainer::Trainer(const TrainingConfig& config)
-    : Trainer(validated(config), buildEnvironment(config), nullptr, seedStreams(config)) {}
+    : Trainer(td3Only(config), buildEnvironment(config), nullptr, seedStreams(config)) {}
 
 Trainer::Trainer(const TrainingConfig& config, EnvironmentHandle env)
-    : Trainer(validated(config), std::move(env), nullptr, seedStreams(config)) {}
+    : Trainer(td3Only(config), std::move(env), nullptr, seedStreams(config)) {}
 
 Trainer::Trainer(const TrainingConfig& config, EnvironmentHandle env,
                  std::unique_ptr<Rollouts> rollouts)
-    : Trainer(validated(config), std::move(env), std::move(rollouts), seedStreams(config)) {}
+    : Trainer(td3Only(config), std::move(env), std::move(rollouts), seedStreams(config)) {}
 
 Trainer::~Trainer() = default;
 

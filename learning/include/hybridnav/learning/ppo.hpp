@@ -68,6 +68,7 @@ struct PpoLossInfo {
   double entropy = 0.0;        ///< entropy of the Gaussian per sample (nats)
   double approx_kl = 0.0;      ///< mean (r - 1) - log r
   double clip_fraction = 0.0;  ///< share of samples with |r - 1| > eps
+  bool applied = true;         ///< false: approx_kl exceeded 1.5 x target_kl, no step was taken
 };
 
 /// \brief The PPO loss on a batch and its gradient with respect to the mean network, the

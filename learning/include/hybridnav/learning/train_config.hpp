@@ -9,9 +9,12 @@ namespace hybridnav::learning {
 
 /// \brief Reads a training config YAML file:
 ///
+///     algorithm: td3 | ppo | appo (optional: td3 with a td3: block, ppo with a ppo: block)
 ///     td3:      every Td3Config field by name (actor_hidden, gamma, buffer_size, ...) and an
 ///               optional encoder {channels, bins, stages: [{out_channels, kernel, stride}],
 ///               activation: relu | leaky_relu | tanh | identity}
+///     ppo:      every PpoConfig field by name (actor_hidden, steps_per_env, clip_range, ...),
+///               activation tanh | relu
 ///     trainer:  TrainerConfig fields (steps, eval_every, eval_episodes, eval_seed,
 ///               checkpoint_every, checkpoint, log, log_every, stats_window,
 ///               actor_freeze_updates, seed)
@@ -33,6 +36,13 @@ TrainingConfig pendulumTrainingConfig();
 
 /// \brief All Td3Config fields as a JSON object (stored in policies and checkpoints).
 std::string td3ConfigJson(const Td3Config& config);
+/// \brief All PpoConfig fields as a JSON object.
+std::string ppoConfigJson(const PpoConfig& config);
+/// \brief "td3", "ppo" or "appo" as an Algorithm; InputError naming `where` otherwise.
+Algorithm parseAlgorithm(const std::string& name, const std::string& where);
+/// \brief `hybridnav train --env pendulum --algo ppo`: RL Zoo's PPO settings for
+/// Pendulum-v1 without gSDE (a plain Gaussian with a state-independent log std), 100000 steps.
+TrainingConfig pendulumPpoTrainingConfig();
 /// \brief {"td3": {...}, "trainer": {...}, "env": "<env YAML>"}.
 std::string trainingConfigJson(const TrainingConfig& config);
 

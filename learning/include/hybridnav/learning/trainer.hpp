@@ -12,6 +12,7 @@
 #include "hybridnav/learning/env_registry.hpp"
 #include "hybridnav/learning/episode_slots.hpp"
 #include "hybridnav/learning/evaluation.hpp"
+#include "hybridnav/learning/ppo.hpp"
 #include "hybridnav/learning/replay_buffer.hpp"
 #include "hybridnav/learning/rollouts.hpp"
 #include "hybridnav/learning/td3.hpp"
@@ -46,15 +47,28 @@ struct TrainerConfig {
   void validate() const;
 };
 
-/// \brief A whole training setup: the `td3:`, `trainer:` and `env:` blocks of a training config.
+/// \brief The learning algorithm of a training run.
+enum class Algorithm {
+  Td3,   ///< TD3 / DDPG (Trainer): off-policy, replay
+  Ppo,   ///< PPO (PpoTrainer): on-policy, lock-step rollouts of every environment copy
+  Appo,  ///< asynchronous PPO (AppoTrainer): a worker per task pushes rollouts to a queue
+};
+
+/// \brief "td3", "ppo" or "appo".
+const char* algorithmName(Algorithm a);
+
+/// \brief A whole training setup: the `td3:` or `ppo:`, `trainer:` and `env:` blocks of a
+/// training config.
 struct TrainingConfig {
+  Algorithm algorithm = Algorithm::Td3;
   Td3Config td3;
+  PpoConfig ppo;
   TrainerConfig trainer;
   std::string env_yaml = "type: pendulum";  ///< the env: block as YAML, for makeEnvironment
   std::filesystem::path base_dir = ".";     ///< relative paths in env_yaml resolve against this
   std::string source;                       ///< the file it came from, for messages
 
-  /// \brief td3.validate() and trainer.validate().
+  /// \brief The algorithm's config and trainer.validate().
   void validate() const;
 };
 
@@ -72,10 +86,14 @@ struct TrainerStatus {
   double success_rate = 0.0;
   double collision_rate = 0.0;
   double timeout_rate = 0.0;
-  // Means over the updates since the previous report.
+  // Means over the updates since the previous report (PPO: mean_q is the mean value estimate,
+  // actor_loss the clipped surrogate loss, critic_loss the value loss).
   std::optional<double> mean_q;
   std::optional<double> actor_loss;
   std::optional<double> critic_loss;
+  std::optional<double> entropy;         ///< PPO: policy entropy per sample (nats)
+  std::optional<double> approx_kl;       ///< PPO: mean approximate KL of the updates
+  std::optional<double> clip_fraction;   ///< PPO: share of samples whose ratio was clipped
   std::optional<Evaluation> evaluation;  ///< set when an evaluation ran at this step
 };
 
@@ -88,6 +106,20 @@ struct TrainerResult {
   std::int64_t updates = 0;   ///< gradient updates in total
   std::int64_t episodes = 0;  ///< finished training episodes in total
   double seconds = 0.0;       ///< wall-clock time of this run()
+};
+
+/// \brief A training run of any algorithm, as the command line drives it.
+class TrainingRun {
+ public:
+  virtual ~TrainingRun() = default;
+  /// \brief Fine-tuning from a policy file or checkpoint, before the first step.
+  virtual void init(const std::filesystem::path& policy_or_checkpoint) = 0;
+  /// \brief Continues exactly from a checkpoint of the same configuration.
+  virtual void resume(const std::filesystem::path& checkpoint) = 0;
+  /// \brief Trains until trainer.steps.
+  virtual TrainerResult run(const ProgressCallback& progress) = 0;
+  virtual void saveCheckpoint(const std::filesystem::path& path) const = 0;
+  virtual void savePolicy(const std::filesystem::path& path) const = 0;
 };
 
 /// \brief Off-policy TD3 training with evaluation, CSV logs, checkpoints and fine-tuning.
@@ -108,7 +140,7 @@ struct TrainerResult {
 /// environments' persistent state, so that resume() continues exactly: N steps straight and
 /// N/2 + checkpoint + resume to N give bit-identical networks. The exploration schedule is a
 /// function of the step counter.
-class Trainer {
+class Trainer final : public TrainingRun {
  public:
   /// \brief Builds the environment with makeEnvironment(config.env_yaml, config.base_dir) and a
   /// freshly initialised agent; InputError (prefixed with config.source) on bad input.
@@ -128,21 +160,21 @@ class Trainer {
   /// first trainer.actor_freeze_updates updates train only the critics (the actor's step size is
   /// zero; its Adam state is reset when they end). The spec and the actor architecture must match
   /// this configuration (InputError naming the first difference).
-  void init(const std::filesystem::path& policy_or_checkpoint);
+  void init(const std::filesystem::path& policy_or_checkpoint) override;
 
   /// \brief Restores a checkpoint written by saveCheckpoint() for the same td3 configuration and
   /// environment spec (InputError naming the first difference otherwise); run() then continues
   /// to trainer.steps.
-  void resume(const std::filesystem::path& checkpoint);
+  void resume(const std::filesystem::path& checkpoint) override;
 
   /// \brief Trains until trainer.steps, evaluating, logging and checkpointing on the way; the
   /// callback receives every report.
-  TrainerResult run(const ProgressCallback& progress = {});
+  TrainerResult run(const ProgressCallback& progress = {}) override;
 
   /// \brief Writes a checkpoint atomically.
-  void saveCheckpoint(const std::filesystem::path& path) const;
+  void saveCheckpoint(const std::filesystem::path& path) const override;
   /// \brief Writes the current actor as a policy file with the spec and config (savePolicy).
-  void savePolicy(const std::filesystem::path& path) const;
+  void savePolicy(const std::filesystem::path& path) const override;
 
   const Td3Agent& agent() const { return agent_; }
   const ReplayBuffer& buffer() const { return buffer_; }
