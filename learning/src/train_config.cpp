@@ -380,12 +380,15 @@ TrainingConfig pendulumPpoTrainingConfig() {
   p.ent_coef = 0.0f;
   p.learning_rate = 1e-3;
   p.clip_range = 0.2f;
-  // SB3 starts at log std 0 in torque units (std 1 N m); actions here are torque / 2.
-  p.log_std_init = std::log(0.5);
+  // Without gSDE, two changes measured on seeds 11-20 (mean of 50 held-out episodes, 10 seeds:
+  // -199.5 with SB3's settings, -180.5 with both): the step size decays linearly to 0, and the
+  // initial std is 1 action unit (2 N m; SB3's default log std 0 is 1 N m here).
+  p.anneal_lr = true;
+  p.log_std_init = 0.0;
   c.trainer.envs = 4;
   c.trainer.steps = 100'000;
   c.trainer.eval_every = 20'000;
-  c.trainer.eval_episodes = 10;
+  c.trainer.eval_episodes = 50;
   c.trainer.log_every = 4096;
   c.env_yaml = "type: pendulum";
   c.source = "built-in pendulum PPO config";

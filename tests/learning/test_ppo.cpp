@@ -191,3 +191,13 @@ TEST(PpoConfigFile, ParsesTheBlockAndRefusesMixtures) {
   EXPECT_THROW(parseTrainingConfig("algorithm: sac\nenv: {type: pendulum}\n", "t.yaml", "."),
                InputError);
 }
+
+TEST(PpoConfigFile, TheShippedPendulumConfigIsTheBuiltInOne) {
+  const auto path = std::filesystem::path(HYBRIDNAV_SOURCE_DIR) / "data/configs/pendulum_ppo.yaml";
+  const TrainingConfig file = loadTrainingConfig(path);
+  const TrainingConfig built = pendulumPpoTrainingConfig();
+  EXPECT_EQ(ppoConfigJson(file.ppo), ppoConfigJson(built.ppo));
+  EXPECT_EQ(file.trainer.envs, built.trainer.envs);
+  EXPECT_EQ(file.trainer.steps, built.trainer.steps);
+  EXPECT_EQ(file.trainer.eval_episodes, built.trainer.eval_episodes);
+}

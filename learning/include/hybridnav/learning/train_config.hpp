@@ -40,8 +40,10 @@ std::string td3ConfigJson(const Td3Config& config);
 std::string ppoConfigJson(const PpoConfig& config);
 /// \brief "td3", "ppo" or "appo" as an Algorithm; InputError naming `where` otherwise.
 Algorithm parseAlgorithm(const std::string& name, const std::string& where);
-/// \brief `hybridnav train --env pendulum --algo ppo`: RL Zoo's PPO settings for
-/// Pendulum-v1 without gSDE (a plain Gaussian with a state-independent log std), 100000 steps.
+/// \brief `hybridnav train --env pendulum --algo ppo`: RL Zoo's PPO settings for Pendulum-v1
+/// (4 copies x 1024 steps, gamma 0.9, lambda 0.95, 10 epochs, lr 1e-3, clip 0.2) without gSDE
+/// (a plain Gaussian with a state-independent log std, initial std 1 action unit, step size
+/// decaying linearly), 100000 steps, 50 evaluation episodes; data/configs/pendulum_ppo.yaml.
 TrainingConfig pendulumPpoTrainingConfig();
 /// \brief {"td3": {...}, "trainer": {...}, "env": "<env YAML>"}.
 std::string trainingConfigJson(const TrainingConfig& config);
