@@ -150,6 +150,7 @@ TEST(PpoTrainer, ResumeContinuesBitForBit) {
   TrainingConfig c = pendulumPpoTrainingConfig();
   c.ppo.steps_per_env = 150;  // episodes of 200 steps: every copy mid-episode at each boundary
   c.ppo.epochs = 2;
+  c.ppo.anneal_lr = false;  // the first half below is a shorter run: its decay would differ
   c.trainer.steps = 4 * 150 * 4;
   c.trainer.eval_every = 0;
   c.trainer.eval_episodes = 2;
