@@ -117,7 +117,9 @@ int runTrain(int argc, char** argv) {
       .option("env",
               "built-in config instead of --config: pendulum (RL Zoo settings: TD3 20000 "
               "steps, or PPO 100000 steps with --algo ppo)")
-      .option("algo", "td3 or ppo (default: the config's; with --env pendulum: td3)")
+      .option("algo",
+              "td3, ppo or appo (default: the config's; with --env pendulum: td3; appo runs "
+              "the PPO settings on free-running workers)")
       .option("out", "policy file to write (safetensors); required with --config")
       .option("steps", "total environment steps (overrides trainer.steps)")
       .option("seed", "seed of the run (overrides trainer.seed)")
@@ -157,10 +159,6 @@ int runTrain(int argc, char** argv) {
     } catch (const world::InputError& e) {
       throw UsageError(e.what());
     }
-    if (*algo == learning::Algorithm::Appo)
-      throw UsageError(
-          "--algo appo: asynchronous PPO trains per-task workers; use "
-          "hybridnav study laser-nav or a config with algorithm: appo");
   }
   if (args.has("config")) {
     if (!args.has("out")) throw UsageError("missing required option --out (the policy file)");
@@ -172,8 +170,9 @@ int runTrain(int argc, char** argv) {
     if (args.get("env") != "pendulum")
       throw UsageError("--env: unknown built-in environment '" + args.get("env") +
                        "' (built-in: pendulum; other environments need --config)");
-    config = algo == learning::Algorithm::Ppo ? learning::pendulumPpoTrainingConfig()
-                                              : learning::pendulumTrainingConfig();
+    config = algo && *algo != learning::Algorithm::Td3 ? learning::pendulumPpoTrainingConfig()
+                                                       : learning::pendulumTrainingConfig();
+    if (algo) config.algorithm = *algo;
   }
   if (args.has("steps")) config.trainer.steps = positive(args, "steps");
   if (args.has("seed")) config.trainer.seed = seedOption(args, "seed");

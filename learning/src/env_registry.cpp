@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <set>
 
 #include "hybridnav/learning/nav_env.hpp"
@@ -88,10 +89,61 @@ std::vector<world::LoadedScene> sceneEntry(const YAML::Node& node,
   return {world::parseScene(e.c_str(), base / (where + ".yaml"))};
 }
 
+/// [x, y] or [x, y, yaw] of a task field.
+std::vector<double> coordinates(const YAML::Node& n, const std::string& where, std::size_t min,
+                                std::size_t max) {
+  std::vector<double> v;
+  try {
+    v = n.as<std::vector<double>>();
+  } catch (const YAML::Exception&) {
+    throw InputError(where + " must be a list of numbers");
+  }
+  if (v.size() < min || v.size() > max)
+    throw InputError(where + " must hold " + std::to_string(min) +
+                     (min == max ? "" : " or " + std::to_string(max)) + " numbers");
+  for (double x : v)
+    if (!std::isfinite(x)) throw InputError(where + " holds a value that is not finite");
+  return v;
+}
+
+/// The tasks-mode fields of env.goals.
+void parseTasks(const YAML::Node& g, NavEnvConfig& c) {
+  read(g, "task", c.task, "env.goals");
+  read(g, "start_jitter", c.start_jitter, "env.goals");
+  read(g, "yaw_jitter", c.yaw_jitter, "env.goals");
+  read(g, "hard_starts", c.hard_starts, "env.goals");
+  std::string target = "path";
+  read(g, "local_target", target, "env.goals");
+  if (target != "path" && target != "goal")
+    throw InputError("env.goals.local_target must be path or goal, got '" + target + "'");
+  c.local_target = target == "path" ? LocalTarget::Path : LocalTarget::Goal;
+  const YAML::Node tasks = g["tasks"];
+  if (!tasks) return;
+  if (!tasks.IsSequence()) throw InputError("env.goals.tasks must be a list");
+  if (tasks.size() > 1024) throw InputError("env.goals.tasks: at most 1024 tasks");
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const std::string where = "env.goals.tasks[" + std::to_string(k) + "]";
+    requireKeys(tasks[k], where, {"name", "start", "goal", "hard_start"});
+    NavTask t;
+    read(tasks[k], "name", t.name, where);
+    if (!tasks[k]["start"] || !tasks[k]["goal"])
+      throw InputError(where + " needs a start [x, y, yaw] and a goal [x, y]");
+    const auto s = coordinates(tasks[k]["start"], where + ".start", 3, 3);
+    const auto q = coordinates(tasks[k]["goal"], where + ".goal", 2, 2);
+    t.start = {s[0], s[1], s[2]};
+    t.goal = {q[0], q[1]};
+    if (tasks[k]["hard_start"]) {
+      const auto h = coordinates(tasks[k]["hard_start"], where + ".hard_start", 3, 3);
+      t.hard_start = world::Pose2D{h[0], h[1], h[2]};
+    }
+    c.tasks.push_back(std::move(t));
+  }
+}
+
 NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) {
   requireKeys(env, "env",
               {"type", "observation", "action", "reward", "goals", "max_steps", "scene_pool",
-               "scene_seed", "corruption", "curriculum", "stages"});
+               "scene_seed", "corruption", "curriculum", "stages", "unseen_obstacles"});
   NavEnvConfig c;
   if (const YAML::Node o = env["observation"]) {
     requireKeys(
@@ -135,17 +187,29 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
   if (const YAML::Node g = env["goals"]) {
     requireKeys(
         g, "env.goals",
-        {"mode", "path_fraction", "spacing", "switch_radius", "tolerance", "clearance_margin"});
+        {"mode", "path_fraction", "spacing", "switch_radius", "tolerance", "clearance_margin",
+         "tasks", "task", "start_jitter", "yaw_jitter", "hard_starts", "local_target"});
     std::string mode = "random_local";
     read(g, "mode", mode, "env.goals");
-    if (mode != "random_local" && mode != "path_waypoints")
-      throw InputError("env.goals.mode must be random_local or path_waypoints, got '" + mode + "'");
-    c.goal_mode = mode == "random_local" ? GoalMode::RandomLocal : GoalMode::PathWaypoints;
+    if (mode != "random_local" && mode != "path_waypoints" && mode != "tasks")
+      throw InputError("env.goals.mode must be random_local, path_waypoints or tasks, got '" +
+                       mode + "'");
+    c.goal_mode = mode == "random_local"     ? GoalMode::RandomLocal
+                  : mode == "path_waypoints" ? GoalMode::PathWaypoints
+                                             : GoalMode::Tasks;
+    parseTasks(g, c);
     read(g, "path_fraction", c.path_goal_fraction, "env.goals");
     read(g, "spacing", c.waypoint_spacing, "env.goals");
     read(g, "switch_radius", c.waypoint_switch_radius, "env.goals");
     read(g, "tolerance", c.goal_tolerance, "env.goals");
     read(g, "clearance_margin", c.start_clearance_margin, "env.goals");
+  }
+  if (const YAML::Node u = env["unseen_obstacles"]) {
+    requireKeys(u, "env.unseen_obstacles", {"count", "min_radius", "max_radius", "keep_clear"});
+    read(u, "count", c.unseen.count, "env.unseen_obstacles");
+    read(u, "min_radius", c.unseen.min_radius, "env.unseen_obstacles");
+    read(u, "max_radius", c.unseen.max_radius, "env.unseen_obstacles");
+    read(u, "keep_clear", c.unseen.keep_clear, "env.unseen_obstacles");
   }
   read(env, "max_steps", c.max_steps, "env");
   read(env, "scene_pool", c.scene_pool, "env");

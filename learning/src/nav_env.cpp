@@ -1,5 +1,7 @@
 #include "hybridnav/learning/nav_env.hpp"
 
+#include "nav_env_pool.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -79,23 +81,24 @@ void NavEnvConfig::validate() const {
     throw InputError("env.goals.path_fraction must be in [0, 1], got " +
                      std::to_string(path_goal_fraction));
   if (advance_window < 1) throw InputError("env.curriculum.window must be >= 1");
+  unseen.validate();
+  if (!(start_jitter >= 0.0 && start_jitter <= 100.0) || !(yaw_jitter >= 0.0 && yaw_jitter <= 10.0))
+    throw InputError("env.goals: start_jitter must be in [0, 100] m and yaw_jitter in [0, 10] rad");
+  if (task < -1 || task >= static_cast<int>(tasks.size()))
+    throw InputError("env.goals.task " + std::to_string(task) + " is not one of the " +
+                     std::to_string(tasks.size()) + " tasks (or -1)");
+  if (goal_mode == GoalMode::Tasks && tasks.empty())
+    throw InputError("env.goals.mode tasks needs env.goals.tasks");
+  if (tasks.size() > 1024) throw InputError("env.goals.tasks: at most 1024 tasks");
   if (start_stage < 0 || start_stage >= static_cast<int>(stages.size()))
     throw InputError("env: start_stage " + std::to_string(start_stage) + " is not a stage");
 }
-
-/// One layout with its simulator and the cells where the robot fits.
-struct NavEnv::Pooled {
-  world::Scene scene;
-  std::unique_ptr<world::Simulator> sim;
-  std::unique_ptr<planning::GridPlanner> planner;
-  std::vector<std::uint32_t> free_cells;  // cells whose centre keeps radius + margin free
-  std::vector<int> component;             // 8-connected component of each free cell, or -1
-};
 
 NavEnv::NavEnv(NavEnvConfig config) : config_(std::move(config)), builder_(config_.spec) {
   config_.validate();
   stage_ = config_.start_stage;
   buildPools();
+  if (config_.goal_mode == GoalMode::Tasks) checkTasks();
 }
 
 NavEnv::~NavEnv() = default;
@@ -106,7 +109,10 @@ void NavEnv::buildPools() {
   for (const CurriculumStage& stage : config_.stages) {
     std::vector<std::unique_ptr<Pooled>> pool;
     for (const world::LoadedScene& source : stage.scenes) {
-      const auto* gen = std::get_if<world::GeneratorSource>(&source.map);
+      // Tasks name coordinates of one layout: the scene as its file draws it.
+      const auto* gen = config_.goal_mode == GoalMode::Tasks
+                            ? nullptr
+                            : std::get_if<world::GeneratorSource>(&source.map);
       const int copies = gen ? config_.scene_pool : 1;
       for (int c = 0; c < copies; ++c) {
         auto p = std::make_unique<Pooled>();
@@ -121,6 +127,8 @@ void NavEnv::buildPools() {
         sc.dt = config_.spec.dt;
         sc.collision_mode = world::CollisionMode::EndEpisode;
         p->sim = std::make_unique<world::Simulator>(p->scene, sc);
+        p->sim_config = sc;
+        p->shapes = p->scene.shapes;
         const world::OccupancyGrid& g = *p->scene.grid;
         const world::OccupancyGrid fit = world::inflate(
             g, p->scene.robot.footprint.boundingRadius() + config_.start_clearance_margin);
@@ -176,59 +184,70 @@ double NavEnv::remainingDistance() const {
   return d;
 }
 
+/// A random start and a goal at the stage's distance from it, reachable without a long detour
+/// (or, for path goals, the waypoints of the Theta* path to a far one).
+std::optional<NavEnv::Draw> NavEnv::drawLocal(world::Rng& rng) {
+  const CurriculumStage& stage = config_.stages[static_cast<std::size_t>(stage_)];
+  auto& pool = pools_[static_cast<std::size_t>(stage_)];
+  Pooled& p = *pool[rng.uniformIndex(pool.size())];
+  const world::OccupancyGrid& g = *p.scene.grid;
+  const std::uint32_t s = p.free_cells[rng.uniformIndex(p.free_cells.size())];
+  const world::Vec2 start =
+      g.cellCenter(static_cast<int>(s % g.width()), static_cast<int>(s / g.width()));
+  std::optional<world::Vec2> goal;
+  for (int k = 0; k < 50 && !goal; ++k) {
+    const double d = rng.uniform(stage.goal_min_distance, stage.goal_max_distance);
+    const double a = rng.uniform(-world::kPi, world::kPi);
+    const auto c = g.cellAt(start + world::Vec2{d * std::cos(a), d * std::sin(a)});
+    if (c && p.component[g.index(c->i, c->j)] == p.component[s]) goal = g.cellCenter(*c);
+  }
+  if (!goal) return std::nullopt;
+  Draw draw;
+  draw.pool = &p;
+  draw.start = {start.x, start.y, rng.uniform(-world::kPi, world::kPi)};
+  draw.goal = {goal->x, goal->y, 0.0};
+  draw.path = {draw.start, draw.goal};
+  planning::PlanRequest request;
+  request.robot_radius = p.scene.robot.footprint.boundingRadius();
+  const planning::PlanResult plan = p.planner->plan(draw.start, draw.goal, request);
+  if (!plan.solved()) return std::nullopt;
+  const bool path_goal =
+      config_.goal_mode == GoalMode::PathWaypoints ||
+      (config_.path_goal_fraction > 0.0 && rng.bernoulli(config_.path_goal_fraction));
+  if (path_goal) {
+    draw.path = plan.path;
+    draw.spacing = config_.waypoint_spacing;
+  } else if (plan.cost > kMaxDetour * distance(start, *goal) + 0.5) {
+    return std::nullopt;  // a local goal is one the robot can reach without a long detour
+  }
+  return draw;
+}
+
 Eigen::VectorXf NavEnv::reset(std::uint64_t seed) {
   world::Rng rng(seed);
   const CurriculumStage& stage = config_.stages[static_cast<std::size_t>(stage_)];
-  auto& pool = pools_[static_cast<std::size_t>(stage_)];
-  for (int attempt = 0;; ++attempt) {
+  std::optional<Draw> draw;
+  for (int attempt = 0; !draw; ++attempt) {
     if (attempt >= 200)
       throw InputError("env: no start/goal pair found in the stage's scenes (goal distance " +
                        std::to_string(stage.goal_min_distance) + "-" +
                        std::to_string(stage.goal_max_distance) + " m)");
-    Pooled& p = *pool[rng.uniformIndex(pool.size())];
-    const world::OccupancyGrid& g = *p.scene.grid;
-    const std::uint32_t s = p.free_cells[rng.uniformIndex(p.free_cells.size())];
-    const world::Vec2 start =
-        g.cellCenter(static_cast<int>(s % g.width()), static_cast<int>(s / g.width()));
-    // A goal at the stage's distance, reachable from the start.
-    std::optional<world::Vec2> goal;
-    for (int k = 0; k < 50 && !goal; ++k) {
-      const double d = rng.uniform(stage.goal_min_distance, stage.goal_max_distance);
-      const double a = rng.uniform(-world::kPi, world::kPi);
-      const auto c = g.cellAt(start + world::Vec2{d * std::cos(a), d * std::sin(a)});
-      if (c && p.component[g.index(c->i, c->j)] == p.component[s]) goal = g.cellCenter(*c);
-    }
-    if (!goal) continue;
-    const Pose2D start_pose{start.x, start.y, rng.uniform(-world::kPi, world::kPi)};
-    const Pose2D goal_pose{goal->x, goal->y, 0.0};
-    std::vector<Pose2D> path{start_pose, goal_pose};
-    double spacing = 1e9;
-    planning::PlanRequest request;
-    request.robot_radius = p.scene.robot.footprint.boundingRadius();
-    const planning::PlanResult plan = p.planner->plan(start_pose, goal_pose, request);
-    if (!plan.solved()) continue;
-    const bool path_goal =
-        config_.goal_mode == GoalMode::PathWaypoints ||
-        (config_.path_goal_fraction > 0.0 && rng.bernoulli(config_.path_goal_fraction));
-    if (path_goal) {
-      path = plan.path;
-      spacing = config_.waypoint_spacing;
-    } else if (plan.cost > kMaxDetour * distance(start, *goal) + 0.5) {
-      continue;  // a local goal is one the robot can reach without a long detour
-    }
-    current_ = &p;
-    waypoints_ =
-        planning::WaypointHandoff(path, {spacing, config_.waypoint_switch_radius}).waypoints();
-    waypoint_ = waypoints_.size() > 1 ? 1 : 0;
-    corrupted_ = !config_.corruptions.empty() && rng.bernoulli(config_.corruption_probability);
-    p.sim->setCorruption(
-        corrupted_ ? world::Corruption::parse(
-                         config_.corruptions[rng.uniformIndex(config_.corruptions.size())])
-                   : world::Corruption());
-    p.sim->setGoal(goal_pose);
-    p.sim->reset(rng.fork(), start_pose);
-    break;
+    draw = config_.goal_mode == GoalMode::Tasks ? drawTask(rng) : drawLocal(rng);
   }
+  if (config_.unseen.count > 0) placeUnseenObstacles(*draw, rng);
+  Pooled& p = *draw->pool;
+  current_ = &p;
+  waypoints_ =
+      planning::WaypointHandoff(draw->path, {draw->spacing, config_.waypoint_switch_radius})
+          .waypoints();
+  waypoint_ = waypoints_.size() > 1 ? 1 : 0;
+  corrupted_ = !config_.corruptions.empty() && rng.bernoulli(config_.corruption_probability);
+  p.sim->setCorruption(corrupted_
+                           ? world::Corruption::parse(
+                                 config_.corruptions[rng.uniformIndex(config_.corruptions.size())])
+                           : world::Corruption());
+  p.sim->setGoal(draw->goal);
+  p.sim->reset(rng.fork(), draw->start);
   builder_.reset();
   last_action_.setZero();
   steps_ = 0;
@@ -315,6 +334,13 @@ void NavEnv::restorePersistentState(const std::string& state) {
   stage_ = stage;
   recent_.assign(outcomes.begin(), outcomes.end());
   for (auto& r : recent_) r = r == '1' ? 1 : 0;
+}
+
+void NavEnv::selectTask(int task) {
+  if (task < -1 || task >= static_cast<int>(config_.tasks.size()))
+    throw InputError("env: task " + std::to_string(task) + " is not one of the " +
+                     std::to_string(config_.tasks.size()) + " tasks (or -1)");
+  config_.task = task;
 }
 
 void NavEnv::recordOutcome(bool success) {

@@ -1,6 +1,8 @@
 // PpoTrainer: lock-step rollouts, GAE, minibatch epochs, evaluation, log and checkpoints.
 #include "hybridnav/learning/ppo_trainer.hpp"
 
+#include "hybridnav/learning/appo_trainer.hpp"
+
 #include <algorithm>
 #include <cstring>
 #include <numeric>
@@ -381,9 +383,11 @@ std::unique_ptr<TrainingRun> makeTrainingRun(const TrainingConfig& config,
     case Algorithm::Ppo:
       return std::make_unique<PpoTrainer>(config, std::move(env), std::move(rollouts));
     case Algorithm::Appo:
-      break;
+      if (rollouts)
+        throw InputError(config.source + ": asynchronous PPO runs its workers on threads");
+      return std::make_unique<AppoTrainer>(config, std::move(env));
   }
-  throw InputError(config.source + ": algorithm appo is trained by AppoTrainer");
+  throw InputError(config.source + ": unknown algorithm");
 }
 
 }  // namespace hybridnav::learning

@@ -103,6 +103,7 @@ void TrainingConfig::validate() const {
     td3.validate();
   else
     ppo.validate();
+  if (algorithm == Algorithm::Appo) appo.validate(trainer.envs);
   trainer.validate();
 }
 

@@ -30,6 +30,16 @@ class Environment {
   /// \brief Applies an action in [-1, 1]^n (the environment maps it to its own units).
   virtual StepResult step(const Eigen::Ref<const Eigen::VectorXf>& action) = 0;
 
+  /// \brief Fixed tasks the environment can be held to (0: none; see selectTask).
+  virtual int tasks() const { return 0; }
+  /// \brief Holds every following episode to task `task` in [0, tasks()), or -1 for a draw
+  /// per episode (the default accepts only -1).
+  virtual void selectTask(int task) {
+    if (task != -1)
+      throw world::InputError("environment has no tasks to select, got task " +
+                              std::to_string(task));
+  }
+
   /// \brief State that carries over from one episode to the next (a curriculum stage, running
   /// success statistics), as bytes for training checkpoints; empty (the default) when
   /// reset(seed) alone determines an episode.

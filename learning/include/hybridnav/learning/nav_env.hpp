@@ -9,6 +9,7 @@
 #include "hybridnav/learning/environment.hpp"
 #include "hybridnav/learning/observation.hpp"
 #include "hybridnav/mapping/scan_repair.hpp"
+#include "hybridnav/world/random.hpp"
 #include "hybridnav/world/scene.hpp"
 #include "hybridnav/world/scene_io.hpp"
 
@@ -46,6 +47,32 @@ enum class GoalMode {
   RandomLocal,    ///< a random goal at a distance range from a random start, reachable by a
                   ///< path at most 1.5 x the straight line
   PathWaypoints,  ///< a far goal; the policy tracks the waypoints of a Theta* path to it
+  Tasks,          ///< one of NavEnvConfig::tasks in the stage's single, fixed layout
+};
+
+/// \brief What the policy is steered to in the Tasks mode.
+enum class LocalTarget {
+  Path,  ///< the waypoints of a Theta* path on the known map: a local target on the global path
+  Goal,  ///< the task's goal itself (end-to-end navigation)
+};
+
+/// \brief A fixed navigation task: a start situation and a target in one layout.
+struct NavTask {
+  std::string name;
+  world::Pose2D start{};                    ///< (m, m, rad)
+  world::Vec2 goal{};                       ///< (m)
+  std::optional<world::Pose2D> hard_start;  ///< the hard-mode start (e.g. facing away)
+};
+
+/// \brief Obstacles the global planner never sees, added to the world per episode (tests of
+/// how a policy copes with the unexpected): discs placed on the Theta* path of the episode,
+/// away from start and goal, such that the task stays passable for the robot.
+struct UnseenObstacles {
+  int count = 0;             ///< discs per episode (0: none)
+  double min_radius = 0.15;  ///< (m)
+  double max_radius = 0.25;  ///< (m)
+  double keep_clear = 1.5;   ///< no disc within this distance of start or goal (m)
+  void validate() const;
 };
 
 /// \brief One stage of the curriculum: goal distances and the scenes to draw from.
@@ -72,8 +99,16 @@ struct NavEnvConfig {
   /// \brief RandomLocal: the fraction of training episodes that track a path's waypoints
   /// instead (the hybrid's deployment); held-out evaluation keeps to local goals.
   double path_goal_fraction = 0.0;
-  double waypoint_spacing = 1.0;         ///< PathWaypoints: handoff spacing (m)
-  double waypoint_switch_radius = 0.6;   ///< PathWaypoints (m)
+  double waypoint_spacing = 1.0;        ///< PathWaypoints: handoff spacing (m)
+  double waypoint_switch_radius = 0.6;  ///< PathWaypoints (m)
+  // Tasks mode.
+  std::vector<NavTask> tasks;  ///< the tasks (at least one with GoalMode::Tasks)
+  int task = -1;               ///< >= 0: every episode runs this task; -1: uniform draw
+  double start_jitter = 0.0;   ///< the start moves up to this far from the task's (m)
+  double yaw_jitter = 0.0;     ///< and turns up to this much (rad)
+  bool hard_starts = false;    ///< start from the tasks' hard_start where they have one
+  LocalTarget local_target = LocalTarget::Path;
+  UnseenObstacles unseen;                ///< obstacles the plan does not know
   double corruption_probability = 0.0;   ///< episodes with a damaged sensor
   std::vector<std::string> corruptions;  ///< specs drawn uniformly for those episodes
   /// \brief Dead beams reach the policy as the ranges of a ScanMemory of the episode's own
@@ -99,6 +134,12 @@ class NavEnv final : public Environment {
   Eigen::VectorXf reset(std::uint64_t seed) override;
   StepResult step(const Eigen::Ref<const Eigen::VectorXf>& action) override;
 
+  int tasks() const override { return static_cast<int>(config_.tasks.size()); }
+  /// \brief Every following episode runs task `task` (-1: a uniform draw).
+  void selectTask(int task) override;
+  /// \brief The task of the current episode (-1 outside the Tasks mode).
+  int currentTask() const { return current_task_; }
+
   /// \brief The curriculum: stage and the outcomes of its recent episodes ("" = the start).
   std::string persistentState() const override;
   void restorePersistentState(const std::string& state) override;
@@ -112,7 +153,18 @@ class NavEnv final : public Environment {
 
  private:
   struct Pooled;
+  /// What reset() drew: the layout, start, goal and the path whose waypoints the policy tracks.
+  struct Draw {
+    Pooled* pool = nullptr;
+    world::Pose2D start{}, goal{};
+    std::vector<world::Pose2D> path;
+    double spacing = 1e9;
+  };
   void buildPools();
+  void checkTasks() const;
+  std::optional<Draw> drawLocal(world::Rng& rng);
+  std::optional<Draw> drawTask(world::Rng& rng);
+  void placeUnseenObstacles(Draw& draw, world::Rng& rng);
   double remainingDistance() const;
   void recordOutcome(bool success);
   Eigen::VectorXf observe(const world::StepResult& st);
@@ -129,6 +181,7 @@ class NavEnv final : public Environment {
   double last_distance_ = 0.0;
   int steps_ = 0;
   bool corrupted_ = false;
+  int current_task_ = -1;
   std::optional<mapping::ScanMemory> memory_;  // fill_dead_from_memory
   std::vector<float> filled_;
 };

@@ -49,6 +49,16 @@ struct PpoConfig {
   void validate() const;
 };
 
+/// \brief Settings of asynchronous PPO (AppoTrainer) beyond the ppo: block.
+struct AppoConfig {
+  /// \brief Rollout segments (ppo.steps_per_env steps of one worker each) the learner waits for
+  /// before an update; 0: one from every worker (then it is synchronous PPO with a worker per
+  /// task). Fewer lets fast workers' segments start an update while slow ones still collect.
+  int min_segments = 0;
+  /// \brief Throws InputError when min_segments is negative or exceeds the workers.
+  void validate(int workers) const;
+};
+
 /// \brief A minibatch of rollout samples, one per column.
 struct PpoBatch {
   Eigen::MatrixXf obs;            ///< observation_dim x n

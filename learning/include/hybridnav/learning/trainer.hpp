@@ -62,7 +62,8 @@ const char* algorithmName(Algorithm a);
 struct TrainingConfig {
   Algorithm algorithm = Algorithm::Td3;
   Td3Config td3;
-  PpoConfig ppo;
+  PpoConfig ppo;  ///< ppo and appo
+  AppoConfig appo;
   TrainerConfig trainer;
   std::string env_yaml = "type: pendulum";  ///< the env: block as YAML, for makeEnvironment
   std::filesystem::path base_dir = ".";     ///< relative paths in env_yaml resolve against this
