@@ -173,6 +173,11 @@ void NavEnv::buildPools() {
 const Pose2D& NavEnv::goal() const {
   return waypoints_.back();
 }
+const world::Simulator& NavEnv::simulator() const {
+  if (!current_) throw InputError("NavEnv::simulator called before reset");
+  return *current_->sim;
+}
+
 const Pose2D& NavEnv::pose() const {
   return current_->sim->state().pose;
 }

@@ -15,7 +15,8 @@
 
 namespace hybridnav::world {
 struct StepResult;
-}
+class Simulator;
+}  // namespace hybridnav::world
 
 namespace hybridnav::learning {
 
@@ -150,6 +151,10 @@ class NavEnv final : public Environment {
   bool corrupted() const { return corrupted_; }
   const world::Pose2D& goal() const;
   const world::Pose2D& pose() const;
+  /// \brief The waypoints of the current episode (the last is the goal).
+  const std::vector<world::Pose2D>& waypoints() const { return waypoints_; }
+  /// \brief The simulator of the current episode's layout.
+  const world::Simulator& simulator() const;
 
  private:
   struct Pooled;
