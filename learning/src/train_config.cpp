@@ -294,6 +294,44 @@ std::string intList(const std::vector<int>& v) {
   return s + "]";
 }
 
+/// `over` merged into a copy of `base`: mappings key by key, anything else replaced.
+YAML::Node merged(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = out[key] ? merged(out[key], kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+/// env: {file: F, ...}: the env block of F (relative to the config's folder) with the other
+/// keys merged over it, so that configs share one environment and change a field or two.
+/// Relative paths inside F resolve against F's folder, so the file's scenes are named from
+/// there; F's folder must therefore be the config's (checked).
+YAML::Node resolveEnvFile(const YAML::Node& env, const std::string& source,
+                          const std::filesystem::path& base_dir) {
+  if (!env.IsMap() || !env["file"]) return env;
+  std::filesystem::path file = env["file"].as<std::string>();
+  if (file.is_relative()) file = base_dir / file;
+  const auto folder = [](const std::filesystem::path& p) {
+    return std::filesystem::absolute(p).lexically_normal();
+  };
+  if (folder(file).parent_path() != folder(base_dir / "x").parent_path())
+    throw InputError(source + ": env.file must name a file in the config's folder, got '" +
+                     env["file"].as<std::string>() + "'");
+  YAML::Node loaded;
+  try {
+    loaded = YAML::Load(world::readFile(file));
+  } catch (const YAML::Exception& e) {
+    throw InputError(file.string() + ": malformed YAML: " + e.what());
+  }
+  if (loaded.IsMap() && loaded["env"]) loaded = loaded["env"];
+  YAML::Node over = YAML::Clone(env);
+  over.remove("file");
+  return merged(loaded, over);
+}
+
 }  // namespace
 
 TrainingConfig parseTrainingConfig(const std::string& yaml, const std::string& source,
@@ -309,7 +347,7 @@ TrainingConfig parseTrainingConfig(const std::string& yaml, const std::string& s
   config.source = source;
   config.base_dir = base_dir;
   const Reader r(source);
-  bool has_env = false, has_td3 = false, has_ppo = false;
+  bool has_env = false, has_td3 = false, has_ppo = false, has_appo = false;
   std::optional<std::string> algorithm;
   try {
     r.fields(root, "",
@@ -325,11 +363,19 @@ TrainingConfig parseTrainingConfig(const std::string& yaml, const std::string& s
                  parsePpo(r, v, config.ppo);
                  has_ppo = true;
                }},
+              {"appo",
+               [&](auto& v, auto&) {
+                 r.fields(v, "appo", {{"min_segments", [&](auto& x, auto& f) {
+                                         config.appo.min_segments = r.integer32(x, f);
+                                       }}});
+                 has_appo = true;
+               }},
               {"trainer", [&](auto& v, auto&) { parseTrainer(r, v, base_dir, config.trainer); }},
               {"env", [&](auto& v, auto&) {
-                 if (!v.IsMap() || !v["type"])
+                 const YAML::Node env = resolveEnvFile(v, source, base_dir);
+                 if (!env.IsMap() || !env["type"])
                    throw InputError(source + ": 'env' must be a mapping with a 'type'");
-                 config.env_yaml = YAML::Dump(v);
+                 config.env_yaml = YAML::Dump(env);
                  has_env = true;
                }}});
   } catch (const YAML::Exception& e) {
@@ -339,6 +385,8 @@ TrainingConfig parseTrainingConfig(const std::string& yaml, const std::string& s
   if (has_td3 && has_ppo) throw InputError(source + ": give a td3: or a ppo: block, not both");
   config.algorithm = has_ppo ? Algorithm::Ppo : Algorithm::Td3;
   if (algorithm) config.algorithm = parseAlgorithm(*algorithm, source + ": field 'algorithm'");
+  if (has_appo && config.algorithm != Algorithm::Appo)
+    throw InputError(source + ": an appo: block needs algorithm: appo");
   if (config.algorithm == Algorithm::Td3 && has_ppo)
     throw InputError(source + ": algorithm td3 needs a td3: block, not ppo:");
   if (config.algorithm != Algorithm::Td3 && has_td3)
@@ -468,10 +516,12 @@ std::string trainingConfigJson(const TrainingConfig& c) {
       ",\"stats_window\":" + std::to_string(t.stats_window) +
       ",\"actor_freeze_updates\":" + std::to_string(t.actor_freeze_updates) +
       ",\"seed\":" + std::to_string(t.seed) + ",\"envs\":" + std::to_string(t.envs) + "}";
-  const std::string algo = c.algorithm == Algorithm::Td3
-                               ? "\"td3\":" + td3ConfigJson(c.td3)
-                               : "\"algorithm\":\"" + std::string(algorithmName(c.algorithm)) +
-                                     "\",\"ppo\":" + ppoConfigJson(c.ppo);
+  std::string algo = c.algorithm == Algorithm::Td3
+                         ? "\"td3\":" + td3ConfigJson(c.td3)
+                         : "\"algorithm\":\"" + std::string(algorithmName(c.algorithm)) +
+                               "\",\"ppo\":" + ppoConfigJson(c.ppo);
+  if (c.algorithm == Algorithm::Appo)
+    algo += ",\"appo\":{\"min_segments\":" + std::to_string(c.appo.min_segments) + "}";
   return "{" + algo + ",\"trainer\":" + trainer + ",\"env\":" + jsonQuote(c.env_yaml) + "}";
 }
 
