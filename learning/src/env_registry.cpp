@@ -280,6 +280,31 @@ std::string withDeadBeamFill(const std::string& env_yaml, const std::string& fil
   return emit(node);
 }
 
+namespace {
+
+YAML::Node mergedNode(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = out[key] ? mergedNode(out[key], kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string mergeYaml(const std::string& base, const std::string& over, const std::string& where) {
+  YAML::Node b, o;
+  try {
+    b = YAML::Load(base);
+    o = YAML::Load(over);
+  } catch (const YAML::Exception& e) {
+    throw InputError(where + ": malformed YAML: " + e.what());
+  }
+  return emit(mergedNode(b, o));
+}
+
 NavEnvConfig parseNavEnvConfig(const std::string& env_yaml, const std::filesystem::path& base_dir) {
   YAML::Node node = loadEnvYaml(env_yaml);
   return parseNav(node, base_dir);

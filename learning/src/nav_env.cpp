@@ -341,6 +341,13 @@ void NavEnv::restorePersistentState(const std::string& state) {
   for (auto& r : recent_) r = r == '1' ? 1 : 0;
 }
 
+std::string NavEnv::taskName(int task) const {
+  if (task < 0 || task >= static_cast<int>(config_.tasks.size()))
+    throw InputError("env: no task " + std::to_string(task));
+  const std::string& name = config_.tasks[static_cast<std::size_t>(task)].name;
+  return name.empty() ? "task " + std::to_string(task) : name;
+}
+
 void NavEnv::selectTask(int task) {
   if (task < -1 || task >= static_cast<int>(config_.tasks.size()))
     throw InputError("env: task " + std::to_string(task) + " is not one of the " +

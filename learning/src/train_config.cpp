@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "hybridnav/learning/env_registry.hpp"
 #include "hybridnav/learning/json.hpp"
 #include "hybridnav/learning/pendulum.hpp"
 #include "hybridnav/world/atomic_file.hpp"
@@ -294,17 +295,6 @@ std::string intList(const std::vector<int>& v) {
   return s + "]";
 }
 
-/// `over` merged into a copy of `base`: mappings key by key, anything else replaced.
-YAML::Node merged(const YAML::Node& base, const YAML::Node& over) {
-  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
-  YAML::Node out = YAML::Clone(base);
-  for (const auto& kv : over) {
-    const std::string key = kv.first.as<std::string>();
-    out[key] = out[key] ? merged(out[key], kv.second) : YAML::Clone(kv.second);
-  }
-  return out;
-}
-
 /// env: {file: F, ...}: the env block of F (relative to the config's folder) with the other
 /// keys merged over it, so that configs share one environment and change a field or two.
 /// Relative paths inside F resolve against F's folder, so the file's scenes are named from
@@ -329,7 +319,7 @@ YAML::Node resolveEnvFile(const YAML::Node& env, const std::string& source,
   if (loaded.IsMap() && loaded["env"]) loaded = loaded["env"];
   YAML::Node over = YAML::Clone(env);
   over.remove("file");
-  return merged(loaded, over);
+  return YAML::Load(mergeYaml(YAML::Dump(loaded), YAML::Dump(over), source));
 }
 
 }  // namespace

@@ -39,4 +39,10 @@ std::string withCorruption(const std::string& env_yaml, const std::string& spec)
 /// filled from a ScanMemory of the episode's earlier scans). InputError on another value.
 std::string withDeadBeamFill(const std::string& env_yaml, const std::string& fill);
 
+/// \brief YAML mapping `over` merged into `base` (both YAML text): mappings key by key,
+/// anything else replaced; InputError naming `where` on malformed YAML. This is how a config
+/// changes a field or two of a shared env: block, and how evaluations vary one (hard starts,
+/// unseen obstacles).
+std::string mergeYaml(const std::string& base, const std::string& over, const std::string& where);
+
 }  // namespace hybridnav::learning

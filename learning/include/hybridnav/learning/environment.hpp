@@ -32,6 +32,8 @@ class Environment {
 
   /// \brief Fixed tasks the environment can be held to (0: none; see selectTask).
   virtual int tasks() const { return 0; }
+  /// \brief A short name of task `task` (for tables).
+  virtual std::string taskName(int task) const { return "task " + std::to_string(task); }
   /// \brief Holds every following episode to task `task` in [0, tasks()), or -1 for a draw
   /// per episode (the default accepts only -1).
   virtual void selectTask(int task) {

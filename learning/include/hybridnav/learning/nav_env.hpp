@@ -136,6 +136,7 @@ class NavEnv final : public Environment {
   StepResult step(const Eigen::Ref<const Eigen::VectorXf>& action) override;
 
   int tasks() const override { return static_cast<int>(config_.tasks.size()); }
+  std::string taskName(int task) const override;
   /// \brief Every following episode runs task `task` (-1: a uniform draw).
   void selectTask(int task) override;
   /// \brief The task of the current episode (-1 outside the Tasks mode).
