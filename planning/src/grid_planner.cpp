@@ -8,6 +8,7 @@
 #include <queue>
 #include <string>
 
+#include "hybridnav/world/distance_transform.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
@@ -28,13 +29,6 @@ double octile(int dx, int dy) {
   return std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
 }
 
-/// Distance from point (px, py) to the axis-aligned unit square of cell (i, j), in cells.
-double pointToCell(double px, double py, int i, int j) {
-  const double dx = std::max({i - px, 0.0, px - (i + 1.0)});
-  const double dy = std::max({j - py, 0.0, py - (j + 1.0)});
-  return std::hypot(dx, dy);
-}
-
 struct Node {
   double f;
   double g;
@@ -51,7 +45,7 @@ enum class Stop { None, Timeout, Cancelled };
 struct GridPlanner::Impl {
   std::shared_ptr<const OccupancyGrid> grid;
   GridPlannerConfig config;
-  std::map<long, std::vector<std::uint8_t>> blocked_by_radius;  // key: radius in micro-cells
+  std::map<double, std::vector<std::uint8_t>> blocked_by_radius;  // key: radius in cells
   // Search scratch, reused across queries.
   std::vector<double> g;
   std::vector<std::uint32_t> parent;
@@ -65,8 +59,7 @@ struct GridPlanner::Impl {
 
   const std::vector<std::uint8_t>& blocked(double inflation_m) {
     const double r_cells = inflation_m / grid->resolution();
-    const long key = std::lround(r_cells * 1e6);
-    auto it = blocked_by_radius.find(key);
+    auto it = blocked_by_radius.find(r_cells);
     if (it != blocked_by_radius.end()) return it->second;
     std::vector<std::uint8_t> base(static_cast<std::size_t>(w()) * h());
     for (int j = 0; j < h(); ++j)
@@ -75,21 +68,9 @@ struct GridPlanner::Impl {
         base[idx(i, j)] =
             s == CellState::Occupied || (s == CellState::Unknown && !config.unknown_is_free);
       }
-    if (r_cells <= 0.0) return blocked_by_radius.emplace(key, std::move(base)).first->second;
     // A cell is blocked when its centre lies within the radius of a blocked cell's square.
-    std::vector<std::uint8_t> out = base;
-    const int reach = static_cast<int>(std::ceil(r_cells + 0.5));
-    for (int j = 0; j < h(); ++j)
-      for (int i = 0; i < w(); ++i) {
-        if (!base[idx(i, j)]) continue;
-        for (int dj = -reach; dj <= reach; ++dj)
-          for (int di = -reach; di <= reach; ++di) {
-            const int ni = i + di, nj = j + dj;
-            if (ni < 0 || nj < 0 || ni >= w() || nj >= h() || out[idx(ni, nj)]) continue;
-            if (pointToCell(ni + 0.5, nj + 0.5, i, j) < r_cells) out[idx(ni, nj)] = 1;
-          }
-      }
-    return blocked_by_radius.emplace(key, std::move(out)).first->second;
+    return blocked_by_radius.emplace(r_cells, world::cellsNearBlocked(base, w(), h(), r_cells))
+        .first->second;
   }
 
   /// Line of sight between cell centres: every cell the segment passes through is free, and

@@ -69,6 +69,37 @@ inline std::vector<char> bruteTraversable(const OccupancyGrid& g, double r) {
   return ok;
 }
 
+// The disc inflation of world::inflate as a stamped kernel (its implementation before the
+// distance transform): every blocking cell stamps the cells whose centre is closer than
+// radius / resolution - 1e-9 cells to its square; cells that near the grid edge block too.
+inline OccupancyGrid kernelInflate(const OccupancyGrid& g, double radius, bool unknown_is_free) {
+  const int w = g.width(), h = g.height();
+  const double rc = radius / g.resolution() - 1e-9;
+  const int reach = static_cast<int>(std::ceil(rc + 0.5));
+  auto blocking = [&](int i, int j) {
+    const world::CellState s = g.at(i, j);
+    return s == world::CellState::Occupied || (s == world::CellState::Unknown && !unknown_is_free);
+  };
+  OccupancyGrid out(w, h, g.resolution(), g.origin(), world::CellState::Free);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      if (!blocking(i, j)) continue;
+      out.set(i, j, world::CellState::Occupied);
+      for (int dj = -reach; dj <= reach; ++dj)
+        for (int di = -reach; di <= reach; ++di) {
+          const double d =
+              std::hypot(std::max(0.0, std::abs(di) - 0.5), std::max(0.0, std::abs(dj) - 0.5));
+          if (d < rc && g.inBounds(i + di, j + dj))
+            out.set(i + di, j + dj, world::CellState::Occupied);
+        }
+    }
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i)
+      if (j + 0.5 < rc || h - j - 0.5 < rc || i + 0.5 < rc || w - i - 0.5 < rc)
+        out.set(i, j, world::CellState::Occupied);
+  return out;
+}
+
 struct UnionFind {
   std::vector<int> parent;
   explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }

@@ -70,6 +70,40 @@ TEST(Connectivity, InflateMatchesBruteForceOnRandomGrids) {
   }
 }
 
+TEST(Connectivity, InflateMatchesTheStampedKernelOnRandomGridsAndRadii) {
+  Rng rng(21);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int w = rng.uniformInt(1, 70), h = rng.uniformInt(1, 50);
+    const double res = rng.uniform(0.02, 1.0);
+    OccupancyGrid g(w, h, res, {rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0)});
+    const double p_occupied = rng.uniform(0.0, 0.15), p_unknown = rng.uniform(0.0, 0.1);
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        const double u = rng.uniform(0.0, 1.0);
+        if (u < p_occupied)
+          g.set(i, j, CellState::Occupied);
+        else if (u < p_occupied + p_unknown)
+          g.set(i, j, CellState::Unknown);
+      }
+    for (const double cells :
+         {rng.uniform(0.0, 2.0), rng.uniform(0.0, 8.0), rng.uniform(0.0, 30.0), 0.5, 3.0}) {
+      const double r = cells * res;
+      for (const bool unknown_is_free : {false, true})
+        ASSERT_EQ(inflate(g, r, unknown_is_free), kernelInflate(g, r, unknown_is_free))
+            << w << " x " << h << " grid at " << res << " m, trial " << trial << ", radius " << r
+            << (unknown_is_free ? ", unknown free" : "");
+    }
+  }
+}
+
+TEST(Connectivity, InflateCostDoesNotGrowWithTheRadius) {
+  // A radius of 5e5 cells used to stamp a kernel of 1e12 offsets per boundary cell.
+  OccupancyGrid g(50, 40, 0.05);
+  g.set(10, 10, CellState::Occupied);
+  const OccupancyGrid all = inflate(g, 25'000.0);
+  EXPECT_EQ(all.counts().occupied, all.cells().size());
+}
+
 TEST(Connectivity, ClearanceIsTheDistanceToTheNearestCellSquare) {
   OccupancyGrid g(100, 100, 0.1);
   g.set(50, 50, CellState::Occupied);  // square [5.0, 5.1] x [5.0, 5.1]

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "generators_internal.hpp"
+#include "hybridnav/world/distance_transform.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/generators.hpp"
 
@@ -26,11 +27,6 @@ bool blocks(CellState s, bool unknown_is_free) {
   return s == CellState::Occupied || (s == CellState::Unknown && !unknown_is_free);
 }
 
-// Distance in cells from a cell centre to the square of the cell offset by (di, dj).
-double squareDistance(int di, int dj) {
-  return std::hypot(std::max(0.0, std::abs(di) - 0.5), std::max(0.0, std::abs(dj) - 0.5));
-}
-
 }  // namespace
 
 OccupancyGrid inflate(const OccupancyGrid& grid, double radius, bool unknown_is_free) {
@@ -38,37 +34,16 @@ OccupancyGrid inflate(const OccupancyGrid& grid, double radius, bool unknown_is_
   const int w = grid.width(), h = grid.height();
   if (w == 0 || h == 0) return grid;
   const double rc = radius / grid.resolution() - kTouchTolerance;
-  const int reach = static_cast<int>(std::ceil(rc + 0.5));
-  struct Offset {
-    int di, dj;
-  };
-  std::vector<Offset> kernel;
-  for (int dj = -reach; dj <= reach; ++dj)
-    for (int di = -reach; di <= reach; ++di)
-      if (squareDistance(di, dj) < rc) kernel.push_back({di, dj});
-
   std::vector<std::uint8_t> blocked(grid.cells().size(), 0);
-  auto blocking = [&](int i, int j) { return blocks(grid.at(i, j), unknown_is_free); };
-  for (int j = 0; j < h; ++j) {
-    for (int i = 0; i < w; ++i) {
-      if (!blocking(i, j)) continue;
-      blocked[grid.index(i, j)] = 1;
-      // Only blocking cells next to a non-blocking one can be the nearest obstacle of a cell.
-      const bool boundary = (i > 0 && !blocking(i - 1, j)) || (i + 1 < w && !blocking(i + 1, j)) ||
-                            (j > 0 && !blocking(i, j - 1)) || (j + 1 < h && !blocking(i, j + 1));
-      if (!boundary) continue;
-      for (const Offset& o : kernel) {
-        const int ni = i + o.di, nj = j + o.dj;
-        if (grid.inBounds(ni, nj)) blocked[grid.index(ni, nj)] = 1;
-      }
-    }
-  }
+  for (std::size_t k = 0; k < blocked.size(); ++k)
+    blocked[k] = blocks(grid.cells()[k], unknown_is_free) ? 1 : 0;
+  const std::vector<std::uint8_t> near = cellsNearBlocked(blocked, w, h, rc);
   OccupancyGrid out(w, h, grid.resolution(), grid.origin(), CellState::Free);
   for (int j = 0; j < h; ++j) {
     const bool near_y_edge = j + 0.5 < rc || h - j - 0.5 < rc;
     for (int i = 0; i < w; ++i) {
       const bool near_edge = near_y_edge || i + 0.5 < rc || w - i - 0.5 < rc;
-      if (near_edge || blocked[grid.index(i, j)]) out.set(i, j, CellState::Occupied);
+      if (near_edge || near[grid.index(i, j)]) out.set(i, j, CellState::Occupied);
     }
   }
   return out;
