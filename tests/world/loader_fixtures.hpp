@@ -46,6 +46,23 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+/// \brief Expects `fn` to throw InputError whose message is one line (no byte below 0x20 or
+/// 0x7f) and contains every one of `parts`.
+inline void expectOneLineInputError(const std::function<void()>& fn,
+                                    std::initializer_list<std::string> parts) {
+  try {
+    fn();
+    ADD_FAILURE() << "expected InputError";
+  } catch (const world::InputError& e) {
+    const std::string msg = e.what();
+    for (const char c : msg)
+      EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+          << "control byte " << int(c) << " in '" << msg << "'";
+    for (const std::string& p : parts)
+      EXPECT_NE(msg.find(p), std::string::npos) << "message '" << msg << "' lacks '" << p << "'";
+  }
+}
+
 /// \brief Expects `fn` to throw InputError whose message contains every one of `parts`.
 inline void expectInputError(const std::function<void()>& fn,
                              std::initializer_list<std::string> parts) {

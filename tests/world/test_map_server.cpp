@@ -3,6 +3,7 @@
 #include <string>
 
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "loader_fixtures.hpp"
 #include "test_support.hpp"
@@ -222,6 +223,22 @@ TEST(MapServer, MalformedPgmNamesTheImage) {
   check("short2", "P2\n3 2\n255\n0 0 0\n0 0\n", "truncated");
   check("big", "P2\n3 2\n100\n0 0 0\n0 0 101\n", "maxval");
   check("empty", "", "magic");
+}
+
+TEST(MapServer, EchoedMagicStaysOnOneLine) {
+  TempDir dir;
+  dir.write("p.pgm", "P\n3 2\n255\n");
+  const auto y = dir.write("p.yaml", yaml("p.pgm"));
+  hybridnav::test::expectOneLineInputError([&] { loadMapServer(y); }, {"magic", "'P\\n'"});
+}
+
+TEST(MapServer, PixelCountIsBoundedBeforeTheImageIsRead) {
+  TempDir dir;
+  // 2^20 x 2^20 pixels: each side is allowed, the product is not (whatever the file holds).
+  dir.write("huge.pgm", "P5\n1048576 1048576\n255\n");
+  const auto y = dir.write("huge.yaml", yaml("huge.pgm"));
+  expectInputError([&] { loadMapServer(y); },
+                   {"huge.pgm", "1048576 x 1048576", std::to_string(kMaxGridCells)});
 }
 
 TEST(MapIo, UnknownExtensionListsSupportedOnes) {

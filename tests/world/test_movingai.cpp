@@ -155,6 +155,19 @@ TEST(MovingAi, MalformedMapsNameFileAndLine) {
   expectInputError([&] { loadMovingAiMap(dir.path() / "absent.map"); }, {"absent.map"});
 }
 
+TEST(MovingAi, GridSizeIsBoundedBeforeTheGridIsAllocated) {
+  TempDir dir;
+  // 10^8 cells declared by a 40-byte file: refused before any allocation.
+  const auto tiny = dir.write("tiny.map", "type octile\nheight 10000\nwidth 10000\nmap\n");
+  expectInputError([&] { loadMovingAiMap(tiny); }, {"tiny.map", "bytes"});
+  const auto huge = dir.write("huge.map", "type octile\nheight 1048576\nwidth 1048576\nmap\n");
+  expectInputError([&] { loadMovingAiMap(huge); }, {"huge.map", "limit"});
+  const auto side = dir.write("side.map", "type octile\nheight 1048577\nwidth 1\nmap\n");
+  hybridnav::test::expectOneLineInputError([&] { loadMovingAiMap(side); }, {"side.map", "height"});
+  const auto type = dir.write("type.map", "type oct\x01ile\nheight 1\nwidth 1\nmap\n.\n");
+  hybridnav::test::expectOneLineInputError([&] { loadMovingAiMap(type); }, {"\\x01"});
+}
+
 TEST(MovingAi, MalformedScenariosNameFileAndLine) {
   TempDir dir;
   const auto bad = [&](const std::string& name, const std::string& text, const std::string& part) {
@@ -168,5 +181,7 @@ TEST(MovingAi, MalformedScenariosNameFileAndLine) {
   bad("int.scen", "version 1\n0\tm.map\t4\t4\tx\t0\t3\t3\t1\n", "start_x");
   bad("len.scen", "version 1\n0\tm.map\t4\t4\t0\t0\t3\t3\tlong\n", "optimal_length");
   bad("outside.scen", "version 1\n0\tm.map\t4\t4\t0\t0\t4\t3\t1\n", "outside");
+  bad("inf.scen", "version 1\n0\tm.map\t4\t4\t0\t0\t3\t3\tinf\n", "optimal_length");
+  bad("nan.scen", "version 1\n0\tm.map\t4\t4\t0\t0\t3\t3\tnan\n", "optimal_length");
   EXPECT_EQ(loadMovingAiScen(dir.write("ok.scen", "version 1\n" + ok)).size(), 1u);
 }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/npy.hpp"
 #include "loader_fixtures.hpp"
 #include "test_support.hpp"
@@ -141,6 +142,20 @@ TEST(Npy, ReadsFilesAndNamesThemInErrors) {
   expectInputError([&] { readNpy(dir.path() / "absent.npy"); }, {"absent.npy"});
   const auto f = dir.write("fortran.npy", npy(dict("<i8", "(1, 2)", "True"), le(1, 8) + le(0, 8)));
   expectInputError([&] { readNpy(f); }, {"fortran.npy", "fortran_order"});
+}
+
+TEST(Npy, EchoedHeaderStaysOnOneLine) {
+  // The header ends with its newline; an error that echoes it must escape it.
+  const std::string bytes = npy("{'descr': '<i8', 'fortran_order': False, 'shape': (1,) ]", "");
+  hybridnav::test::expectOneLineInputError([&] { parseNpy(bytes, "x.npy"); }, {"x.npy", "\\n"});
+}
+
+TEST(Npy, ElementCountIsBoundedBeforeTheData) {
+  std::string shape = "(";
+  shape += std::to_string(kMaxNpyElements + 1);
+  shape += ",)";
+  expectInputError([&] { parseNpy(npy(dict("|b1", shape), ""), "x.npy"); },
+                   {"x.npy", std::to_string(kMaxNpyElements)});
 }
 
 TEST(Npy, RejectsUnsupportedAndMalformedInput) {

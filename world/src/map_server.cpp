@@ -19,6 +19,7 @@
 
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
 
 namespace hybridnav::world {
@@ -44,8 +45,8 @@ struct PgmImage {
   std::vector<std::uint16_t> samples;
 };
 
-std::string quoted(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+std::string shown(const YAML::Node& node) {
+  if (node.IsScalar()) return world::quote(node.Scalar());
   return node.IsSequence() ? "a sequence" : "a map";
 }
 
@@ -60,10 +61,10 @@ double readNumber(const YAML::Node& node, const std::string& field, const std::s
   try {
     v = node.as<double>();
   } catch (const YAML::Exception&) {
-    throw InputError(src + ": field '" + field + "' must be a number, got " + quoted(node));
+    throw InputError(src + ": field '" + field + "' must be a number, got " + shown(node));
   }
   if (!std::isfinite(v))
-    throw InputError(src + ": field '" + field + "' must be finite, got " + quoted(node));
+    throw InputError(src + ": field '" + field + "' must be finite, got " + shown(node));
   return v;
 }
 
@@ -99,8 +100,7 @@ MapYaml parseMapYaml(const std::filesystem::path& yaml_path) {
 
   const YAML::Node origin = requireField(doc, "origin", src);
   if (!origin.IsSequence())
-    throw InputError(src + ": field 'origin' must be a sequence [x, y, yaw], got " +
-                     quoted(origin));
+    throw InputError(src + ": field 'origin' must be a sequence [x, y, yaw], got " + shown(origin));
   if (origin.size() != 3)
     throw InputError(src + ": field 'origin' must have 3 elements [x, y, yaw], got " +
                      std::to_string(origin.size()));
@@ -114,13 +114,13 @@ MapYaml parseMapYaml(const std::filesystem::path& yaml_path) {
   try {
     const int n = negate.as<int>();
     if (n != 0 && n != 1)
-      throw InputError(src + ": field 'negate' must be 0 or 1, got " + quoted(negate));
+      throw InputError(src + ": field 'negate' must be 0 or 1, got " + shown(negate));
     m.negate = n == 1;
   } catch (const YAML::Exception&) {
     try {
       m.negate = negate.as<bool>();
     } catch (const YAML::Exception&) {
-      throw InputError(src + ": field 'negate' must be 0, 1, true or false, got " + quoted(negate));
+      throw InputError(src + ": field 'negate' must be 0, 1, true or false, got " + shown(negate));
     }
   }
 
@@ -140,7 +140,7 @@ MapYaml parseMapYaml(const std::filesystem::path& yaml_path) {
     } else if (s == "raw") {
       m.mode = MapMode::Raw;
     } else {
-      throw InputError(src + ": field 'mode' must be trinary, scale or raw, got " + quoted(mode));
+      throw InputError(src + ": field 'mode' must be trinary, scale or raw, got " + shown(mode));
     }
   }
   return m;
@@ -154,15 +154,18 @@ class PgmParser {
 
   PgmImage parse() {
     if (b_.size() < 2 || b_[0] != 'P' || (b_[1] != '5' && b_[1] != '2'))
-      fail("not a PGM image (expected magic P5 or P2, got '" +
-           std::string(b_.substr(0, std::min<std::size_t>(2, b_.size()))) + "')");
+      fail("not a PGM image (expected magic P5 or P2, got " +
+           world::quote(b_.substr(0, std::min<std::size_t>(2, b_.size()))) + ")");
     const bool binary = b_[1] == '5';
     pos_ = 2;
     PgmImage img;
-    img.width = headerInt("width", 1, 1 << 20);
-    img.height = headerInt("height", 1, 1 << 20);
+    img.width = headerInt("width", 1, kMaxGridSide);
+    img.height = headerInt("height", 1, kMaxGridSide);
     img.maxval = headerInt("maxval", 1, 65535);
     const auto count = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height);
+    if (count > kMaxGridCells)
+      fail(std::to_string(img.width) + " x " + std::to_string(img.height) +
+           " pixels exceed the limit of " + std::to_string(kMaxGridCells) + " grid cells");
     if (binary) {
       if (pos_ >= b_.size() || !isSpace(b_[pos_])) fail("malformed header after maxval");
       ++pos_;

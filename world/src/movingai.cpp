@@ -2,12 +2,14 @@
 // `.map` = header `type octile`, `height H`, `width W`, `map`, then H rows of W characters;
 // `.scen` = `version 1` then tab-separated `bucket map width height sx sy gx gy length`.
 #include <charconv>
+#include <cmath>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
 
 namespace hybridnav::world {
@@ -75,23 +77,32 @@ OccupancyGrid loadMovingAiMap(const std::filesystem::path& path) {
         space == std::string_view::npos ? std::string_view{} : trim(line.substr(space + 1));
     if (key == "type") {
       if (value != "octile")
-        throw InputError(where(lines.lineNumber()) + "unsupported map type '" + std::string(value) +
-                         "' (expected octile)");
+        throw InputError(where(lines.lineNumber()) + "unsupported map type " + quote(value) +
+                         " (expected octile)");
       has_type = true;
     } else if (key == "height" || key == "width") {
       int v = 0;
-      if (!parseNumber(value, v) || v <= 0 || v > (1 << 16))
+      if (!parseNumber(value, v) || v <= 0 || v > kMaxGridSide)
         throw InputError(where(lines.lineNumber()) + "field '" + std::string(key) +
-                         "' must be a positive integer, got '" + std::string(value) + "'");
+                         "' must be an integer in [1, " + std::to_string(kMaxGridSide) + "], got " +
+                         quote(value));
       (key == "height" ? height : width) = v;
     } else {
-      throw InputError(where(lines.lineNumber()) + "unexpected header line '" + std::string(line) +
-                       "'");
+      throw InputError(where(lines.lineNumber()) + "unexpected header line " + quote(line));
     }
   }
   if (!has_type) throw InputError(src + ": missing header field 'type'");
   if (height == 0) throw InputError(src + ": missing header field 'height'");
   if (width == 0) throw InputError(src + ": missing header field 'width'");
+  // Bounds before the allocation: the grid limit, and rows the file can actually hold.
+  const std::size_t cells = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  if (cells > kMaxGridCells)
+    throw InputError(src + ": " + std::to_string(width) + " x " + std::to_string(height) +
+                     " cells exceed the limit of " + std::to_string(kMaxGridCells) + " grid cells");
+  if (cells > text.size())
+    throw InputError(src + ": expected " + std::to_string(height) + " map rows of " +
+                     std::to_string(width) + " characters, the file has " +
+                     std::to_string(text.size()) + " bytes");
 
   OccupancyGrid grid(width, height, 1.0, {0.0, 0.0}, CellState::Occupied);
   for (int y = 0; y < height; ++y) {
@@ -125,7 +136,7 @@ std::vector<MovingAiScenario> loadMovingAiScen(const std::filesystem::path& path
   line = trim(line);
   double version = 0.0;
   if (!line.starts_with("version ") || !parseNumber(line.substr(8), version) || version != 1.0)
-    throw InputError(where(1) + "expected header 'version 1', got '" + std::string(line) + "'");
+    throw InputError(where(1) + "expected header 'version 1', got " + quote(line));
 
   std::vector<MovingAiScenario> out;
   while (lines.next(line)) {
@@ -152,12 +163,12 @@ std::vector<MovingAiScenario> loadMovingAiScen(const std::filesystem::path& path
       if (!ints[k]) continue;
       if (!parseNumber(f[k], *ints[k]))
         throw InputError(where(lines.lineNumber()) + "field '" + kNames[k] +
-                         "' must be an integer, got '" + std::string(f[k]) + "'");
+                         "' must be an integer, got " + quote(f[k]));
     }
-    if (!parseNumber(f[8], s.optimal_length) || !(s.optimal_length >= 0.0))
+    if (!parseNumber(f[8], s.optimal_length) || !std::isfinite(s.optimal_length) ||
+        !(s.optimal_length >= 0.0))
       throw InputError(where(lines.lineNumber()) +
-                       "field 'optimal_length' must be a non-negative number, got '" +
-                       std::string(f[8]) + "'");
+                       "field 'optimal_length' must be a finite number >= 0, got " + quote(f[8]));
     if (s.width <= 0 || s.height <= 0 || s.start_x < 0 || s.start_x >= s.width || s.goal_x < 0 ||
         s.goal_x >= s.width || s.start_y < 0 || s.start_y >= s.height || s.goal_y < 0 ||
         s.goal_y >= s.height)

@@ -14,6 +14,7 @@
 
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 
 namespace hybridnav::world {
 namespace {
@@ -82,7 +83,7 @@ class HeaderParser {
         h.shape = parseShape();
         has_shape = true;
       } else {
-        fail("unexpected header key '" + key + "'");
+        fail("unexpected header key " + quote(key));
       }
       skipSpace();
       if (consume(',')) continue;
@@ -113,8 +114,8 @@ class HeaderParser {
   }
   void expect(char c) {
     if (!consume(c))
-      fail(std::string("expected '") + c + "' at offset " + std::to_string(pos_) + " of '" +
-           std::string(s_) + "'");
+      fail(std::string("expected '") + c + "' at offset " + std::to_string(pos_) + " of " +
+           quote(s_));
   }
   std::string parseString(const char* what) {
     skipSpace();
@@ -223,8 +224,8 @@ NpyArray parseNpy(std::string_view bytes, const std::string& source) {
   for (const Dtype& d : kDtypes)
     if (d.descr == header.descr) dtype = &d;
   if (!dtype)
-    throw InputError(source + ": unsupported dtype '" + header.descr +
-                     "' (supported: " + supportedDtypes() + ")");
+    throw InputError(source + ": unsupported dtype " + quote(header.descr) +
+                     " (supported: " + supportedDtypes() + ")");
   if (header.fortran_order)
     throw InputError(source + ": fortran_order True is not supported (C order only)");
 
@@ -234,12 +235,16 @@ NpyArray parseNpy(std::string_view bytes, const std::string& source) {
       throw InputError(source + ": shape is too large");
     count *= d;
   }
+  if (count > kMaxNpyElements)
+    throw InputError(source + ": shape has " + std::to_string(count) +
+                     " elements, more than the limit of " + std::to_string(kMaxNpyElements));
   const std::size_t data_start = header_start + header_len;
   const std::size_t available = bytes.size() - data_start;
   const std::size_t needed = count * dtype->size;
   if (available < needed)
-    throw InputError(source + ": truncated data: shape and dtype '" + header.descr + "' need " +
-                     std::to_string(needed) + " bytes, file has " + std::to_string(available));
+    throw InputError(source + ": truncated data: shape and dtype " + quote(header.descr) +
+                     " need " + std::to_string(needed) + " bytes, file has " +
+                     std::to_string(available));
   if (available > needed)
     throw InputError(source + ": " + std::to_string(available - needed) +
                      " unexpected bytes after the array data");
