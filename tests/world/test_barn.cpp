@@ -10,6 +10,7 @@
 
 #include "hybridnav/world/barn.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "loader_fixtures.hpp"
 #include "test_support.hpp"
@@ -215,6 +216,15 @@ TEST(Barn, SceneTaskAndRasterisedGrid) {
   }
   EXPECT_GT(inside, 100);
   EXPECT_GT(clear, 50000);
+}
+
+TEST(Barn, SceneGridIsBoundedBeforeItsSizeIsConverted) {
+  BarnWorld world;
+  world.goal = {-2.25, 10.0, 0.0};
+  BarnSceneConfig config;
+  config.resolution = 1e-9;
+  hybridnav::test::expectInputError([&] { barnScene(world, config); },
+                                    {"barn.resolution", std::to_string(kMaxGridSide)});
 }
 
 TEST(Barn, BadInputNamesTheFile) {

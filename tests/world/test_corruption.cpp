@@ -8,6 +8,7 @@
 
 #include "hybridnav/world/corruption.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 
 using namespace hybridnav::world;
 
@@ -430,6 +431,26 @@ TEST(CorruptionParse, ErrorsNameTheTokenAndTheValidChoices) {
   expectInputError("bias", {"offset", "scale"});
   expectInputError("bias:scale=0", {"scale"});
   expectInputError("noise:sigma=0.1++bias:offset=1", {"empty"});
+}
+
+TEST(CorruptionParse, EchoedTokensStayOnOneLine) {
+  for (const std::string spec :
+       {"bogus\nmodel", "sectors:k=2,width=10deg\n+noise:sigma=x\ty", "dropout:p=0.1,to=s\x7fky"}) {
+    try {
+      Corruption::parse(spec);
+      ADD_FAILURE() << "no error for " << spec;
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      for (const char c : message)
+        EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+            << int(c) << ": " << message;
+    }
+  }
+  expectInputError("bogus\nmodel", {"'bogus\\nmodel'"});
+}
+
+TEST(CorruptionParse, SectorCountIsBounded) {
+  expectInputError("sectors:k=1000000000,width=1deg", {"'k'", std::to_string(kMaxLidarBeams)});
 }
 
 TEST(CorruptionParse, ToStringRoundTripsThroughParse) {

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/occupancy_grid.hpp"
 
 using namespace hybridnav::world;
@@ -35,4 +38,16 @@ TEST(OccupancyGrid, RejectsBadSizes) {
   EXPECT_THROW(OccupancyGrid(0, 3, 1.0), InputError);
   EXPECT_THROW(OccupancyGrid(3, 3, 0.0), InputError);
   EXPECT_THROW(OccupancyGrid(3, 3, std::nan("")), InputError);
+}
+
+TEST(OccupancyGrid, CellCountIsBoundedBeforeTheAllocation) {
+  // 2^15 x 2^14 = 2^29 cells: twice the limit.
+  try {
+    OccupancyGrid(1 << 15, 1 << 14, 1.0);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(std::to_string(kMaxGridCells)), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(OccupancyGrid(1 << 10, 1 << 10, 1.0));
 }

@@ -9,6 +9,7 @@
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/generators.hpp"
+#include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "test_support.hpp"
@@ -298,6 +299,63 @@ TEST(SceneIo, EveryErrorNamesTheFileAndTheField) {
     const std::string message = errorOf(c.yaml);
     EXPECT_THAT(message, HasSubstr("scenes/bad.yaml")) << c.yaml;
     EXPECT_THAT(message, HasSubstr(c.field)) << c.yaml;
+  }
+}
+
+TEST(SceneIo, SizesAndCountsAreBoundedBeforeAnyWork) {
+  const std::string gen = "generator: {type: random, seed: 1}\n";
+  std::string crowd = gen + "agents: [";
+  for (int k = 0; k <= kMaxAgents; ++k) crowd += "{type: pedestrian, position: [1, 1]}, ";
+  crowd += "]\n";
+  const struct {
+    std::string yaml;
+    std::string field;
+    std::string limit;
+  } cases[] = {
+      {gen + "lidar: {beams: 1000000000}\n", "lidar.beams", std::to_string(kMaxLidarBeams)},
+      {"generator: {type: random, seed: 1, boxes: 1000000000}\n", "random.boxes",
+       std::to_string(kMaxGeneratorCount)},
+      {"generator: {type: random, seed: 1, max_attempts: 1000000000}\n", "random.max_attempts",
+       std::to_string(kMaxGeneratorAttempts)},
+      {"generator: {type: cave, seed: 1, smoothing_iterations: 1000000000}\n",
+       "cave.smoothing_iterations", std::to_string(kMaxSmoothingIterations)},
+      {"generator: {type: office, seed: 1, pedestrians: 2000000}\n", "office.pedestrians",
+       std::to_string(kMaxAgents)},
+      {"generator: {type: warehouse, seed: 1, pallets: 1000000000}\n", "warehouse.pallets",
+       std::to_string(kMaxGeneratorCount)},
+      {"generator: {type: maze, seed: 1, clearance_margin: 50}\n", "maze.clearance_margin", "10"},
+      {gen + "robot: {footprint: rectangle, length: 0.5, width: 4294967296}\n",
+       "robot bounding radius", "10"},
+      {gen + "robot: {radius: 20}\n", "robot.radius", "10"},
+      {gen + "time_limit: 1e12\n", "time_limit", "1000000"},
+      {crowd, "agents", std::to_string(kMaxAgents)},
+  };
+  for (const auto& c : cases) {
+    const std::string message = errorOf(c.yaml);
+    EXPECT_THAT(message, HasSubstr("scenes/bad.yaml")) << c.yaml.substr(0, 200);
+    EXPECT_THAT(message, HasSubstr(c.field)) << c.yaml.substr(0, 200);
+    EXPECT_THAT(message, HasSubstr(c.limit)) << c.yaml.substr(0, 200);
+  }
+}
+
+TEST(SceneIo, EchoedValuesStayOnOneLine) {
+  const std::string gen = "generator: {type: random, seed: 1}\n";
+  for (const std::string& yaml : {
+           std::string("generator: {type: \"off\\nice\", seed: 1}\n"),
+           std::string("generator: {type: maze, seed: 1, start_yaw: \"toward\\ngoal\"}\n"),
+           gen + "\"na\\nme\": x\n",
+           gen + "robot: {footprint: \"cir\\rcle\"}\n",
+           gen + "goal_tolerance: \"-1\\n\"\n",
+           gen + "agents: [{type: \"ped\\u0007estrian\", position: [1, 1]}]\n",
+       }) {
+    const std::string message = errorOf(yaml);
+    EXPECT_THAT(message, HasSubstr("scenes/bad.yaml")) << yaml;
+    for (const char c : message)
+      EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20) << int(c) << " in: " << message;
+    EXPECT_TRUE(message.find("\\n") != std::string::npos ||
+                message.find("\\r") != std::string::npos ||
+                message.find("\\x07") != std::string::npos)
+        << message;
   }
 }
 

@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/npy.hpp"
 
 namespace hybridnav::world {
@@ -120,7 +121,12 @@ void rasterise(const Shape& shape, OccupancyGrid& grid) {
 }
 
 int cellsFor(double extent, double resolution) {
-  return static_cast<int>(std::ceil(extent / resolution - 1e-9));
+  const double cells = std::ceil(extent / resolution - 1e-9);
+  if (!(cells <= kMaxGridSide))
+    throw InputError("barn.resolution " + std::to_string(resolution) + " gives " +
+                     std::to_string(cells) + " cells along a side, more than the limit of " +
+                     std::to_string(kMaxGridSide));
+  return static_cast<int>(cells);
 }
 
 }  // namespace
@@ -215,8 +221,8 @@ std::vector<int> parseBarnWorlds(std::string_view spec, std::string_view field) 
     if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < 0 ||
         v >= kBarnWorlds)
       throw InputError(std::string(field) + ": expected a BARN world 0-" +
-                       std::to_string(kBarnWorlds - 1) + " (or test, train, all), got '" +
-                       std::string(text) + "' in '" + std::string(spec) + "'");
+                       std::to_string(kBarnWorlds - 1) + " (or test, train, all), got " +
+                       quote(text) + " in " + quote(spec));
     return v;
   };
   std::size_t start = 0;
@@ -228,7 +234,7 @@ std::vector<int> parseBarnWorlds(std::string_view spec, std::string_view field) 
       out.push_back(number(item));
     } else {
       const int a = number(item.substr(0, dash)), b = number(item.substr(dash + 1));
-      if (a > b) throw InputError(std::string(field) + ": empty range '" + std::string(item) + "'");
+      if (a > b) throw InputError(std::string(field) + ": empty range " + quote(item));
       for (int k = a; k <= b; ++k) out.push_back(k);
     }
     start = comma + 1;

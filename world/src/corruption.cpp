@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 
 namespace hybridnav::world {
 namespace {
@@ -101,7 +102,7 @@ class Params {
       : token_(std::move(token)), values_(std::move(values)) {}
 
   [[noreturn]] void fail(const std::string& message) const {
-    throw InputError("corruption '" + token_ + "': " + message);
+    throw InputError("corruption " + quote(token_) + ": " + message);
   }
 
   bool has(std::string_view key) const { return find(key) != nullptr; }
@@ -115,7 +116,7 @@ class Params {
     const char* end = begin + text->size();
     const auto res = std::from_chars(begin, end, q.value);
     if (res.ec != std::errc() || res.ptr == begin || !std::isfinite(q.value))
-      fail("key '" + std::string(key) + "' has bad number '" + *text + "'");
+      fail("key '" + std::string(key) + "' has bad number " + quote(*text));
     const std::string_view suffix = trim(std::string_view(res.ptr, end));
     if (suffix == "deg") {
       q.unit = Unit::Deg;
@@ -126,14 +127,14 @@ class Params {
     } else if (suffix == "%") {
       q.unit = Unit::Percent;
     } else if (!suffix.empty()) {
-      fail("unknown unit '" + std::string(suffix) + "' in '" + std::string(key) + "=" + *text +
-           "' (valid units: deg, rad, m, %)");
+      fail("unknown unit " + quote(suffix) + " in " + quote(std::string(key) + "=" + *text) +
+           " (valid units: deg, rad, m, %)");
     }
     if (std::find(allowed.begin(), allowed.end(), q.unit) == allowed.end()) {
       std::vector<std::string_view> names;
       for (Unit u : allowed) names.push_back(u == Unit::None ? "no unit" : unitName(u));
-      fail("key '" + std::string(key) + "' does not take unit '" + std::string(suffix) +
-           "' (allowed: " + joinNames(names) + ")");
+      fail("key '" + std::string(key) + "' does not take unit " + quote(suffix) +
+           " (allowed: " + joinNames(names) + ")");
     }
     return q;
   }
@@ -158,7 +159,7 @@ class Params {
     int v = 0;
     const auto res = std::from_chars(text->data(), text->data() + text->size(), v);
     if (res.ec != std::errc() || res.ptr != text->data() + text->size())
-      fail("key '" + std::string(key) + "' must be an integer, got '" + *text + "'");
+      fail("key '" + std::string(key) + "' must be an integer, got " + quote(*text));
     return v;
   }
 
@@ -167,7 +168,7 @@ class Params {
     if (!text) return fallback;
     if (*text == "1" || *text == "true") return true;
     if (*text == "0" || *text == "false") return false;
-    fail("key '" + std::string(key) + "' must be 0 or 1, got '" + *text + "'");
+    fail("key '" + std::string(key) + "' must be 0 or 1, got " + quote(*text));
   }
 
   std::string choice(std::string_view key, const std::vector<std::string_view>& options,
@@ -175,8 +176,8 @@ class Params {
     const std::string* text = find(key);
     if (!text) return std::string(fallback);
     if (std::find(options.begin(), options.end(), *text) == options.end())
-      fail("key '" + std::string(key) + "' must be one of " + joinNames(options) + ", got '" +
-           *text + "'");
+      fail("key '" + std::string(key) + "' must be one of " + joinNames(options) + ", got " +
+           quote(*text));
     return *text;
   }
 
@@ -343,6 +344,9 @@ class Bias final : public CorruptionModel {
 std::shared_ptr<const CorruptionModel> makeSectors(const Params& p) {
   const int k = p.count("k", 1);
   if (k < 1) p.fail("key 'k' must be >= 1, got " + std::to_string(k));
+  if (k > kMaxLidarBeams)
+    p.fail("key 'k' must be at most " + std::to_string(kMaxLidarBeams) + " (the limit), got " +
+           std::to_string(k));
   const auto width = p.quantity("width", {Unit::None, Unit::Rad, Unit::Deg});
   const auto fraction = p.quantity("fraction", {Unit::None, Unit::Percent});
   if (width.has_value() == fraction.has_value())
@@ -416,8 +420,7 @@ Corruption Corruption::parse(std::string_view spec) {
   if (whole.empty() || whole == "none") return out;
   for (std::string_view raw : split(whole, '+')) {
     const std::string_view token = trim(raw);
-    if (token.empty())
-      throw InputError("corruption '" + std::string(whole) + "': empty model between '+'");
+    if (token.empty()) throw InputError("corruption " + quote(whole) + ": empty model between '+'");
     const auto colon = token.find(':');
     const std::string_view name = trim(token.substr(0, colon));
     const auto def = std::find_if(modelDefs().begin(), modelDefs().end(),
@@ -425,8 +428,8 @@ Corruption Corruption::parse(std::string_view spec) {
     if (def == modelDefs().end()) {
       std::vector<std::string_view> names;
       for (const auto& d : modelDefs()) names.push_back(d.name);
-      throw InputError("corruption '" + std::string(token) + "': unknown model '" +
-                       std::string(name) + "' (valid models: " + joinNames(names) + ")");
+      throw InputError("corruption " + quote(token) + ": unknown model " + quote(name) +
+                       " (valid models: " + joinNames(names) + ")");
     }
     std::vector<std::pair<std::string, std::string>> values;
     if (colon != std::string_view::npos) {
@@ -435,15 +438,15 @@ Corruption Corruption::parse(std::string_view spec) {
         const auto eq = item.find('=');
         const std::string_view key = trim(item.substr(0, eq));
         if (eq == std::string_view::npos || key.empty())
-          throw InputError("corruption '" + std::string(token) + "': expected key=value, got '" +
-                           std::string(item) + "'");
+          throw InputError("corruption " + quote(token) + ": expected key=value, got " +
+                           quote(item));
         if (std::find(def->keys.begin(), def->keys.end(), key) == def->keys.end())
-          throw InputError("corruption '" + std::string(token) + "': unknown key '" +
-                           std::string(key) + "' for model '" + std::string(name) +
+          throw InputError("corruption " + quote(token) + ": unknown key " + quote(key) +
+                           " for model '" + std::string(name) +
                            "' (valid keys: " + joinNames(def->keys) + ")");
         for (const auto& kv : values)
           if (kv.first == key)
-            throw InputError("corruption '" + std::string(token) + "': key '" + std::string(key) +
+            throw InputError("corruption " + quote(token) + ": key '" + std::string(key) +
                              "' given twice");
         values.emplace_back(std::string(key), std::string(trim(item.substr(eq + 1))));
       }

@@ -8,11 +8,10 @@
 
 #include "generators_internal.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 
 namespace hybridnav::world {
 namespace {
-
-constexpr double kMaxCells = 25e6;  // refuse grids beyond this (about 25 MB of cells)
 
 std::string fieldName(std::string_view prefix, std::string_view field) {
   return std::string(prefix) + "." + std::string(field);
@@ -46,6 +45,21 @@ void requireCount(int v, int lo, std::string_view prefix, std::string_view field
                      std::to_string(v));
 }
 
+/// A count in [lo, hi], hi being one of the limits of limits.hpp.
+void requireCount(int v, int lo, int hi, std::string_view prefix, std::string_view field) {
+  requireCount(v, lo, prefix, field);
+  if (v > hi)
+    throw InputError(fieldName(prefix, field) + " must be at most " + std::to_string(hi) +
+                     " (the limit), got " + std::to_string(v));
+}
+
+/// A length (m) up to kMaxRobotRadius: radii and margins that set an inflation.
+void requireRadiusLimit(double v, std::string_view prefix, std::string_view field) {
+  if (v > kMaxRobotRadius)
+    throw InputError(fieldName(prefix, field) + " must be at most " + show(kMaxRobotRadius) +
+                     " m (the limit), got " + show(v));
+}
+
 void requireOrdered(double lo, double hi, std::string_view prefix, std::string_view lo_field,
                     std::string_view hi_field) {
   if (lo > hi)
@@ -55,9 +69,10 @@ void requireOrdered(double lo, double hi, std::string_view prefix, std::string_v
 
 void requireGridSize(double width, double height, double resolution, std::string_view prefix) {
   const double cells = std::ceil(width / resolution) * std::ceil(height / resolution);
-  if (cells > kMaxCells)
+  if (!(cells <= kMaxGeneratedGridCells))
     throw InputError(fieldName(prefix, "resolution") + " " + show(resolution) +
-                     " gives a grid of " + show(cells) + " cells, more than " + show(kMaxCells));
+                     " gives a grid of " + show(cells) + " cells, more than the limit of " +
+                     show(kMaxGeneratedGridCells));
 }
 
 void requireAtLeastCell(double v, double resolution, std::string_view prefix,
@@ -90,16 +105,18 @@ Scene generateFromDraws(const Config& config, std::string_view name, std::uint64
 void PlacementConfig::validate(std::string_view p) const {
   requireNonNegative(min_start_goal_distance, p, "min_start_goal_distance");
   requireNonNegative(clearance_margin, p, "clearance_margin");
-  requireCount(pedestrians, 0, p, "pedestrians");
-  requireCount(patrols, 0, p, "patrols");
+  requireRadiusLimit(clearance_margin, p, "clearance_margin");
+  requireCount(pedestrians, 0, kMaxAgents, p, "pedestrians");
+  requireCount(patrols, 0, kMaxAgents - pedestrians, p, "patrols");
   requirePositive(agent_radius, p, "agent_radius");
+  requireRadiusLimit(agent_radius, p, "agent_radius");
   requireNonNegative(pedestrian_speed, p, "pedestrian_speed");
   requireNonNegative(patrol_speed, p, "patrol_speed");
   requirePositive(min_patrol_length, p, "min_patrol_length");
   requirePositive(max_patrol_length, p, "max_patrol_length");
   requireOrdered(min_patrol_length, max_patrol_length, p, "min_patrol_length", "max_patrol_length");
   requireNonNegative(agent_keep_out, p, "agent_keep_out");
-  requireCount(max_attempts, 1, p, "max_attempts");
+  requireCount(max_attempts, 1, kMaxGeneratorAttempts, p, "max_attempts");
 }
 
 void RandomObstaclesConfig::validate() const {
@@ -113,8 +130,8 @@ void RandomObstaclesConfig::validate() const {
   if (2.0 * wall_thickness >= std::min(width, height))
     throw InputError("random.wall_thickness (" + show(wall_thickness) +
                      " m) leaves no free space inside the border");
-  requireCount(boxes, 0, p, "boxes");
-  requireCount(circles, 0, p, "circles");
+  requireCount(boxes, 0, kMaxGeneratorCount, p, "boxes");
+  requireCount(circles, 0, kMaxGeneratorCount, p, "circles");
   requirePositive(min_size, p, "min_size");
   requirePositive(max_size, p, "max_size");
   requireOrdered(min_size, max_size, p, "min_size", "max_size");
@@ -145,13 +162,13 @@ void OfficeConfig::validate() const {
   requirePositive(wall_thickness, p, "wall_thickness");
   requireAtLeastCell(wall_thickness, resolution, p, "wall_thickness");
   requirePositive(corridor_width, p, "corridor_width");
-  requireCount(min_rooms_per_side, 1, p, "min_rooms_per_side");
-  requireCount(max_rooms_per_side, min_rooms_per_side, p, "max_rooms_per_side");
+  requireCount(min_rooms_per_side, 1, kMaxGeneratorCount, p, "min_rooms_per_side");
+  requireCount(max_rooms_per_side, min_rooms_per_side, kMaxGeneratorCount, p, "max_rooms_per_side");
   requirePositive(min_room_width, p, "min_room_width");
   requirePositive(door_width, p, "door_width");
   requireNonNegative(door_clearance, p, "door_clearance");
-  requireCount(min_furniture, 0, p, "min_furniture");
-  requireCount(max_furniture, min_furniture, p, "max_furniture");
+  requireCount(min_furniture, 0, kMaxGeneratorCount, p, "min_furniture");
+  requireCount(max_furniture, min_furniture, kMaxGeneratorCount, p, "max_furniture");
   requirePositive(min_furniture_size, p, "min_furniture_size");
   requirePositive(max_furniture_size, p, "max_furniture_size");
   requireOrdered(min_furniture_size, max_furniture_size, p, "min_furniture_size",
@@ -188,8 +205,8 @@ double WarehouseConfig::height() const {
 
 void WarehouseConfig::validate() const {
   constexpr std::string_view p = "warehouse";
-  requireCount(shelf_rows, 1, p, "shelf_rows");
-  requireCount(shelves_per_row, 1, p, "shelves_per_row");
+  requireCount(shelf_rows, 1, kMaxGeneratorCount, p, "shelf_rows");
+  requireCount(shelves_per_row, 1, kMaxGeneratorCount, p, "shelves_per_row");
   requirePositive(shelf_length, p, "shelf_length");
   requirePositive(shelf_depth, p, "shelf_depth");
   requirePositive(aisle_width, p, "aisle_width");
@@ -205,7 +222,7 @@ void WarehouseConfig::validate() const {
                       {wall_thickness, "wall_thickness"}})
     requireAtLeastCell(v, resolution, p, f);
   requireGridSize(width(), height(), resolution, p);
-  requireCount(pallets, 0, p, "pallets");
+  requireCount(pallets, 0, kMaxGeneratorCount, p, "pallets");
   requirePositive(min_pallet_size, p, "min_pallet_size");
   requirePositive(max_pallet_size, p, "max_pallet_size");
   requireOrdered(min_pallet_size, max_pallet_size, p, "min_pallet_size", "max_pallet_size");
@@ -221,7 +238,7 @@ void CaveConfig::validate() const {
   requireAtLeastCell(cell_size, resolution, p, "cell_size");
   requireGridSize(cells_x * cell_size, cells_y * cell_size, resolution, p);
   requireUnit(fill, p, "fill");
-  requireCount(smoothing_iterations, 0, p, "smoothing_iterations");
+  requireCount(smoothing_iterations, 0, kMaxSmoothingIterations, p, "smoothing_iterations");
   if (birth_threshold < 0 || birth_threshold > 9)
     throw InputError("cave.birth_threshold must be in [0, 9], got " +
                      std::to_string(birth_threshold));

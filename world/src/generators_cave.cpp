@@ -18,7 +18,8 @@ struct Lattice {
   bool ring(int i, int j) const { return i == 0 || j == 0 || i == nx - 1 || j == ny - 1; }
 };
 
-void smooth(Lattice& lattice, int birth, int death) {
+/// One smoothing pass; false when it changed nothing (a fixed point: later passes would not).
+bool smooth(Lattice& lattice, int birth, int death) {
   std::vector<std::uint8_t> next = lattice.cells;
   for (int j = 0; j < lattice.ny; ++j) {
     for (int i = 0; i < lattice.nx; ++i) {
@@ -34,7 +35,9 @@ void smooth(Lattice& lattice, int birth, int death) {
         cell = 0;
     }
   }
+  const bool changed = next != lattice.cells;
   lattice.cells = std::move(next);
+  return changed;
 }
 
 }  // namespace
@@ -47,7 +50,7 @@ OccupancyGrid drawCave(const CaveConfig& config, Rng& rng) {
       lattice.cells[static_cast<std::size_t>(j * lattice.nx + i)] =
           lattice.ring(i, j) || rng.bernoulli(config.fill) ? 1 : 0;
   for (int k = 0; k < config.smoothing_iterations; ++k)
-    smooth(lattice, config.birth_threshold, config.death_threshold);
+    if (!smooth(lattice, config.birth_threshold, config.death_threshold)) break;
 
   const double res = config.resolution, cs = config.cell_size;
   OccupancyGrid grid(toCells(config.cells_x * cs, res), toCells(config.cells_y * cs, res), res);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 
 namespace hybridnav::world {
 
@@ -12,12 +13,16 @@ OccupancyGrid::OccupancyGrid(int width, int height, double resolution, Vec2 orig
   if (width <= 0 || height <= 0)
     throw InputError("grid size must be positive, got " + std::to_string(width) + " x " +
                      std::to_string(height));
+  const std::size_t cells = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  if (cells > kMaxGridCells)
+    throw InputError("grid of " + std::to_string(width) + " x " + std::to_string(height) +
+                     " cells exceeds the limit of " + std::to_string(kMaxGridCells) + " cells");
   if (!(resolution > 0.0) || !std::isfinite(resolution))
     throw InputError("grid resolution must be positive and finite, got " +
                      std::to_string(resolution));
   if (!std::isfinite(origin.x) || !std::isfinite(origin.y))
     throw InputError("grid origin must be finite");
-  cells_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), fill);
+  cells_.assign(cells, fill);
 }
 
 CellIndex OccupancyGrid::cellAtUnchecked(Vec2 p) const {

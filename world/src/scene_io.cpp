@@ -15,6 +15,7 @@
 
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
 
 namespace hybridnav::world {
@@ -65,8 +66,8 @@ class Reader {
       if (known) continue;
       std::string list;
       for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError(where(kv.first) + "unknown field '" + join(field, key) +
-                       "' (known: " + list + ")");
+      throw InputError(where(kv.first) + "unknown field " + quote(join(field, key)) +
+                       " (known: " + list + ")");
     }
   }
 
@@ -79,7 +80,7 @@ class Reader {
     double v = 0.0;
     if (!n.IsScalar() || !YAML::convert<double>::decode(n, v))
       fail(n, field, "must be a number, got " + shown(n));
-    if (!std::isfinite(v)) fail(n, field, "must be finite, got " + n.Scalar());
+    if (!std::isfinite(v)) fail(n, field, "must be finite, got " + quote(n.Scalar()));
     return v;
   }
 
@@ -135,7 +136,7 @@ class Reader {
     return file_ + ": ";
   }
   static std::string shown(const YAML::Node& n) {
-    if (n.IsScalar()) return "'" + n.Scalar() + "'";
+    if (n.IsScalar()) return quote(n.Scalar());
     if (n.IsSequence()) return "a list";
     if (n.IsMap()) return "a mapping";
     return "nothing";
@@ -264,7 +265,7 @@ struct FieldReader {
       else if (s == yawName(StartYaw::Random))
         value = StartYaw::Random;
       else
-        r.fail(n, field, "must be toward_goal or random, got '" + s + "'");
+        r.fail(n, field, "must be toward_goal or random, got " + quote(s));
     }
   }
 };
@@ -276,7 +277,7 @@ GeneratorSource readGenerator(const Reader& r, const YAML::Node& block) {
   std::optional<GeneratorConfig> config = defaultGeneratorConfig(name);
   if (!config)
     r.fail(type, "generator.type",
-           "must be one of random, maze, office, warehouse, cave; got '" + name + "'");
+           "must be one of random, maze, office, warehouse, cave; got " + quote(name));
   GeneratorSource source{*config, 0};
   source.seed = r.integer<std::uint64_t>(r.required(block, "seed", "generator"), "generator.seed");
   FieldReader reader{r, block, {"type", "seed"}};
@@ -301,7 +302,7 @@ RobotSpec readRobot(const Reader& r, const YAML::Node& n) {
     else if (kind == "rectangle")
       robot.footprint.kind = Footprint::Kind::Rectangle;
     else
-      r.fail(f, "robot.footprint", "must be circle or rectangle, got '" + kind + "'");
+      r.fail(f, "robot.footprint", "must be circle or rectangle, got " + quote(kind));
   }
   if (robot.footprint.kind == Footprint::Kind::Circle) {
     keys.emplace_back("radius");
@@ -345,18 +346,22 @@ LidarSpec readLidar(const Reader& r, const YAML::Node& n) {
 
 double positive(const Reader& r, const YAML::Node& n, std::string_view field) {
   const double v = r.number(n, field);
-  if (!(v > 0.0)) r.fail(n, field, "must be positive, got " + n.Scalar());
+  if (!(v > 0.0)) r.fail(n, field, "must be positive, got " + quote(n.Scalar()));
   return v;
 }
 
 double nonNegative(const Reader& r, const YAML::Node& n, std::string_view field) {
   const double v = r.number(n, field);
-  if (!(v >= 0.0)) r.fail(n, field, "must be >= 0, got " + n.Scalar());
+  if (!(v >= 0.0)) r.fail(n, field, "must be >= 0, got " + quote(n.Scalar()));
   return v;
 }
 
 std::vector<Shape> readShapes(const Reader& r, const YAML::Node& list) {
   if (!list.IsSequence()) r.fail(list, "shapes", "must be a list");
+  if (list.size() > kMaxShapes)
+    r.fail(list, "shapes",
+           "has " + std::to_string(list.size()) + " entries, more than the limit of " +
+               std::to_string(kMaxShapes));
   std::vector<Shape> shapes;
   for (std::size_t k = 0; k < list.size(); ++k) {
     const YAML::Node n = list[k];
@@ -380,7 +385,7 @@ std::vector<Shape> readShapes(const Reader& r, const YAML::Node& list) {
       if (const YAML::Node yaw = n["yaw"]) b.yaw = wrapAngle(r.number(yaw, f + ".yaw"));
       shapes.emplace_back(b);
     } else {
-      r.fail(n["type"], f + ".type", "must be circle or box, got '" + type + "'");
+      r.fail(n["type"], f + ".type", "must be circle or box, got " + quote(type));
     }
   }
   return shapes;
@@ -388,6 +393,10 @@ std::vector<Shape> readShapes(const Reader& r, const YAML::Node& list) {
 
 std::vector<AgentSpec> readAgents(const Reader& r, const YAML::Node& list) {
   if (!list.IsSequence()) r.fail(list, "agents", "must be a list");
+  if (list.size() > static_cast<std::size_t>(kMaxAgents))
+    r.fail(list, "agents",
+           "has " + std::to_string(list.size()) + " entries, more than the limit of " +
+               std::to_string(kMaxAgents));
   std::vector<AgentSpec> agents;
   for (std::size_t k = 0; k < list.size(); ++k) {
     const YAML::Node n = list[k];
@@ -415,7 +424,7 @@ std::vector<AgentSpec> readAgents(const Reader& r, const YAML::Node& list) {
       a.position = r.vec2(r.required(n, "position", f), f + ".position");
     } else {
       r.fail(n["type"], f + ".type",
-             "must be constant_velocity, patrol or pedestrian, got '" + type + "'");
+             "must be constant_velocity, patrol or pedestrian, got " + quote(type));
     }
     if (const YAML::Node v = n["speed"]) a.speed = nonNegative(r, v, f + ".speed");
     if (const YAML::Node v = n["radius"]) a.radius = positive(r, v, f + ".radius");

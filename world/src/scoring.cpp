@@ -209,7 +209,7 @@ std::vector<TimedPose> loadTrajectoryCsv(const std::filesystem::path& path) {
       }
       if (used == 0 || used != cells[c].size() || !std::isfinite(v))
         throw InputError(path.string() + ":" + std::to_string(line_no) + ": column '" + name +
-                         "' is not a finite number: '" + cells[c] + "'");
+                         "' is not a finite number: " + quote(cells[c]));
       return v;
     };
     TimedPose p;

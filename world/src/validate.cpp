@@ -5,6 +5,7 @@
 #include "hybridnav/world/collision.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/lidar_spec.hpp"
+#include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/robot.hpp"
 #include "hybridnav/world/scene.hpp"
 
@@ -15,6 +16,12 @@ void requirePositive(double value, const char* field) {
   if (!(value > 0.0) || !std::isfinite(value))
     throw InputError(std::string(field) + " must be positive and finite, got " +
                      std::to_string(value));
+}
+
+void requireAtMost(double value, double limit, const char* field, const char* unit) {
+  if (value > limit)
+    throw InputError(std::string(field) + " must be at most " + std::to_string(limit) + unit +
+                     " (the limit), got " + std::to_string(value));
 }
 
 void requireFinite(double value, const char* field) {
@@ -31,9 +38,11 @@ double Footprint::boundingRadius() const {
 void Footprint::validate() const {
   if (kind == Kind::Circle) {
     requirePositive(radius, "robot.radius");
+    requireAtMost(radius, kMaxRobotRadius, "robot.radius", " m");
   } else {
     requirePositive(length, "robot.length");
     requirePositive(width, "robot.width");
+    requireAtMost(boundingRadius(), kMaxRobotRadius, "robot bounding radius (length, width)", " m");
   }
 }
 
@@ -50,6 +59,9 @@ void DiffDriveLimits::validate() const {
 
 void LidarSpec::validate() const {
   if (beams < 1) throw InputError("lidar.beams must be >= 1, got " + std::to_string(beams));
+  if (beams > kMaxLidarBeams)
+    throw InputError("lidar.beams must be at most " + std::to_string(kMaxLidarBeams) +
+                     " (the limit), got " + std::to_string(beams));
   requirePositive(fov, "lidar.fov");
   if (fov > 2.0 * kPi + 1e-9)
     throw InputError("lidar.fov must be at most 2 pi rad (360 deg), got " + std::to_string(fov));
@@ -66,13 +78,17 @@ void CollisionConfig::validate() const {
 }
 
 void Scene::validate() const {
-  if (!grid) throw InputError("scene '" + name + "' has no map");
+  if (!grid) throw InputError("scene " + quote(name) + " has no map");
   robot.validate();
   lidar.validate();
-  if (!isFinite(start)) throw InputError("scene '" + name + "': start must be finite");
-  if (!isFinite(goal)) throw InputError("scene '" + name + "': goal must be finite");
+  if (!isFinite(start)) throw InputError("scene " + quote(name) + ": start must be finite");
+  if (!isFinite(goal)) throw InputError("scene " + quote(name) + ": goal must be finite");
   requirePositive(goal_tolerance, "goal_tolerance");
   requirePositive(time_limit, "time_limit");
+  requireAtMost(time_limit, kMaxSceneTimeLimit, "time_limit", " s");
+  if (agents.size() > static_cast<std::size_t>(kMaxAgents))
+    throw InputError("scene " + quote(name) + " has " + std::to_string(agents.size()) +
+                     " agents, more than the limit of " + std::to_string(kMaxAgents));
   if (reference_length) requirePositive(*reference_length, "reference_length");
 }
 

@@ -27,7 +27,8 @@ struct LidarSpec {
   }
   /// \brief Angle of beam k in the sensor frame (rad).
   double beamAngle(int k) const { return angleMin() + k * angleIncrement(); }
-  /// \brief Throws InputError naming the field on a bad value.
+  /// \brief Throws InputError naming the field on a bad value (beams beyond kMaxLidarBeams
+  /// of limits.hpp included).
   void validate() const;
   friend bool operator==(const LidarSpec&, const LidarSpec&) = default;
 };

@@ -35,7 +35,8 @@ class OccupancyGrid {
  public:
   OccupancyGrid() = default;
   /// \brief A width x height grid (cells), all `fill`, resolution in m/cell, origin = lower-left
-  /// corner of cell (0, 0) in metres. Throws InputError on a non-positive size or resolution.
+  /// corner of cell (0, 0) in metres. Throws InputError on a non-positive size or resolution,
+  /// or more than kMaxGridCells cells (limits.hpp).
   OccupancyGrid(int width, int height, double resolution, Vec2 origin = {},
                 CellState fill = CellState::Free);
 

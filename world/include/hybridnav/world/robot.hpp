@@ -14,7 +14,8 @@ struct Footprint {
 
   /// \brief Radius of the smallest disc about the pose that contains the footprint (m).
   double boundingRadius() const;
-  /// \brief Throws InputError naming the field on a non-positive or non-finite size.
+  /// \brief Throws InputError naming the field on a non-positive or non-finite size, or a
+  /// bounding radius beyond kMaxRobotRadius (limits.hpp).
   void validate() const;
 };
 

@@ -32,7 +32,8 @@ struct Scene {
   /// \brief A known reference (optimal) path length for scoring, e.g. BARN's L (m).
   std::optional<double> reference_length;
 
-  /// \brief Throws InputError if the grid is missing or any field is out of range.
+  /// \brief Throws InputError if the grid is missing or any field is out of range (limits.hpp
+  /// bounds the time limit and the agents).
   void validate() const;
 };
 
