@@ -9,6 +9,7 @@
 
 #include "hybridnav/mapping/distance_map.hpp"
 #include "hybridnav/mapping/frontiers.hpp"
+#include "hybridnav/planning/limits.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
@@ -101,8 +102,10 @@ void ExplorationConfig::validate() const {
   positive(leg_time_limit, "leg_time_limit");
   positive(revisit_radius, "revisit_radius");
   positive(approach_radius, "approach_radius");
-  if (!(goal_clearance_margin >= 0.0))
-    throw world::InputError("exploration.goal_clearance_margin must be >= 0");
+  if (!(goal_clearance_margin >= 0.0 && goal_clearance_margin <= kMaxClearanceMargin))
+    throw world::InputError("exploration.goal_clearance_margin must be in [0, " +
+                            std::to_string(kMaxClearanceMargin) + "] m, got " +
+                            std::to_string(goal_clearance_margin));
   if (max_goals < 1)
     throw world::InputError("exploration.max_goals must be >= 1, got " + std::to_string(max_goals));
 }

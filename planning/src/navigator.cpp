@@ -10,6 +10,7 @@
 #include "hybridnav/mapping/distance_map.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
 #include "hybridnav/mapping/scan_repair.hpp"
+#include "hybridnav/planning/limits.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
@@ -45,12 +46,18 @@ bool pathClear(const std::vector<Pose2D>& path, const mapping::DistanceMap& dist
 void NavigatorConfig::validate() const {
   waypoints.validate();
   requirePositive(plan_time_limit, "plan_time_limit");
+  if (plan_time_limit > kMaxPlanTimeLimit)
+    throw world::InputError("navigator.plan_time_limit must be at most " +
+                            std::to_string(kMaxPlanTimeLimit) + " s (the limit), got " +
+                            std::to_string(plan_time_limit));
   requirePositive(replan_deviation, "replan_deviation");
   requirePositive(stuck_distance, "stuck_distance");
   requirePositive(stuck_time, "stuck_time");
   requirePositive(replan_interval, "replan_interval");
-  if (!(clearance_margin >= 0.0))
-    throw world::InputError("navigator.clearance_margin must be >= 0");
+  if (!(clearance_margin >= 0.0 && clearance_margin <= kMaxClearanceMargin))
+    throw world::InputError("navigator.clearance_margin must be in [0, " +
+                            std::to_string(kMaxClearanceMargin) + "] m, got " +
+                            std::to_string(clearance_margin));
   if (mapping_interval < 1)
     throw world::InputError("navigator.mapping_interval must be >= 1, got " +
                             std::to_string(mapping_interval));
@@ -300,10 +307,11 @@ NavigationSession::NavigationSession(GlobalPlanner& planner, LocalController& co
                               "' cannot plan on a map built while driving (unknown-map mode)");
   }
   m.distance.emplace(m.online ? m.belief->grid() : *scene.grid);
-  m.snapshot_every = config.scan_snapshots > 0
-                         ? std::max(1, static_cast<int>(scene.time_limit / sim.config().dt) /
-                                           config.scan_snapshots / 4)
-                         : 0;
+  m.snapshot_every =
+      config.scan_snapshots > 0
+          ? std::max(1, static_cast<int>(std::min(scene.time_limit / sim.config().dt, 1e9)) /
+                            config.scan_snapshots / 4)
+          : 0;
   m.record();
 }
 

@@ -114,8 +114,8 @@ const PlannerFactory& findPlanner(const std::string& name) {
     if (n == name) return f;
   std::string names;
   for (const auto& [n, f] : plannerTable()) names += (names.empty() ? "" : ", ") + n;
-  throw world::InputError("ompl planner: field 'planner' must be one of " + names + "; got '" +
-                          name + "'");
+  throw world::InputError("ompl planner: field 'planner' must be one of " + names + "; got " +
+                          world::quote(name));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -26,7 +26,7 @@ std::unique_ptr<GlobalPlanner> makePlanner(const std::string& name,
   }
   const auto& ompl = OmplPlanner::plannerNames();
   if (std::find(ompl.begin(), ompl.end(), name) != ompl.end()) {
-    if (!grid) throw world::InputError("planner '" + name + "': no grid given");
+    if (!grid) throw world::InputError("planner " + world::quote(name) + ": no grid given");
     OmplPlannerConfig config;
     config.planner = name;
     config.unknown_is_free = options.unknown_is_free;
@@ -35,7 +35,8 @@ std::unique_ptr<GlobalPlanner> makePlanner(const std::string& name,
   }
   std::string valid;
   for (const auto& n : plannerNames()) valid += (valid.empty() ? "" : ", ") + n;
-  throw world::InputError("unknown planner '" + name + "' (valid planners: " + valid + ")");
+  throw world::InputError("unknown planner " + world::quote(name) + " (valid planners: " + valid +
+                          ")");
 }
 
 }  // namespace hybridnav::planning

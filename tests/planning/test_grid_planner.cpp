@@ -5,6 +5,8 @@
 #include <memory>
 
 #include "hybridnav/planning/grid_planner.hpp"
+#include "hybridnav/planning/limits.hpp"
+#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "hybridnav/world/random.hpp"
 #include "test_support.hpp"
@@ -114,6 +116,40 @@ TEST(GridPlanner, InflationClosesANarrowGap) {
   EXPECT_TRUE(astar.searchCells({1, 5}, {9, 5}, 0.0));
   EXPECT_TRUE(astar.searchCells({1, 5}, {9, 5}, 0.45));  // centre 0.5 from each wall face
   EXPECT_FALSE(astar.searchCells({1, 5}, {9, 5}, 0.55));
+}
+
+TEST(GridPlanner, RequestsBeyondTheLimitsAreInputErrors) {
+  GridPlanner astar(emptyGrid(20, 20));
+  const auto status = [&](double radius, double margin, double time_limit) {
+    planning::PlanRequest r;
+    r.robot_radius = radius;
+    r.clearance_margin = margin;
+    r.time_limit = time_limit;
+    return astar.plan({2.5, 2.5, 0.0}, {17.5, 17.5, 0.0}, r).status;
+  };
+  // 1e300 m once overflowed the inflation's cell count: no inflation, an "exact" path.
+  EXPECT_THROW(status(1e300, 0.0, 1.0), world::InputError);
+  EXPECT_THROW(status(1e6, 0.0, 1.0), world::InputError);
+  EXPECT_THROW(status(0.5, 50.0, 1.0), world::InputError);
+  // 9.3e9 s overflowed the steady-clock deadline: a timeout at once.
+  EXPECT_THROW(status(0.5, 0.0, 9.3e9), world::InputError);
+  EXPECT_EQ(status(0.5, 0.0, planning::kMaxPlanTimeLimit), PlanStatus::Exact);
+  // The largest radius plans in time on a large grid and blocks what it must: a 10 m disc
+  // fits nowhere in a 20 m room whose border is a wall, but fits in a 30 m one.
+  auto walled = [](int side) {
+    auto g = std::make_shared<OccupancyGrid>(side, side, 0.05);
+    for (int k = 0; k < side; ++k)
+      for (CellIndex c :
+           {CellIndex{k, 0}, CellIndex{k, side - 1}, CellIndex{0, k}, CellIndex{side - 1, k}})
+        g->set(c, CellState::Occupied);
+    return g;
+  };
+  planning::PlanRequest big;
+  big.robot_radius = planning::kMaxPlanRadius;
+  GridPlanner small_room(walled(400)), large_room(walled(600));
+  EXPECT_EQ(small_room.plan({10.0, 10.0, 0.0}, {10.2, 10.0, 0.0}, big).status,
+            PlanStatus::StartOccupied);
+  EXPECT_EQ(large_room.plan({14.9, 15.0, 0.0}, {15.1, 15.0, 0.0}, big).status, PlanStatus::Exact);
 }
 
 // Known answer from published data: A* reproduces MovingAI's optimal lengths.

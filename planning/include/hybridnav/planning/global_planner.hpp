@@ -31,6 +31,8 @@ struct PlanRequest {
   double robot_radius = 0.0;      ///< radius of the disc the path must keep free (m)
   double clearance_margin = 0.0;  ///< extra free distance beyond the radius (m)
   std::function<bool()> cancel;   ///< polled during the search; true stops it
+  /// \brief Throws InputError on a negative or non-finite value, a zero time limit, or a value
+  /// beyond the limits of planning/limits.hpp.
   void validate() const;
 };
 
