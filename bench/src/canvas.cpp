@@ -81,7 +81,8 @@ struct SceneCanvas::Impl {
 
 SceneCanvas::SceneCanvas(const world::Scene& scene, double pixels_per_metre, int max_pixels)
     : impl_(std::make_unique<Impl>()) {
-  if (!scene.grid) throw world::InputError("cannot draw scene '" + scene.name + "': no map");
+  if (!scene.grid)
+    throw world::InputError("cannot draw scene " + world::quote(scene.name) + ": no map");
   Impl& m = *impl_;
   m.scene = scene;
   m.origin = scene.grid->origin();

@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 
+#include "hybridnav/planning/limits.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/world/error.hpp"
 
@@ -82,14 +83,17 @@ void PlanBenchConfig::validate() const {
   std::set<std::string> seen;
   for (const auto& p : planners) {
     if (std::find(names.begin(), names.end(), p) == names.end())
-      throw InputError("planners: unknown planner '" + p + "' (valid planners: " + validNames() +
-                       ")");
-    if (!seen.insert(p).second) throw InputError("planners: '" + p + "' is listed twice");
+      throw InputError("planners: unknown planner " + world::quote(p) +
+                       " (valid planners: " + validNames() + ")");
+    if (!seen.insert(p).second)
+      throw InputError("planners: " + world::quote(p) + " is listed twice");
   }
-  if (!(time_limit > 0.0) || !std::isfinite(time_limit))
-    throw InputError("time_limit: must be positive and finite, got " + std::to_string(time_limit));
-  if (!(clearance_margin >= 0.0) || !std::isfinite(clearance_margin))
-    throw InputError("clearance_margin: must be >= 0 and finite, got " +
+  if (!(time_limit > 0.0) || !(time_limit <= planning::kMaxPlanTimeLimit))
+    throw InputError("time_limit: must be in (0, " + std::to_string(planning::kMaxPlanTimeLimit) +
+                     "] s, got " + std::to_string(time_limit));
+  if (!(clearance_margin >= 0.0) || !(clearance_margin <= planning::kMaxClearanceMargin))
+    throw InputError("clearance_margin: must be in [0, " +
+                     std::to_string(planning::kMaxClearanceMargin) + "] m, got " +
                      std::to_string(clearance_margin));
   if (!(endpoint_tolerance >= 0.0) || !std::isfinite(endpoint_tolerance))
     throw InputError("endpoint_tolerance: must be >= 0 and finite, got " +

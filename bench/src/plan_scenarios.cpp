@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "hybridnav/bench/plan_benchmark.hpp"
+#include "hybridnav/planning/limits.hpp"
 #include "hybridnav/world/barn.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/map_io.hpp"
@@ -67,8 +68,8 @@ int parseNonNegative(std::string_view text, std::string_view field, std::string_
   int v = -1;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < 0)
-    throw InputError(std::string(field) + ": expected a non-negative integer, got '" +
-                     std::string(text) + "' in '" + std::string(spec) + "'");
+    throw InputError(std::string(field) + ": expected a non-negative integer, got " +
+                     world::quote(text) + " in " + world::quote(spec));
   return v;
 }
 
@@ -134,8 +135,7 @@ BucketRange parseBucketRange(std::string_view spec, std::string_view field) {
   BucketRange range;
   const auto dash = spec.find('-');
   if (spec.empty() || (dash != std::string_view::npos && spec.size() == 1))
-    throw InputError(std::string(field) + ": expected A-B, A-, -B or A, got '" + std::string(spec) +
-                     "'");
+    throw InputError(std::string(field) + ": expected A-B, A-, -B or A, got " + world::quote(spec));
   if (dash == std::string_view::npos) {
     range.min = range.max = parseNonNegative(spec, field, spec);
     return range;
@@ -144,7 +144,7 @@ BucketRange parseBucketRange(std::string_view spec, std::string_view field) {
   if (!left.empty()) range.min = parseNonNegative(left, field, spec);
   if (!right.empty()) range.max = parseNonNegative(right, field, spec);
   if (range.min && range.max && *range.min > *range.max)
-    throw InputError(std::string(field) + ": empty range '" + std::string(spec) + "'");
+    throw InputError(std::string(field) + ": empty range " + world::quote(spec));
   return range;
 }
 
@@ -197,8 +197,9 @@ ScenarioSet loadMovingAiScenarios(const std::filesystem::path& map_file,
 
 ScenarioSet loadBarnScenarios(const std::filesystem::path& barn_dir, const std::vector<int>& worlds,
                               double robot_radius) {
-  if (!(robot_radius > 0.0) || !std::isfinite(robot_radius))
-    throw InputError("barn: robot radius must be positive and finite, got " +
+  if (!(robot_radius > 0.0) || !(robot_radius <= planning::kMaxPlanRadius))
+    throw InputError("barn: robot radius must be in (0, " +
+                     std::to_string(planning::kMaxPlanRadius) + "] m, got " +
                      std::to_string(robot_radius));
   if (worlds.empty()) throw InputError("barn: no worlds selected");
   ScenarioSet set;

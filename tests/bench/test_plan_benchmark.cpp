@@ -109,6 +109,18 @@ TEST(PlanBenchmark, ExpectedFailuresAreStatusesAndBadConfigIsAnError) {
       {"twice"});
   test::expectInputError([&] { bench::runPlanBenchmark(set, {.time_limit = 0.0}); },
                          {"time_limit"});
+  // Beyond the planning limits: 9.3e9 s once made every OMPL query time out at once.
+  test::expectInputError([&] { bench::runPlanBenchmark(set, {.time_limit = 9.3e9}); },
+                         {"time_limit", "1000000"});
+  test::expectInputError([&] { bench::runPlanBenchmark(set, {.clearance_margin = 50.0}); },
+                         {"clearance_margin"});
+  test::expectOneLineInputError(
+      [&] {
+        bench::runPlanBenchmark(set, {.planners = {"astar", "theta\nstar"}});
+      },
+      {"'theta\\nstar'"});
+  test::expectInputError([&] { bench::loadBarnScenarios("no/such/barn", {0}, 100.0); },
+                         {"radius", "10"});
   set.scenarios.clear();
   test::expectInputError([&] { bench::runPlanBenchmark(set, {}); }, {"no scenarios"});
 }
