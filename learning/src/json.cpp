@@ -72,7 +72,7 @@ class Parser {
         return JsonValue();
       default:
         if (c == '-' || (c >= '0' && c <= '9')) return number();
-        fail(std::string("unexpected character '") + c + "'");
+        fail("unexpected character " + world::quote(std::string(1, c)));
     }
   }
 
@@ -421,9 +421,51 @@ std::string JsonValue::dump() const {
   return "null";
 }
 
+namespace {
+
+/// Length of the well-formed UTF-8 sequence at s[i] (Unicode table 3-7: no overlong forms, no
+/// surrogates, nothing beyond U+10FFFF), or 0 when the bytes there are not one.
+std::size_t utf8Length(std::string_view s, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char b0 = byte(i);
+  std::size_t n = 0;
+  unsigned char lo = 0x80, hi = 0xbf;  // range of the second byte
+  if (b0 >= 0xc2 && b0 <= 0xdf) {
+    n = 2;
+  } else if (b0 >= 0xe0 && b0 <= 0xef) {
+    n = 3;
+    if (b0 == 0xe0) lo = 0xa0;
+    if (b0 == 0xed) hi = 0x9f;
+  } else if (b0 >= 0xf0 && b0 <= 0xf4) {
+    n = 4;
+    if (b0 == 0xf0) lo = 0x90;
+    if (b0 == 0xf4) hi = 0x8f;
+  } else {
+    return 0;
+  }
+  if (i + n > s.size()) return 0;
+  if (byte(i + 1) < lo || byte(i + 1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k)
+    if (byte(i + k) < 0x80 || byte(i + k) > 0xbf) return 0;
+  return n;
+}
+
+}  // namespace
+
 std::string jsonQuote(std::string_view s) {
   std::string out = "\"";
-  for (char c : s) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      const std::size_t n = utf8Length(s, i);
+      if (n == 0) {
+        out += "\xef\xbf\xbd";  // U+FFFD REPLACEMENT CHARACTER for each ill-formed byte
+      } else {
+        out.append(s, i, n);
+        i += n - 1;
+      }
+      continue;
+    }
     switch (c) {
       case '"':
         out += "\\\"";

@@ -136,3 +136,21 @@ TEST(Json, FirstDifferenceNamesThePath) {
   ASSERT_TRUE(d);
   EXPECT_EQ(d->path, "a");
 }
+
+TEST(Json, QuoteReplacesEveryIllFormedUtf8ByteWithTheReplacementCharacter) {
+  using hybridnav::learning::jsonQuote;
+  const std::string fffd = "\xef\xbf\xbd";
+  // Well-formed sequences of every length pass unchanged.
+  EXPECT_EQ(jsonQuote("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80"),
+            "\"caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80\"");
+  EXPECT_EQ(jsonQuote("a\xff"
+                      "b"),
+            "\"a" + fffd + "b\"");                                         // never a UTF-8 byte
+  EXPECT_EQ(jsonQuote("\xc0\xaf"), "\"" + fffd + fffd + "\"");             // overlong '/'
+  EXPECT_EQ(jsonQuote("\xed\xa0\x80"), "\"" + fffd + fffd + fffd + "\"");  // a surrogate
+  EXPECT_EQ(jsonQuote("\xf4\x90\x80\x80"), "\"" + fffd + fffd + fffd + fffd + "\"");  // > U+10FFFF
+  EXPECT_EQ(jsonQuote("x\xe2\x82"), "\"x" + fffd + fffd + "\"");  // cut short at the end
+  EXPECT_EQ(jsonQuote("\x80z"), "\"" + fffd + "z\"");             // a lone continuation byte
+  // The parser reads the result back (and what it reads is valid UTF-8 again).
+  EXPECT_EQ(parse(jsonQuote("n\xe9w\nline")).asString(), "n" + fffd + "w\nline");
+}

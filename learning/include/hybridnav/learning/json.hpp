@@ -62,7 +62,8 @@ class JsonValue {
   Object object_;
 };
 
-/// \brief `s` as a JSON string literal with the required escapes.
+/// \brief `s` as a JSON string literal with the required escapes; every byte that is not part
+/// of a well-formed UTF-8 sequence becomes U+FFFD, so the result is always valid JSON.
 std::string jsonQuote(std::string_view s);
 /// \brief The shortest text that reads back as exactly `v` ("0.98" for 0.98f); "null" when
 /// not finite.
