@@ -5,11 +5,13 @@
 
 #include <set>
 
+#include "hybridnav/learning/limits.hpp"
 #include "hybridnav/learning/nav_env.hpp"
 #include "hybridnav/learning/pendulum.hpp"
 #include "hybridnav/world/barn.hpp"
 #include "hybridnav/world/corruption.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/limits.hpp"
 
 namespace hybridnav::learning {
 namespace {
@@ -33,7 +35,7 @@ std::string emit(const YAML::Node& node) {
 /// Whether a dead-beam fill setting asks for the scan memory ("none" or "memory").
 bool fillFromMemory(const std::string& fill, const std::string& field) {
   if (fill != "none" && fill != "memory")
-    throw InputError(field + " must be none or memory, got '" + fill + "'");
+    throw InputError(field + " must be none or memory, got " + world::quote(fill));
   return fill == "memory";
 }
 
@@ -48,7 +50,7 @@ void requireKeys(const YAML::Node& node, const std::string& where,
     if (!allowed.count(key)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError(where + ": unknown key '" + key + "' (valid: " + list + ")");
+      throw InputError(where + ": unknown key " + world::quote(key) + " (valid: " + list + ")");
     }
   }
 }
@@ -88,27 +90,40 @@ std::vector<world::LoadedScene> sceneEntry(const YAML::Node& node,
   return {world::parseScene(e.c_str(), base / (where + ".yaml"))};
 }
 
+/// The env.observation block into `spec`; bins and frames are bounded before anything is sized
+/// by them.
+void readObservation(const YAML::Node& env, NavSpec& spec) {
+  const YAML::Node o = env["observation"];
+  if (!o) return;
+  requireKeys(
+      o, "env.observation",
+      {"bins", "frames", "damaged", "next_waypoint", "last_action", "range_scale", "goal_scale"});
+  read(o, "bins", spec.bins, "env.observation");
+  read(o, "frames", spec.frames, "env.observation");
+  if (spec.bins < 1 || spec.bins > world::kMaxLidarBeams)
+    throw InputError("env.observation.bins must be in [1, " +
+                     std::to_string(world::kMaxLidarBeams) + "] (the limit), got " +
+                     std::to_string(spec.bins));
+  if (spec.frames < 1 || spec.frames > kMaxFrames)
+    throw InputError("env.observation.frames must be in [1, " + std::to_string(kMaxFrames) +
+                     "] (the limit), got " + std::to_string(spec.frames));
+  std::string damaged = "zero";
+  read(o, "damaged", damaged, "env.observation");
+  if (damaged != "zero" && damaged != "mask")
+    throw InputError("env.observation.damaged must be zero or mask, got " + world::quote(damaged));
+  spec.damaged = damaged == "zero" ? DamagedBeams::Zero : DamagedBeams::Mask;
+  read(o, "next_waypoint", spec.next_waypoint, "env.observation");
+  read(o, "last_action", spec.last_action, "env.observation");
+  read(o, "range_scale", spec.range_scale, "env.observation");
+  read(o, "goal_scale", spec.goal_scale, "env.observation");
+}
+
 NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) {
   requireKeys(env, "env",
               {"type", "observation", "action", "reward", "goals", "max_steps", "scene_pool",
                "scene_seed", "corruption", "curriculum", "stages"});
   NavEnvConfig c;
-  if (const YAML::Node o = env["observation"]) {
-    requireKeys(
-        o, "env.observation",
-        {"bins", "frames", "damaged", "next_waypoint", "last_action", "range_scale", "goal_scale"});
-    read(o, "bins", c.spec.bins, "env.observation");
-    read(o, "frames", c.spec.frames, "env.observation");
-    std::string damaged = "zero";
-    read(o, "damaged", damaged, "env.observation");
-    if (damaged != "zero" && damaged != "mask")
-      throw InputError("env.observation.damaged must be zero or mask, got '" + damaged + "'");
-    c.spec.damaged = damaged == "zero" ? DamagedBeams::Zero : DamagedBeams::Mask;
-    read(o, "next_waypoint", c.spec.next_waypoint, "env.observation");
-    read(o, "last_action", c.spec.last_action, "env.observation");
-    read(o, "range_scale", c.spec.range_scale, "env.observation");
-    read(o, "goal_scale", c.spec.goal_scale, "env.observation");
-  }
+  readObservation(env, c.spec);
   if (const YAML::Node a = env["action"]) {
     requireKeys(a, "env.action", {"v_max", "w_max", "reverse", "dt"});
     read(a, "v_max", c.spec.v_max, "env.action");
@@ -139,7 +154,8 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
     std::string mode = "random_local";
     read(g, "mode", mode, "env.goals");
     if (mode != "random_local" && mode != "path_waypoints")
-      throw InputError("env.goals.mode must be random_local or path_waypoints, got '" + mode + "'");
+      throw InputError("env.goals.mode must be random_local or path_waypoints, got " +
+                       world::quote(mode));
     c.goal_mode = mode == "random_local" ? GoalMode::RandomLocal : GoalMode::PathWaypoints;
     read(g, "path_fraction", c.path_goal_fraction, "env.goals");
     read(g, "spacing", c.waypoint_spacing, "env.goals");
@@ -244,7 +260,21 @@ EnvironmentHandle makeEnvironment(const std::string& env_yaml,
     h.eval = std::make_unique<NavEnv>(std::move(eval));
     return h;
   }
-  throw InputError("env.type: unknown environment '" + type + "' (valid: pendulum, navigation)");
+  throw InputError("env.type: unknown environment " + world::quote(type) +
+                   " (valid: pendulum, navigation)");
+}
+
+EnvironmentDims environmentDims(const std::string& env_yaml) {
+  const YAML::Node node = loadEnvYaml(env_yaml);
+  const std::string type = node["type"] ? node["type"].as<std::string>() : "";
+  if (type == "pendulum") return {3, 1};
+  if (type == "navigation") {
+    NavSpec spec;
+    readObservation(node, spec);
+    return {spec.observationDim(), spec.actionDim()};
+  }
+  throw InputError("env.type: unknown environment " + world::quote(type) +
+                   " (valid: pendulum, navigation)");
 }
 
 }  // namespace hybridnav::learning

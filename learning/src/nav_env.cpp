@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "hybridnav/learning/limits.hpp"
 #include "hybridnav/planning/grid_planner.hpp"
 #include "hybridnav/planning/waypoint_handoff.hpp"
 #include "hybridnav/world/error.hpp"
@@ -45,8 +46,8 @@ RewardConfig RewardConfig::preset(const std::string& name) {
     r.heading = 0.04;
     return r;
   }
-  throw InputError("reward.preset: unknown preset '" + name +
-                   "' (valid: cimurs, shaping, progress)");
+  throw InputError("reward.preset: unknown preset " + world::quote(name) +
+                   " (valid: cimurs, shaping, progress)");
 }
 
 void RewardConfig::validate() const {
@@ -68,8 +69,12 @@ void NavEnvConfig::validate() const {
       throw InputError("env.stages[" + std::to_string(k) +
                        "]: need 0 < goal_min_distance <= goal_max_distance");
   }
-  if (max_steps < 1) throw InputError("env.max_steps must be >= 1");
-  if (scene_pool < 1) throw InputError("env.scene_pool must be >= 1");
+  if (max_steps < 1 || max_steps > kMaxEpisodeSteps)
+    throw InputError("env.max_steps must be in [1, " + std::to_string(kMaxEpisodeSteps) +
+                     "] (the limit), got " + std::to_string(max_steps));
+  if (scene_pool < 1 || scene_pool > kMaxScenePool)
+    throw InputError("env.scene_pool must be in [1, " + std::to_string(kMaxScenePool) +
+                     "] (the limit), got " + std::to_string(scene_pool));
   if (!(goal_tolerance > 0.0)) throw InputError("env.goal_tolerance must be positive");
   if (!(corruption_probability >= 0.0 && corruption_probability <= 1.0))
     throw InputError("env.corruption.probability must be in [0, 1]");
@@ -78,7 +83,10 @@ void NavEnvConfig::validate() const {
   if (!(path_goal_fraction >= 0.0 && path_goal_fraction <= 1.0))
     throw InputError("env.goals.path_fraction must be in [0, 1], got " +
                      std::to_string(path_goal_fraction));
-  if (advance_window < 1) throw InputError("env.curriculum.window must be >= 1");
+  if (advance_window < 1 || advance_window > kMaxCurriculumWindow)
+    throw InputError("env.curriculum.window must be in [1, " +
+                     std::to_string(kMaxCurriculumWindow) + "] (the limit), got " +
+                     std::to_string(advance_window));
   if (start_stage < 0 || start_stage >= static_cast<int>(stages.size()))
     throw InputError("env: start_stage " + std::to_string(start_stage) + " is not a stage");
 }

@@ -62,7 +62,7 @@ class Fields {
     for (const auto& [key, value] : v.asObject()) {
       bool ok = false;
       for (const char* a : allowed) ok = ok || key == a;
-      if (!ok) throw InputError(where_ + ": unknown field '" + key + "'");
+      if (!ok) throw InputError(where_ + ": unknown field " + world::quote(key));
     }
   }
   const JsonValue& get(const char* key) const {
@@ -100,8 +100,8 @@ Activation parseActivation(const std::string& name, const std::string& where) {
   for (Activation a :
        {Activation::Identity, Activation::Relu, Activation::LeakyRelu, Activation::Tanh})
     if (name == activationName(a)) return a;
-  throw InputError(where + ": unknown activation '" + name +
-                   "' (valid: Identity, ReLU, LeakyReLU, Tanh)");
+  throw InputError(where + ": unknown activation " + world::quote(name) +
+                   " (valid: Identity, ReLU, LeakyReLU, Tanh)");
 }
 
 Layer parseLayer(const JsonValue& v, const std::string& where) {

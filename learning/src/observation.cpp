@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hybridnav/learning/json.hpp"
+#include "hybridnav/learning/limits.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::learning {
@@ -21,8 +22,9 @@ int NavSpec::observationDim() const {
 
 void NavSpec::validate() const {
   if (bins < 1) throw InputError("observation.bins must be >= 1, got " + std::to_string(bins));
-  if (frames < 1)
-    throw InputError("observation.frames must be >= 1, got " + std::to_string(frames));
+  if (frames < 1 || frames > kMaxFrames)
+    throw InputError("observation.frames must be in [1, " + std::to_string(kMaxFrames) +
+                     "] (the limit), got " + std::to_string(frames));
   if (lidar_beams < bins)
     throw InputError("observation.bins (" + std::to_string(bins) + ") exceeds the LiDAR's " +
                      std::to_string(lidar_beams) + " beams");
@@ -88,7 +90,8 @@ NavSpec NavSpec::fromJson(const std::string& json) {
   s.frames = static_cast<int>(num("frames"));
   const std::string d = text("damaged");
   if (d != "zero" && d != "mask")
-    throw InputError("navigation spec: field 'damaged' must be zero or mask, got '" + d + "'");
+    throw InputError("navigation spec: field 'damaged' must be zero or mask, got " +
+                     world::quote(d));
   s.damaged = d == "zero" ? DamagedBeams::Zero : DamagedBeams::Mask;
   s.next_waypoint = flag("next_waypoint");
   s.last_action = flag("last_action");

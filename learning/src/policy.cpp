@@ -47,7 +47,7 @@ LoadedPolicy loadPolicy(const std::filesystem::path& path) {
   const auto kind = st.metadataValue("kind");
   if (kind != "policy" && kind != "checkpoint")
     throw InputError(where + ": not a hybridnav policy (metadata 'kind' is " +
-                     (kind ? "'" + *kind + "'" : std::string("absent")) +
+                     (kind ? world::quote(*kind) : std::string("absent")) +
                      ", expected 'policy' or 'checkpoint')");
   LoadedPolicy p;
   p.source = where;

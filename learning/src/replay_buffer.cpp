@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "hybridnav/learning/limits.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::learning {
@@ -24,6 +25,12 @@ ReplayBuffer::ReplayBuffer(int observation_dim, int action_dim, std::int64_t cap
     throw InputError("replay buffer: observation_dim, action_dim and capacity must be >= 1, got " +
                      std::to_string(observation_dim) + ", " + std::to_string(action_dim) + ", " +
                      std::to_string(capacity));
+  const double row_bytes = 4.0 * (2.0 * observation_dim + action_dim + 1) + 2.0;
+  if (static_cast<double>(capacity) * row_bytes > static_cast<double>(kMaxReplayBytes))
+    throw InputError("replay buffer: capacity " + std::to_string(capacity) + " of " +
+                     std::to_string(static_cast<std::int64_t>(row_bytes)) +
+                     "-byte transitions exceeds the limit of " +
+                     std::to_string(kMaxReplayBytes >> 30) + " GiB");
   obs_.resize(observation_dim, capacity);
   action_.resize(action_dim, capacity);
   reward_.resize(capacity);

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "hybridnav/learning/blas.hpp"
+#include "hybridnav/learning/limits.hpp"
 #include "hybridnav/learning/replay_buffer.hpp"
 #include "hybridnav/learning/td3.hpp"
 #include "hybridnav/world/random.hpp"
@@ -44,10 +45,12 @@ Td3BenchResult td3Bench(int observation_dim, const std::vector<int>& hidden, int
   config.actor_hidden = hidden;
   config.critic_hidden = hidden;
   config.batch_size = batch;
+  constexpr int kTransitions = 10'000;
+  config.buffer_size = kTransitions;
+  requireNetworkBudget(config, observation_dim, action_dim);
   world::Rng rng(seed);
   Td3Agent agent(observation_dim, action_dim, config, rng.fork());
 
-  constexpr int kTransitions = 10'000;
   ReplayBuffer buffer(observation_dim, action_dim, kTransitions);
   Eigen::VectorXf obs(observation_dim), next(observation_dim), action(action_dim);
   for (int i = 0; i < kTransitions; ++i) {

@@ -9,7 +9,9 @@
 #include <utility>
 #include <vector>
 
+#include "hybridnav/learning/env_registry.hpp"
 #include "hybridnav/learning/json.hpp"
+#include "hybridnav/learning/limits.hpp"
 #include "hybridnav/learning/pendulum.hpp"
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
@@ -39,13 +41,14 @@ class Reader {
     std::int64_t v = 0;
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc() || end != s.data() + s.size() || s.empty())
-      fail(field, "must be an integer, got '" + s + "'");
+      fail(field, "must be an integer, got " + world::quote(s));
     return v;
   }
 
   int integer32(const YAML::Node& n, const std::string& field) const {
     const std::int64_t v = integer(n, field);
-    if (v < -2'000'000'000 || v > 2'000'000'000) fail(field, "is out of range: " + n.Scalar());
+    if (v < -2'000'000'000 || v > 2'000'000'000)
+      fail(field, "is out of range: " + world::quote(n.Scalar()));
     return static_cast<int>(v);
   }
 
@@ -54,7 +57,7 @@ class Reader {
     std::uint64_t v = 0;
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc() || end != s.data() + s.size() || s.empty())
-      fail(field, "must be a non-negative integer, got '" + s + "'");
+      fail(field, "must be a non-negative integer, got " + world::quote(s));
     return v;
   }
 
@@ -63,7 +66,7 @@ class Reader {
     double v = 0.0;
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc() || end != s.data() + s.size() || s.empty() || !std::isfinite(v))
-      fail(field, "must be a finite number, got '" + s + "'");
+      fail(field, "must be a finite number, got " + world::quote(s));
     return v;
   }
 
@@ -97,7 +100,8 @@ class Reader {
       if (!setter) {
         std::string valid;
         for (const auto& k : known) valid += (valid.empty() ? "" : ", ") + k.first;
-        throw InputError(source_ + ": unknown key '" + field + "' (valid: " + valid + ")");
+        throw InputError(source_ + ": unknown key " + world::quote(field) + " (valid: " + valid +
+                         ")");
       }
       (*setter)(item.second, field);
     }
@@ -115,7 +119,7 @@ Activation parseActivation(const Reader& r, const YAML::Node& n, const std::stri
   if (s == "leaky_relu") return Activation::LeakyRelu;
   if (s == "tanh") return Activation::Tanh;
   if (s == "identity") return Activation::Identity;
-  r.fail(field, "must be relu, leaky_relu, tanh or identity, got '" + s + "'");
+  r.fail(field, "must be relu, leaky_relu, tanh or identity, got " + world::quote(s));
 }
 
 const char* activationText(Activation a) {
@@ -230,6 +234,12 @@ void parseTrainer(const Reader& r, const YAML::Node& n, const std::filesystem::p
             {"seed", u64(c.seed)}});
 }
 
+void requireAtMost(std::int64_t v, std::int64_t limit, const char* field) {
+  if (v > limit)
+    throw InputError(std::string(field) + " must be at most " + std::to_string(limit) +
+                     " (the limit), got " + std::to_string(v));
+}
+
 std::string intList(const std::vector<int>& v) {
   std::string s = "[";
   for (std::size_t i = 0; i < v.size(); ++i) {
@@ -272,10 +282,19 @@ TrainingConfig parseTrainingConfig(const std::string& yaml, const std::string& s
   if (!has_env) throw InputError(source + ": missing the 'env' block (e.g. env: {type: pendulum})");
   try {
     config.validate();
+    requireTrainingBudget(config);
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   }
   return config;
+}
+
+void requireTrainingBudget(const TrainingConfig& config) {
+  requireAtMost(config.trainer.steps, kMaxTrainSteps, "trainer.steps");
+  requireAtMost(config.trainer.eval_episodes, kMaxEvalEpisodes, "trainer.eval_episodes");
+  requireAtMost(config.trainer.stats_window, kMaxStatsWindow, "trainer.stats_window");
+  const EnvironmentDims dims = environmentDims(config.env_yaml);
+  requireNetworkBudget(config.td3, dims.observation, dims.action);
 }
 
 TrainingConfig loadTrainingConfig(const std::filesystem::path& path) {

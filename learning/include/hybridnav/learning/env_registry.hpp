@@ -27,6 +27,17 @@ struct EnvironmentHandle {
 EnvironmentHandle makeEnvironment(const std::string& env_yaml,
                                   const std::filesystem::path& base_dir);
 
+/// \brief Observation and action sizes of the environment of an `env:` block.
+struct EnvironmentDims {
+  int observation = 0;
+  int action = 0;
+};
+
+/// \brief The sizes makeEnvironment's environment will have, from the block's type and its
+/// observation settings alone (no scene is loaded): what the networks are sized by. Throws
+/// InputError on an unknown type or an out-of-range observation setting.
+EnvironmentDims environmentDims(const std::string& env_yaml);
+
 /// \brief The env: block with its sensor damage replaced: every episode damaged with `spec`,
 /// or never when `spec` is empty or "none" (to evaluate one policy clean and damaged).
 std::string withCorruption(const std::string& env_yaml, const std::string& spec);

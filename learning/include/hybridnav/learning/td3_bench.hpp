@@ -19,7 +19,8 @@ struct Td3BenchResult {
 /// \brief Times TD3 gradient updates (sampling a batch from a replay buffer of random
 /// transitions, then update()) for actor obs-hidden-action and critics (obs+action)-hidden-1,
 /// default TD3 settings (two critics, policy delay 2), for at least `min_seconds` after a short
-/// warm-up. Single-threaded unless OPENBLAS_NUM_THREADS says otherwise.
+/// warm-up. Single-threaded unless OPENBLAS_NUM_THREADS says otherwise. Throws InputError when
+/// the networks exceed requireNetworkBudget's limits (limits.hpp).
 Td3BenchResult td3Bench(int observation_dim, const std::vector<int>& hidden, int batch,
                         double min_seconds = 2.0, int action_dim = 2, std::uint64_t seed = 0);
 

@@ -19,13 +19,19 @@ namespace hybridnav::learning {
 ///     description: free text (optional)
 ///
 /// Missing fields keep their defaults. Relative paths (trainer.checkpoint, trainer.log, and
-/// those inside env) resolve against the config file's folder. Unknown keys, wrong types and
-/// out-of-range values are InputErrors naming the file and the key.
+/// those inside env) resolve against the config file's folder. Unknown keys, wrong types,
+/// out-of-range values and sizes beyond limits.hpp (requireTrainingBudget) are InputErrors
+/// naming the file and the key.
 TrainingConfig loadTrainingConfig(const std::filesystem::path& path);
 
 /// \brief The same from YAML text; `source` names it in messages.
 TrainingConfig parseTrainingConfig(const std::string& yaml, const std::string& source,
                                    const std::filesystem::path& base_dir);
+
+/// \brief Throws InputError naming the field when the config asks for more than limits.hpp
+/// allows: steps, evaluation episodes, statistics window, and the networks and replay buffer
+/// sized by the env: block's observation (requireNetworkBudget).
+void requireTrainingBudget(const TrainingConfig& config);
 
 /// \brief The configuration of `hybridnav train --env pendulum`: RL Zoo's TD3 hyperparameters
 /// for Pendulum-v1 (pendulumZooConfig()), 20000 steps, 10 evaluation episodes every 5000 steps.
