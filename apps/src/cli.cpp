@@ -1,9 +1,13 @@
 #include "cli.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+
+#include "hybridnav/world/error.hpp"
+#include "limits.hpp"
 
 namespace hybridnav::cli {
 
@@ -22,7 +26,7 @@ Args& Args::flag(const std::string& name, const std::string& help) {
 void Args::parse(int argc, char** argv, int first) {
   for (int k = first; k < argc; ++k) {
     std::string a = argv[k];
-    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
+    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument " + world::quote(a));
     std::string name = a.substr(2), value;
     const auto eq = name.find('=');
     const bool inline_value = eq != std::string::npos;
@@ -31,7 +35,7 @@ void Args::parse(int argc, char** argv, int first) {
       name = name.substr(0, eq);
     }
     const auto it = specs_.find(name);
-    if (it == specs_.end()) throw UsageError("unknown option --" + name);
+    if (it == specs_.end()) throw UsageError("unknown option --" + world::escaped(name));
     if (it->second.takes_value && !inline_value) {
       if (k + 1 >= argc) throw UsageError("option --" + name + " needs a value");
       value = argv[++k];
@@ -58,19 +62,33 @@ std::string Args::require(const std::string& name) const {
   return get(name);
 }
 
-void Args::requireOutputFolders(std::initializer_list<const char*> names) const {
-  for (const char* name : names) {
-    if (!has(name)) continue;
-    const std::filesystem::path folder = std::filesystem::path(get(name)).parent_path();
-    std::error_code ec;
-    if (!folder.empty() && !std::filesystem::is_directory(folder, ec))
-      throw UsageError("option --" + std::string(name) + ": folder '" + folder.string() +
-                       "' does not exist");
-  }
+std::optional<std::string> outputFileProblem(const std::filesystem::path& file) {
+  const std::filesystem::path folder = file.parent_path();
+  std::error_code ec;
+  if (!folder.empty() && !std::filesystem::is_directory(folder, ec))
+    return "folder " + world::quote(folder.string()) + " does not exist";
+  if (file.empty() || !file.has_filename() || std::filesystem::is_directory(file, ec))
+    return world::quote(file.string()) + " is a directory, not a file name";
+  return std::nullopt;
 }
 
-double Args::getDouble(const std::string& name) const {
-  const std::string s = get(name);
+void Args::requireOutputFolders(std::initializer_list<const char*> names) const {
+  for (const char* name : names)
+    if (has(name))
+      if (const auto problem = outputFileProblem(get(name)))
+        throw UsageError("option --" + std::string(name) + ": " + *problem);
+}
+
+namespace {
+
+std::string fmtNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+/// The value of option `name` as a finite number; UsageError otherwise.
+double finiteValue(const std::string& name, const std::string& s) {
   std::size_t used = 0;
   double v = 0.0;
   try {
@@ -79,22 +97,46 @@ double Args::getDouble(const std::string& name) const {
     used = 0;
   }
   if (used != s.size() || s.empty() || !std::isfinite(v))
-    throw UsageError("option --" + name + ": '" + s + "' is not a finite number");
+    throw UsageError("option --" + name + ": " + world::quote(s) + " is not a finite number");
   return v;
 }
 
-long Args::getInt(const std::string& name) const {
+}  // namespace
+
+double Args::getDouble(const std::string& name, double lo, double hi) const {
   const std::string s = get(name);
-  std::size_t used = 0;
-  long v = 0;
-  try {
-    v = std::stol(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != s.size() || s.empty())
-    throw UsageError("option --" + name + ": '" + s + "' is not an integer");
+  const double v = finiteValue(name, s);
+  if (v < lo || v > hi)
+    throw UsageError("option --" + name + " must be in [" + fmtNumber(lo) + ", " + fmtNumber(hi) +
+                     "], got " + world::quote(s));
   return v;
+}
+
+double Args::getPositive(const std::string& name, double hi) const {
+  const std::string s = get(name);
+  const double v = finiteValue(name, s);
+  if (!(v > 0.0) || v > hi)
+    throw UsageError("option --" + name + " must be in (0, " + fmtNumber(hi) + "], got " +
+                     world::quote(s));
+  return v;
+}
+
+long Args::getInt(const std::string& name, long lo, long hi) const {
+  const std::string s = get(name);
+  const char* first = s.data() + (s.size() > 1 && s[0] == '+' ? 1 : 0);
+  const char* last = s.data() + s.size();
+  long v = 0;
+  const auto [end, ec] = std::from_chars(first, last, v);
+  if (first == last || end != last || (ec != std::errc() && ec != std::errc::result_out_of_range))
+    throw UsageError("option --" + name + ": " + world::quote(s) + " is not an integer");
+  if (ec == std::errc::result_out_of_range || v < lo || v > hi)
+    throw UsageError("option --" + name + " must be an integer in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got " + world::quote(s));
+  return v;
+}
+
+std::uint64_t Args::getSeed(const std::string& name) const {
+  return static_cast<std::uint64_t>(getInt(name, 0, static_cast<long>(kMaxSeed)));
 }
 
 std::string Args::help() const {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <initializer_list>
 #include <map>
@@ -32,11 +34,19 @@ class Args {
   std::string get(const std::string& name) const;
   /// \brief Value of a flag that must be given; UsageError naming it otherwise.
   std::string require(const std::string& name) const;
-  double getDouble(const std::string& name) const;
-  long getInt(const std::string& name) const;
+  /// \brief A finite number in [lo, hi]; UsageError naming the option and the range otherwise.
+  double getDouble(const std::string& name, double lo, double hi) const;
+  /// \brief A finite number in (0, hi].
+  double getPositive(const std::string& name, double hi) const;
+  /// \brief An integer in [lo, hi], checked before any narrowing: every integer option goes
+  /// through this, so a value beyond the range is a UsageError, never a wrapped int.
+  long getInt(const std::string& name, long lo, long hi) const;
+  /// \brief A seed: an integer in [0, kMaxSeed] (limits.hpp), the one rule of every command.
+  std::uint64_t getSeed(const std::string& name) const;
   bool isSet(const std::string& name) const { return has(name); }
   /// \brief For each of these options that was given, the folder it names a file in must
-  /// exist; UsageError naming the option otherwise (checked before any long run).
+  /// exist and the file itself must not be a directory; UsageError naming the option
+  /// otherwise (checked before any long run, so no work is lost at the end).
   void requireOutputFolders(std::initializer_list<const char*> names) const;
   /// \brief Option help lines for --help.
   std::string help() const;
@@ -51,6 +61,10 @@ class Args {
   std::vector<std::string> order_;
   std::map<std::string, std::string> values_;
 };
+
+/// \brief Why `file` cannot be written as a file (its folder is missing, or it is a folder
+/// itself), or nullopt when it can.
+std::optional<std::string> outputFileProblem(const std::filesystem::path& file);
 
 /// \brief One subcommand: its name, a one-line summary and its entry point.
 struct Command {

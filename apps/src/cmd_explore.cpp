@@ -6,8 +6,10 @@
 #include "hybridnav/bench/navigation_runs.hpp"
 #include "hybridnav/planning/explorer.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
+#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "json.hpp"
+#include "limits.hpp"
 #include "table.hpp"
 
 namespace hybridnav::cli {
@@ -38,15 +40,15 @@ int runExplore(int argc, char** argv) {
     return 0;
   }
   args.requireOutputFolders({"out", "png"});
+  const bool has_time_limit = args.has("time-limit");
+  const double time_limit =
+      has_time_limit ? args.getPositive("time-limit", world::kMaxSceneTimeLimit) : 0.0;
+  const std::uint64_t seed = args.getSeed("seed");
   world::Scene scene = world::loadScene(args.require("scene"));
-  if (args.has("time-limit")) {
-    scene.time_limit = args.getDouble("time-limit");
-    if (!(scene.time_limit > 0.0)) throw UsageError("--time-limit must be positive");
-  }
-  const auto seed = static_cast<std::uint64_t>(args.getInt("seed"));
+  if (has_time_limit) scene.time_limit = time_limit;
   ControllerFactory make_controller(args.get("controller"), args.get("policy"));
   if (!make_controller.usesGlobalPlan())
-    throw UsageError("--controller " + args.get("controller") +
+    throw UsageError("--controller " + world::quote(args.get("controller")) +
                      " ignores the global plan; exploration needs one");
   world::SimulatorConfig sim_config;
   sim_config.collision_mode = world::CollisionMode::StopAndCount;

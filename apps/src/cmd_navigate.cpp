@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <variant>
 
 #include "commands.hpp"
@@ -10,9 +11,11 @@
 #include "hybridnav/bench/navigation_runs.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/world/barn.hpp"
+#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/generators.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "json.hpp"
+#include "limits.hpp"
 #include "table.hpp"
 
 namespace hybridnav::cli {
@@ -26,10 +29,19 @@ struct RunScene {
   std::uint64_t sim_seed = 0;
 };
 
+/// Every run of a navigate call holds its scene from the start: bounded before any is loaded.
+void requireRunCount(std::size_t scenes, long runs) {
+  if (static_cast<double>(scenes) * static_cast<double>(runs) > kMaxNavigationRuns)
+    throw UsageError(std::to_string(scenes) + " scenes x --runs " + std::to_string(runs) +
+                     " exceed the limit of " + std::to_string(kMaxNavigationRuns) + " runs");
+}
+
 std::vector<RunScene> runScenes(const Args& args, long runs, std::uint64_t seed) {
   std::vector<RunScene> out;
   if (args.has("barn")) {
-    for (int w : world::parseBarnWorlds(args.get("worlds"), "--worlds"))
+    const std::vector<int> worlds = world::parseBarnWorlds(args.get("worlds"), "--worlds");
+    requireRunCount(worlds.size(), runs);
+    for (int w : worlds)
       for (long r = 0; r < runs; ++r)
         out.push_back(
             {world::loadBarnScene(args.get("barn"), w), seed + static_cast<std::uint64_t>(r)});
@@ -146,22 +158,22 @@ int runNavigate(int argc, char** argv) {
   if (args.has("barn") == args.has("scene"))
     throw UsageError("give exactly one of --scene or --barn");
   args.requireOutputFolders({"png", "trajectory"});
-  const long runs = args.getInt("runs");
-  if (runs < 1) throw UsageError("--runs must be >= 1");
+  const long runs = args.getInt("runs", 1, kMaxNavigationRuns);
   const std::string map_mode = args.get("map");
   if (map_mode != "known" && map_mode != "unknown")
-    throw UsageError("--map must be known or unknown, got '" + map_mode + "'");
-  const auto seed = static_cast<std::uint64_t>(args.getInt("seed"));
+    throw UsageError("--map must be known or unknown, got " + world::quote(map_mode));
+  const std::uint64_t seed = args.getSeed("seed");
+  const double margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
+  std::optional<double> spacing, switch_radius;
+  if (args.has("spacing")) spacing = args.getPositive("spacing", kMaxWaypointSpacing);
+  if (args.has("switch-radius"))
+    switch_radius = args.getPositive("switch-radius", kMaxWaypointSpacing);
   const std::vector<RunScene> scenes = runScenes(args, runs, seed);
 
   ControllerFactory make_controller(args.get("controller"), args.get("policy"));
   planning::WaypointConfig waypoints = make_controller.waypoints();
-  if (args.has("spacing")) waypoints.spacing = args.getDouble("spacing");
-  if (args.has("switch-radius")) waypoints.switch_radius = args.getDouble("switch-radius");
-  if (!(waypoints.spacing > 0.0) || !(waypoints.switch_radius > 0.0))
-    throw UsageError("--spacing and --switch-radius must be positive");
-  const double margin = args.getDouble("margin");
-  if (!(margin >= 0.0)) throw UsageError("--margin must be >= 0, got " + args.get("margin"));
+  if (spacing) waypoints.spacing = *spacing;
+  if (switch_radius) waypoints.switch_radius = *switch_radius;
   std::vector<bench::RunRow> rows;
   Progress progress("navigate", static_cast<long>(scenes.size()), "runs");
   for (std::size_t k = 0; k < scenes.size(); ++k) {
@@ -237,8 +249,7 @@ int runScore(int argc, char** argv) {
   const auto trajectory = world::loadTrajectoryCsv(args.require("trajectory"));
   std::optional<double> reference;
   if (args.has("reference")) {
-    reference = args.getDouble("reference");
-    if (!(*reference > 0.0)) throw UsageError("--reference must be positive");
+    reference = args.getPositive("reference", kMaxDistance);
   } else {
     reference = bench::referenceLength(scene);
   }

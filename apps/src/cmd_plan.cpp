@@ -18,9 +18,11 @@
 #include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/world/barn.hpp"
 #include "hybridnav/world/collision.hpp"
+#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "json.hpp"
+#include "limits.hpp"
 #include "table.hpp"
 
 namespace hybridnav::cli {
@@ -35,7 +37,7 @@ std::vector<std::string> splitList(const std::string& text, const std::string& o
     const std::size_t comma = std::min(text.find(',', start), text.size());
     out.push_back(text.substr(start, comma - start));
     if (out.back().empty())
-      throw UsageError("option --" + option + ": empty item in '" + text + "'");
+      throw UsageError("option --" + option + ": empty item in " + world::quote(text));
     start = comma + 1;
   }
   return out;
@@ -44,8 +46,8 @@ std::vector<std::string> splitList(const std::string& text, const std::string& o
 /// Parses "x,y" or "x,y,yaw" (finite numbers, nothing else).
 world::Pose2D parsePose(const std::string& text, const std::string& option) {
   const auto bad = [&]() {
-    return UsageError("option --" + option + ": expected x,y[,yaw] with finite numbers, got '" +
-                      text + "'");
+    return UsageError("option --" + option + ": expected x,y[,yaw] with finite numbers, got " +
+                      world::quote(text));
   };
   std::vector<double> v;
   std::size_t start = 0;
@@ -62,18 +64,6 @@ world::Pose2D parsePose(const std::string& text, const std::string& option) {
   }
   if (v.size() != 2 && v.size() != 3) throw bad();
   return {v[0], v[1], v.size() == 3 ? world::wrapAngle(v[2]) : 0.0};
-}
-
-double positiveOption(const Args& args, const std::string& name) {
-  const double v = args.getDouble(name);
-  if (!(v > 0.0)) throw UsageError("option --" + name + " must be positive, got " + args.get(name));
-  return v;
-}
-
-double nonNegativeOption(const Args& args, const std::string& name) {
-  const double v = args.getDouble(name);
-  if (!(v >= 0.0)) throw UsageError("option --" + name + " must be >= 0, got " + args.get(name));
-  return v;
 }
 
 Json numberOrNull(double v) {
@@ -197,11 +187,9 @@ int runPlanBench(int argc, char** argv) {
 
   bench::PlanBenchConfig config;
   config.planners = splitList(args.get("planners"), "planners");
-  config.time_limit = positiveOption(args, "time-limit");
-  config.clearance_margin = nonNegativeOption(args, "margin");
-  const long seed = args.getInt("seed");
-  if (seed < 0 || seed > 0xffffffffL) throw UsageError("option --seed must be in [0, 2^32)");
-  config.seed = static_cast<std::uint32_t>(seed);
+  config.time_limit = args.getPositive("time-limit", planning::kMaxPlanTimeLimit);
+  config.clearance_margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
+  config.seed = static_cast<std::uint32_t>(args.getSeed("seed"));
   config.validate();
 
   bench::ScenarioSet set;
@@ -209,21 +197,19 @@ int runPlanBench(int argc, char** argv) {
     bench::MovingAiSelection sel;
     if (args.has("buckets"))
       sel.buckets = bench::parseBucketRange(args.get("buckets"), "--buckets");
-    if (args.has("limit")) {
-      const long n = args.getInt("limit");
-      if (n < 1) throw UsageError("option --limit must be >= 1");
-      sel.limit = static_cast<std::size_t>(n);
-    }
+    if (args.has("limit"))
+      sel.limit = static_cast<std::size_t>(args.getInt("limit", 1, kMaxScenarios));
     const std::string sample = args.get("sample");
     if (sample != "spread" && sample != "top")
-      throw UsageError("option --sample: expected spread or top, got '" + sample + "'");
+      throw UsageError("option --sample: expected spread or top, got " + world::quote(sample));
     sel.sampling = sample == "top" ? bench::Sampling::Top : bench::Sampling::Spread;
     const std::string map = args.get("movingai");
     set =
         bench::loadMovingAiScenarios(map, args.has("scen") ? args.get("scen") : map + ".scen", sel);
   } else {
     const auto worlds = bench::parseBarnWorlds(args.get("worlds"), "--worlds");
-    set = bench::loadBarnScenarios(args.get("barn"), worlds, positiveOption(args, "radius"));
+    set = bench::loadBarnScenarios(args.get("barn"), worlds,
+                                   args.getPositive("radius", planning::kMaxPlanRadius));
   }
 
   ProgressLine progress(!args.has("quiet"));
@@ -315,11 +301,10 @@ int runPlan(int argc, char** argv) {
       args.has("start") ? std::optional(parsePose(args.get("start"), "start")) : std::nullopt;
   const std::optional<world::Pose2D> goal =
       args.has("goal") ? std::optional(parsePose(args.get("goal"), "goal")) : std::nullopt;
-  const double margin = nonNegativeOption(args, "margin");
-  const double time_limit = positiveOption(args, "time-limit");
-  const double scale = positiveOption(args, "scale");
-  const long seed = args.getInt("seed");
-  if (seed < 0 || seed > 0xffffffffL) throw UsageError("option --seed must be in [0, 2^32)");
+  const double margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
+  const double time_limit = args.getPositive("time-limit", planning::kMaxPlanTimeLimit);
+  const double scale = args.getPositive("scale", kMaxScale);
+  const std::uint64_t seed = args.getSeed("seed");
 
   world::Scene scene;
   bool from_scene = false;
@@ -327,8 +312,7 @@ int runPlan(int argc, char** argv) {
                            : args.has("map") ? args.get("map")
                                              : args.get("barn");
   if (args.has("barn")) {
-    const long index = args.getInt("world");
-    if (index < 0 || index > 100000) throw UsageError("option --world must be a world index >= 0");
+    const long index = args.getInt("world", 0, world::kBarnWorlds - 1);
     scene = world::loadBarnScene(file, static_cast<int>(index));
     from_scene = true;
   } else if (args.has("scene")) {
@@ -349,7 +333,7 @@ int runPlan(int argc, char** argv) {
   }
   if (start) scene.start = *start;
   if (goal) scene.goal = *goal;
-  const double radius = args.has("radius") ? nonNegativeOption(args, "radius")
+  const double radius = args.has("radius") ? args.getDouble("radius", 0.0, planning::kMaxPlanRadius)
                         : from_scene       ? scene.robot.footprint.boundingRadius()
                                            : 0.0;
 

@@ -8,10 +8,12 @@
 #include "hybridnav/bench/canvas.hpp"
 #include "hybridnav/world/collision.hpp"
 #include "hybridnav/world/corruption.hpp"
+#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/generators.hpp"
 #include "hybridnav/world/lidar.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "json.hpp"
+#include "limits.hpp"
 #include "table.hpp"
 
 namespace hybridnav::cli {
@@ -151,8 +153,8 @@ int runRender(int argc, char** argv) {
     return 0;
   }
   if (!args.has("png") && !args.has("svg")) throw UsageError("give --png OUT and/or --svg OUT");
-  const double scale = args.getDouble("scale");
-  if (!(scale > 0.0)) throw UsageError("option --scale must be positive");
+  const double scale = args.getPositive("scale", kMaxScale);
+  const std::uint64_t seed = args.getSeed("seed");
   const auto loaded = world::loadSceneOrMap(args.require("scene"));
   Scene scene;
   if (const auto* s = std::get_if<Scene>(&loaded)) {
@@ -170,7 +172,7 @@ int runRender(int argc, char** argv) {
     for (const auto& a : scene.agents) agents.push_back({a.position, a.velocity, a.radius});
     const world::Lidar lidar(scene.lidar, scene.grid, scene.shapes);
     std::vector<float> ranges = lidar.scan(scene.start, agents);
-    corruption.reset(static_cast<std::uint64_t>(args.getInt("seed")));
+    corruption.reset(seed);
     corruption.apply(ranges, scene.lidar);
     canvas.drawScan(scene.start, scene.lidar, ranges);
     canvas.drawAgents(agents, {0.2, 0.4, 0.9, 0.8});

@@ -6,10 +6,12 @@
 #include <variant>
 
 #include "commands.hpp"
+#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/random.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "hybridnav/world/simulator.hpp"
 #include "json.hpp"
+#include "limits.hpp"
 #include "sim_bench_lidar.hpp"
 #include "table.hpp"
 
@@ -57,11 +59,11 @@ int runSimBench(int argc, char** argv) {
               << args.help();
     return 0;
   }
-  const long beams = args.getInt("beams"), steps = args.getInt("steps"),
-             scans = args.getInt("scans");
-  if (beams < 1) throw UsageError("--beams must be >= 1");
-  if (steps < 1 || scans < 1) throw UsageError("--steps and --scans must be >= 1");
-  const auto seed = static_cast<std::uint64_t>(args.getInt("seed"));
+  const long beams = args.getInt("beams", 1, world::kMaxLidarBeams);
+  const long steps = args.getInt("steps", 1, kMaxBenchIterations);
+  const long scans = args.getInt("scans", 1, kMaxBenchIterations);
+  const double range = args.getPositive("range", kMaxDistance);
+  const std::uint64_t seed = args.getSeed("seed");
 
   world::Scene scene;
   if (args.has("scene")) {
@@ -78,7 +80,7 @@ int runSimBench(int argc, char** argv) {
     scene.goal = {1.0, 1.0, 0.0};
   }
   scene.lidar.beams = static_cast<int>(beams);
-  scene.lidar.max_range = args.getDouble("range");
+  scene.lidar.max_range = range;
   scene.validate();
 
   const LidarBenchResult lidar =

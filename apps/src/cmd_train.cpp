@@ -3,18 +3,21 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "commands.hpp"
 #include "hybridnav/learning/env_registry.hpp"
 #include "hybridnav/learning/evaluation.hpp"
+#include "hybridnav/learning/limits.hpp"
 #include "hybridnav/learning/policy.hpp"
 #include "hybridnav/learning/td3_bench.hpp"
 #include "hybridnav/learning/train_config.hpp"
 #include "hybridnav/learning/trainer.hpp"
 #include "hybridnav/world/error.hpp"
 #include "json.hpp"
+#include "limits.hpp"
 #include "table.hpp"
 
 namespace hybridnav::cli {
@@ -85,24 +88,22 @@ std::vector<int> parseWidths(const std::string& spec) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != item.size() || item.empty() || v < 1)
-      throw UsageError("--hidden: '" + item + "' is not a positive layer width");
+    if (used != item.size() || item.empty() || v < 1 || v > learning::kMaxLayerWidth)
+      throw UsageError("--hidden: " + world::quote(item) + " is not a layer width in [1, " +
+                       std::to_string(learning::kMaxLayerWidth) + "]");
     out.push_back(v);
   }
   if (out.empty()) throw UsageError("--hidden needs at least one width, e.g. 400,300");
   return out;
 }
 
-long positive(const Args& args, const std::string& name) {
-  const long v = args.getInt(name);
-  if (v < 1) throw UsageError("--" + name + " must be >= 1, got " + std::to_string(v));
-  return v;
-}
-
-std::uint64_t seedOption(const Args& args, const std::string& name) {
-  const long v = args.getInt(name);
-  if (v < 0) throw UsageError("--" + name + " must be >= 0, got " + std::to_string(v));
-  return static_cast<std::uint64_t>(v);
+/// Output paths of the config file (trainer.checkpoint, trainer.log) are checked like the
+/// options before the run, so no training is lost to an unwritable path at its end.
+void requireConfigOutput(const std::filesystem::path& file, const std::string& field,
+                         const std::string& source) {
+  if (file.empty()) return;
+  if (const auto problem = outputFileProblem(file))
+    throw world::InputError(source + ": " + field + ": " + *problem);
 }
 
 }  // namespace
@@ -144,18 +145,20 @@ int runTrain(int argc, char** argv) {
     config = learning::loadTrainingConfig(args.get("config"));
   } else {
     if (args.get("env") != "pendulum")
-      throw UsageError("--env: unknown built-in environment '" + args.get("env") +
-                       "' (built-in: pendulum; other environments need --config)");
+      throw UsageError("--env: unknown built-in environment " + world::quote(args.get("env")) +
+                       " (built-in: pendulum; other environments need --config)");
     config = learning::pendulumTrainingConfig();
   }
-  if (args.has("steps")) config.trainer.steps = positive(args, "steps");
-  if (args.has("seed")) config.trainer.seed = seedOption(args, "seed");
+  if (args.has("steps")) config.trainer.steps = args.getInt("steps", 1, learning::kMaxTrainSteps);
+  if (args.has("seed")) config.trainer.seed = args.getSeed("seed");
   if (args.has("log")) config.trainer.log = args.get("log");
   if (args.has("checkpoint")) {
     config.trainer.checkpoint = args.get("checkpoint");
   } else if (args.has("resume")) {
     config.trainer.checkpoint = args.get("resume");
   }
+  requireConfigOutput(config.trainer.checkpoint, "trainer.checkpoint", config.source);
+  requireConfigOutput(config.trainer.log, "trainer.log", config.source);
 
   learning::Trainer trainer(config);
   if (args.has("init")) trainer.init(args.get("init"));
@@ -216,8 +219,8 @@ int runEval(int argc, char** argv) {
     return 0;
   }
   const std::string policy_path = args.require("policy");
-  const long episodes = positive(args, "episodes");
-  const std::uint64_t seed = seedOption(args, "seed");
+  const long episodes = args.getInt("episodes", 1, learning::kMaxEvalEpisodes);
+  const std::uint64_t seed = args.getSeed("seed");
   const learning::TrainingConfig config = learning::loadTrainingConfig(args.require("config"));
   learning::EnvironmentHandle env;
   try {
@@ -269,10 +272,10 @@ int runTd3Bench(int argc, char** argv) {
     return 0;
   }
   const std::vector<int> hidden = parseWidths(args.get("hidden"));
-  const long batch = positive(args, "batch"), obs = positive(args, "obs"),
-             action = positive(args, "action");
-  const double seconds = args.getDouble("seconds");
-  if (!(seconds > 0.0)) throw UsageError("--seconds must be positive");
+  const long batch = args.getInt("batch", 1, learning::kMaxBatchSize);
+  const long obs = args.getInt("obs", 1, learning::kMaxObservationDim);
+  const long action = args.getInt("action", 1, learning::kMaxActionDim);
+  const double seconds = args.getPositive("seconds", kMaxBenchSeconds);
   const learning::Td3BenchResult r = learning::td3Bench(
       static_cast<int>(obs), hidden, static_cast<int>(batch), seconds, static_cast<int>(action));
   std::string arch = std::to_string(obs);

@@ -2,6 +2,7 @@
 
 #include "cli.hpp"
 #include "hybridnav/learning/td3_controller.hpp"
+#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::cli {
 
@@ -15,8 +16,8 @@ ControllerFactory::ControllerFactory(const std::string& name, const std::string&
     policy_ = learning::loadPolicy(policy_path.empty() ? kShippedPolicy : policy_path);
     spec_ = learning::NavSpec::fromJson(policy_->spec_json);
   } else if (name_ != "pure-pursuit" && name_ != "dwa") {
-    throw UsageError("unknown controller '" + name_ + "' (valid controllers: " + controllerNames() +
-                     ")");
+    throw UsageError("unknown controller " + world::quote(name_) +
+                     " (valid controllers: " + controllerNames() + ")");
   }
 }
 

@@ -1,14 +1,18 @@
 // hybridnav: the command line. One subcommand per job; bad input is one line on stderr and
-// exit code 2.
+// exit code 2. Whatever a message holds, it is printed with its control characters escaped,
+// so it stays one line.
 #include <cstring>
 #include <exception>
 #include <iostream>
+#include <new>
 #include <string>
 
 #include "commands.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace {
+
+using hybridnav::world::escaped;
 
 void printUsage(const std::vector<hybridnav::cli::Command>& commands) {
   std::cout << "usage: hybridnav <command> [options]   (hybridnav <command> --help for options)\n"
@@ -35,17 +39,22 @@ int main(int argc, char** argv) {
     try {
       return c.run(argc - 1, argv + 1);
     } catch (const hybridnav::cli::UsageError& e) {
-      std::cerr << "hybridnav " << name << ": " << e.what() << " (see hybridnav " << name
+      std::cerr << "hybridnav " << name << ": " << escaped(e.what()) << " (see hybridnav " << name
                 << " --help)\n";
       return 2;
     } catch (const hybridnav::world::InputError& e) {
-      std::cerr << "hybridnav " << name << ": " << e.what() << '\n';
+      std::cerr << "hybridnav " << name << ": " << escaped(e.what()) << '\n';
       return 2;
+    } catch (const std::bad_alloc&) {
+      std::cerr << "hybridnav " << name << ": out of memory (an input larger than this machine "
+                << "holds; see the bounds in README.md)\n";
+      return 1;
     } catch (const std::exception& e) {
-      std::cerr << "hybridnav " << name << ": internal error: " << e.what() << '\n';
+      std::cerr << "hybridnav " << name << ": internal error: " << escaped(e.what()) << '\n';
       return 1;
     }
   }
-  std::cerr << "hybridnav: unknown command '" << name << "' (hybridnav --help lists them)\n";
+  std::cerr << "hybridnav: unknown command " << hybridnav::world::quote(name)
+            << " (hybridnav --help lists them)\n";
   return 2;
 }

@@ -14,11 +14,12 @@ fail=0
 ok() { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 
-# expect_usage_error NAME ARGS...: exit code 2, exactly one line on stderr, nothing on stdout
+# expect_bad_input NAME ARGS...: exit code 2, exactly one line on stderr, nothing on stdout,
+# within a minute (bad input is found before the work starts)
 expect_bad_input() {
   local name=$1
   shift
-  "$hn" "$@" >"$tmp/out" 2>"$tmp/err"
+  timeout 60 "$hn" "$@" >"$tmp/out" 2>"$tmp/err"
   local rc=$?
   local lines
   lines=$(wc -l <"$tmp/err")
@@ -272,6 +273,117 @@ expect_bad_input no-bench-source plan-bench --planners astar
 expect_bad_input bad-buckets plan-bench --movingai "$arena" --buckets 9-3
 expect_bad_input bad-worlds plan-bench --barn "$data/barn" --worlds 1,x
 expect_bad_input missing-map plan-bench --movingai "$tmp/none.map"
+
+# --- messages stay one line whatever the input holds (control characters escaped)
+printf 'P\n3 2\n255\n' >"$tmp/magic.pgm"
+printf 'image: magic.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n' >"$tmp/magic.yaml"
+expect_bad_input pgm-magic-newline scene --scene "$tmp/magic.yaml"
+expect_contains pgm-magic-newline "$tmp/err" "'P\\\\n'"
+npy_header="{'descr': '<i8', 'fortran_order': False, 'shape': (1,) ]"$'\n'
+{ printf '\223NUMPY\001\000'; printf "\\x$(printf %02x ${#npy_header})\\x00"; printf '%s' "$npy_header"; } >"$tmp/header.npy"
+expect_bad_input npy-header-newline scene --scene "$tmp/header.npy"
+printf 'name: x\ngenerator: {type: "off\\nice", seed: 1}\n' >"$tmp/newline.yaml"
+expect_bad_input scene-value-newline scene --scene "$tmp/newline.yaml"
+expect_bad_input corruption-newline render --scene "$scene" --png "$tmp/x.png" --corruption $'bogus\nmodel'
+expect_bad_input controller-newline navigate --scene "$scene" --controller $'pure\npursuit'
+expect_bad_input planner-newline plan --scene "$scene" --planner $'a\nstar'
+expect_bad_input planners-newline plan-bench --movingai "$tmp/none.map" --planners $'astar,theta\nstar'
+expect_bad_input command-newline $'fro\nb'
+expect_bad_input option-value-newline sim-bench --beams $'3\n60'
+printf 'td3: {gamma: "0.9\\nx"}\nenv: {type: pendulum}\n' >"$tmp/gamma.yaml"
+expect_bad_input config-value-newline train --config "$tmp/gamma.yaml" --out "$tmp/x"
+# scene --json stays valid UTF-8 JSON when the scene name is not valid UTF-8
+sed 's/^name: .*/name: caf\xe9\xff/' "$scene" >"$tmp/latin1.yaml"
+if "$hn" scene --scene "$tmp/latin1.yaml" --json >"$tmp/latin1.json" 2>"$tmp/err"; then
+  if command -v python3 >/dev/null; then
+    python3 -c 'import json, sys; json.load(open(sys.argv[1], encoding="utf-8"))' "$tmp/latin1.json"
+  else
+    iconv -f UTF-8 -t UTF-8 "$tmp/latin1.json" >/dev/null
+  fi && ok || bad "scene --json with a latin-1 name: not valid UTF-8 JSON: $(head -c 200 "$tmp/latin1.json")"
+  expect_contains latin1-name "$tmp/latin1.json" $'"name":"caf\xef\xbf\xbd\xef\xbf\xbd"'
+else
+  bad "scene latin-1 name: $(cat "$tmp/err")"
+fi
+
+# --- bounds before work: sizes, counts and iterations beyond their limits are exit code 2
+sed 's/beams: 360/beams: 1000000000/' "$scene" >"$tmp/beams.yaml"
+expect_bad_input scene-lidar-beams scene --scene "$tmp/beams.yaml"
+grep -q "lidar.beams" "$tmp/err" && grep -q "100000" "$tmp/err" && ok || bad "beams: field or limit not named: $(cat "$tmp/err")"
+printf 'generator: {type: random, seed: 1, boxes: 1000000000}\n' >"$tmp/boxes.yaml"
+expect_bad_input generator-boxes scene --scene "$tmp/boxes.yaml"
+printf 'generator: {type: random, seed: 1, max_attempts: 1000000000}\n' >"$tmp/attempts.yaml"
+expect_bad_input generator-attempts scene --scene "$tmp/attempts.yaml"
+printf 'generator: {type: cave, seed: 1, smoothing_iterations: 1000000000}\n' >"$tmp/smooth.yaml"
+expect_bad_input cave-smoothing scene --scene "$tmp/smooth.yaml"
+printf 'generator: {type: random, seed: 1}\nrobot: {footprint: rectangle, length: 0.5, width: 4294967296}\n' >"$tmp/wide.yaml"
+expect_bad_input robot-width plan --scene "$tmp/wide.yaml"
+for hidden in '[1048576, 300]' '[100000, 100000]' '[16384, 16384]'; do
+  printf 'td3: {actor_hidden: %s}\nenv: {type: pendulum}\n' "$hidden" >"$tmp/wide_net.yaml"
+  expect_bad_input "actor-hidden $hidden" train --config "$tmp/wide_net.yaml" --out "$tmp/x"
+done
+printf 'td3: {buffer_size: 1000000000}\nenv: {type: pendulum}\n' >"$tmp/buffer.yaml"
+expect_bad_input buffer-size train --config "$tmp/buffer.yaml" --out "$tmp/x"
+cat >"$tmp/pool.yaml" <<YAML
+env:
+  type: navigation
+  scene_pool: 1000000000
+  stages: [{goal_min_distance: 1, goal_max_distance: 3, scenes: [{file: $src/data/scenes/random_01.yaml}]}]
+YAML
+expect_bad_input scene-pool train --config "$tmp/pool.yaml" --out "$tmp/x"
+sed 's/scene_pool: 1000000000/observation: {frames: 1000000}/' "$tmp/pool.yaml" >"$tmp/frames.yaml"
+expect_bad_input observation-frames train --config "$tmp/frames.yaml" --out "$tmp/x"
+expect_bad_input td3-bench-wide td3-bench --hidden 100000,100000
+expect_bad_input td3-bench-parameters td3-bench --hidden 16384,16384
+expect_bad_input plan-radius-huge plan --scene "$scene" --radius 1e300
+expect_bad_input plan-radius-1e6 plan --scene "$scene" --radius 1e6
+expect_bad_input plan-radius-20 plan --scene "$scene" --radius 20
+expect_bad_input navigate-margin navigate --scene "$scene" --margin 50
+if [ -f "$data/barn/grid_files/grid_0.npy" ]; then
+  expect_bad_input plan-bench-barn-radius plan-bench --barn "$data/barn" --worlds 0 --radius 100
+fi
+expect_bad_input sim-bench-beams-wrap sim-bench --beams 4294967656
+expect_bad_input sim-bench-beams-int sim-bench --beams 2147483648
+grep -q "100000" "$tmp/err" && ok || bad "--beams range not named: $(cat "$tmp/err")"
+expect_bad_input eval-episodes-wrap eval --policy "$src/data/policies/td3_local.safetensors" \
+  --config "$src/data/configs/td3_local.yaml" --episodes 4294967297
+expect_bad_input plan-time-limit plan --scene "$scene" --time-limit 9.3e9
+expect_bad_input plan-bench-time-limit plan-bench --movingai "$tmp/none.map" --time-limit 9.3e9
+expect_bad_input explore-time-limit-huge explore --scene "$scene" --time-limit 1e12
+printf 'type octile\nheight 2\nwidth 2\nmap\n..\n..\n' >"$tmp/two.map"
+printf 'version 1\n0\ttwo.map\t2\t2\t0\t0\t1\t1\tinf\n' >"$tmp/two.map.scen"
+expect_bad_input scen-inf-length plan-bench --movingai "$tmp/two.map"
+
+# --- output paths that are folders are refused before the work starts
+mkdir -p "$tmp/outdir"
+expect_bad_input train-out-dir train --config "$tmp/tiny.yaml" --out "$tmp/outdir"
+expect_bad_input train-checkpoint-dir train --config "$tmp/tiny.yaml" --out "$tmp/x" \
+  --checkpoint "$tmp/outdir"
+expect_bad_input train-log-dir train --config "$tmp/tiny.yaml" --out "$tmp/x" --log "$tmp/outdir"
+sed "s|log: tiny.csv|log: $tmp/outdir|" "$tmp/tiny.yaml" >"$tmp/logdir.yaml"
+expect_bad_input train-config-log-dir train --config "$tmp/logdir.yaml" --out "$tmp/x"
+expect_bad_input explore-out-dir explore --scene "$scene" --out "$tmp/outdir"
+expect_bad_input explore-png-dir explore --scene "$scene" --png "$tmp/outdir"
+expect_bad_input render-png-dir render --scene "$scene" --png "$tmp/outdir"
+expect_bad_input render-svg-dir render --scene "$scene" --svg "$tmp/outdir/"
+expect_bad_input plan-png-dir plan --scene "$scene" --png "$tmp/outdir"
+expect_bad_input plan-bench-db-dir plan-bench --movingai "$tmp/two.map" --db "$tmp/outdir"
+expect_bad_input plan-bench-log-dir plan-bench --movingai "$tmp/two.map" --log "$tmp/outdir"
+expect_bad_input navigate-png-dir navigate --scene "$scene" --png "$tmp/outdir"
+expect_bad_input navigate-trajectory-dir navigate --scene "$scene" --trajectory "$tmp/outdir"
+[ -e "$tmp/x" ] && bad "a refused train wrote a policy" || ok
+
+# --- one seed rule for every command: an integer in [0, 4294967295]
+for cmd in "render --scene $scene --png $tmp/seed.png" "sim-bench --steps 10 --scans 10" \
+    "plan --scene $scene" "plan-bench --movingai $tmp/two.map --scen $tmp/none.scen" \
+    "navigate --scene $scene --controller pure-pursuit" "explore --scene $scene" \
+    "train --env pendulum --steps 10" \
+    "eval --policy $tmp/tiny.safetensors --config $tmp/tiny.yaml --episodes 1"; do
+  read -r -a words <<<"$cmd"
+  expect_bad_input "${words[0]} --seed -1" "${words[@]}" --seed -1
+  expect_bad_input "${words[0]} --seed 2^32" "${words[@]}" --seed 4294967296
+done
+"$hn" render --scene "$scene" --png "$tmp/seed.png" --seed 4294967295 >/dev/null 2>"$tmp/err" &&
+  ok || bad "render --seed 4294967295: $(cat "$tmp/err")"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
