@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "hybridnav/learning/limits.hpp"
 #include "hybridnav/learning/policy.hpp"
 #include "hybridnav/learning/train_config.hpp"
 #include "hybridnav/world/atomic_file.hpp"
@@ -32,9 +33,6 @@ void requireAtLeast(std::int64_t value, std::int64_t lo, const char* field) {
 constexpr const char* kCsvHeader =
     "step,episode_return,success_rate,collision_rate,timeout_rate,mean_q,actor_loss,critic_loss,"
     "steps_per_s,eval_return,eval_success";
-
-constexpr int kMaxEnvs = 1024;
-constexpr int kMaxWorkers = 256;
 
 std::vector<std::string> csvRow(const TrainerStatus& s) {
   using detail::csvCell;
