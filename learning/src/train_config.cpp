@@ -16,6 +16,7 @@
 #include "hybridnav/learning/pendulum.hpp"
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/yaml_keys.hpp"
 
 namespace hybridnav::learning {
 
@@ -320,8 +321,10 @@ YAML::Node resolveEnvFile(const YAML::Node& env, const std::string& source,
     throw InputError(source + ": env.file must name a file in the config's folder, got '" +
                      env["file"].as<std::string>() + "'");
   YAML::Node loaded;
+  const std::string text = world::readFile(file);
+  world::requireUniqueYamlKeys(text, file.string());
   try {
-    loaded = YAML::Load(world::readFile(file));
+    loaded = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(file.string() + ": malformed YAML: " + e.what());
   }
@@ -336,6 +339,7 @@ YAML::Node resolveEnvFile(const YAML::Node& env, const std::string& source,
 TrainingConfig parseTrainingConfig(const std::string& yaml, const std::string& source,
                                    const std::filesystem::path& base_dir) {
   YAML::Node root;
+  world::requireUniqueYamlKeys(yaml, source);
   try {
     root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {

@@ -192,3 +192,12 @@ TEST(TrainConfig, JsonFormIsValidAndExact) {
   EXPECT_EQ(v.find("trainer")->find("steps")->integer(), 20'000);
   EXPECT_EQ(v.find("env")->asString(), "type: pendulum");
 }
+
+TEST(TrainConfig, ARepeatedKeyIsAnErrorNotASilentlyIgnoredValue) {
+  EXPECT_THROW(parseTrainingConfig("td3: {gamma: 0.9}\ntd3: {gamma: 0.5}\nenv: {type: pendulum}\n",
+                                   "dup.yaml", "."),
+               hybridnav::world::InputError);
+  EXPECT_THROW(parseTrainingConfig("trainer:\n  steps: 10\n  steps: 20\nenv: {type: pendulum}\n",
+                                   "dup.yaml", "."),
+               hybridnav::world::InputError);
+}

@@ -21,6 +21,7 @@
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
+#include "hybridnav/world/yaml_keys.hpp"
 
 namespace hybridnav::world {
 namespace {
@@ -78,8 +79,10 @@ double readThreshold(const YAML::Node& doc, const char* key, const std::string& 
 MapYaml parseMapYaml(const std::filesystem::path& yaml_path) {
   const std::string src = yaml_path.string();
   YAML::Node doc;
+  const std::string text = readFile(yaml_path);
+  requireUniqueYamlKeys(text, src);
   try {
-    doc = YAML::Load(readFile(yaml_path));
+    doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(src + ": invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " +
                      e.msg);

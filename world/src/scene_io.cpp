@@ -2,6 +2,8 @@
 // meet yaml-cpp.
 #include "hybridnav/world/scene_io.hpp"
 
+#include "hybridnav/world/yaml_keys.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
@@ -489,6 +491,7 @@ struct FieldWriter {
 };
 
 YAML::Node loadYaml(std::string_view text, const fs::path& origin) {
+  requireUniqueYamlKeys(text, origin.string());
   try {
     return YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
