@@ -38,3 +38,6 @@ if(HYBRIDNAV_DNNL_LIBRARY AND HYBRIDNAV_DNNL_INCLUDE_DIR AND OpenMP_CXX_FOUND
     INTERFACE_INCLUDE_DIRECTORIES "${HYBRIDNAV_DNNL_INCLUDE_DIR}"
     INTERFACE_LINK_LIBRARIES "${HYBRIDNAV_DNNL_LIBRARY};OpenMP::OpenMP_CXX")
 endif()
+
+# OpenMPI (libopenmpi-dev) for rollout workers on other ranks (train --workers mpi) when present.
+find_package(MPI COMPONENTS CXX QUIET)

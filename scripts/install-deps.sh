@@ -15,6 +15,7 @@ packages=(
   libcairo2-dev
   libsqlite3-dev
   libopenblas-dev libdnnl-dev
+  libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

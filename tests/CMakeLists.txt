@@ -38,5 +38,12 @@ if(TARGET hybridnav)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:hybridnav>
             ${PROJECT_SOURCE_DIR} ${HYBRIDNAV_SHARED_DATA})
   set_tests_properties(cli.end_to_end PROPERTIES LABELS cli TIMEOUT 300)
+  # Rollouts on MPI ranks give the same run as threads (when OpenMPI is built in).
+  if(HYBRIDNAV_WITH_MPI AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+    add_test(NAME cli.mpi_rollouts
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh $<TARGET_FILE:hybridnav>
+              ${MPIEXEC_EXECUTABLE})
+    set_tests_properties(cli.mpi_rollouts PROPERTIES LABELS cli TIMEOUT 300 RUN_SERIAL TRUE)
+  endif()
 endif()
 hybridnav_add_test_suite(learning LIBS hybridnav::learning)

@@ -14,6 +14,7 @@
 #include "hybridnav/learning/env_registry.hpp"
 #include "hybridnav/learning/evaluation.hpp"
 #include "hybridnav/learning/limits.hpp"
+#include "hybridnav/learning/mpi_rollouts.hpp"
 #include "hybridnav/learning/policy.hpp"
 #include "hybridnav/learning/ppo_trainer.hpp"
 #include "hybridnav/learning/td3_bench.hpp"
@@ -131,7 +132,8 @@ int runTrain(int argc, char** argv) {
       .option("workers",
               "threads that step the environment copies (trainer.envs) and compute the "
               "gradient chunks (td3.gradient_chunks); the result is the same for any number "
-              "(overrides trainer.workers)")
+              "(overrides trainer.workers). 'mpi': the copies on ranks 1..K-1 of "
+              "mpirun -n K, the learner on rank 0 (the same result as threads)")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
@@ -178,7 +180,8 @@ int runTrain(int argc, char** argv) {
   if (args.has("steps")) config.trainer.steps = args.getInt("steps", 1, learning::kMaxTrainSteps);
   if (args.has("seed")) config.trainer.seed = args.getSeed("seed");
   if (args.has("log")) config.trainer.log = args.get("log");
-  if (args.has("workers"))
+  const bool mpi = args.get("workers") == "mpi";
+  if (args.has("workers") && !mpi)
     config.trainer.workers = static_cast<int>(args.getInt("workers", 1, learning::kMaxWorkers));
   if (args.has("checkpoint")) {
     config.trainer.checkpoint = args.get("checkpoint");
@@ -188,7 +191,25 @@ int runTrain(int argc, char** argv) {
   requireConfigOutput(config.trainer.checkpoint, "trainer.checkpoint", config.source);
   requireConfigOutput(config.trainer.log, "trainer.log", config.source);
 
-  const std::unique_ptr<learning::TrainingRun> trainer = learning::makeTrainingRun(config);
+  std::optional<learning::MpiSession> session;
+  std::unique_ptr<learning::Rollouts> rollouts;
+  if (mpi) {
+    if (config.algorithm == learning::Algorithm::Appo)
+      throw UsageError("--workers mpi: asynchronous PPO runs its workers on threads");
+    session.emplace(nullptr, nullptr);
+    if (session->size() < 2)
+      throw UsageError("--workers mpi needs mpirun -n K with K >= 2 (rollouts on ranks 1..K-1)");
+    if (session->rank() > 0) {  // a rollout rank: serve rank 0 until it is done
+      learning::EnvironmentHandle env = learning::makeEnvironment(config.env_yaml, config.base_dir);
+      learning::serveMpiRollouts(config.trainer.envs, env.make_train);
+      return 0;
+    }
+    const learning::EnvironmentDims dims = learning::environmentDims(config.env_yaml);
+    rollouts =
+        std::make_unique<learning::MpiRollouts>(config.trainer.envs, dims.observation, dims.action);
+  }
+  const std::unique_ptr<learning::TrainingRun> trainer =
+      learning::makeTrainingRun(config, std::move(rollouts));
   if (args.has("init")) trainer->init(args.get("init"));
   if (args.has("resume")) trainer->resume(args.get("resume"));
   TrainProgress progress;
