@@ -1,6 +1,6 @@
 file(GLOB HYBRIDNAV_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 hybridnav_add_module(bench
   SOURCES ${HYBRIDNAV_BENCH_SOURCES}
-  PUBLIC_DEPS hybridnav::world hybridnav::planning
+  PUBLIC_DEPS hybridnav::world hybridnav::planning hybridnav::learning
   PRIVATE_DEPS PkgConfig::CAIRO SQLite::SQLite3)
 target_compile_definitions(hybridnav_bench PRIVATE HYBRIDNAV_VERSION="${PROJECT_VERSION}")

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "controllers.hpp"
+#include "hybridnav/bench/navigation_method.hpp"
 #include "hybridnav/bench/navigation_runs.hpp"
 #include "hybridnav/planning/explorer.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
@@ -17,10 +17,10 @@ namespace hybridnav::cli {
 int runExplore(int argc, char** argv) {
   Args args;
   args.option("scene", "scene YAML (its map is the truth the robot discovers)")
-      .option("controller", "local controller: " + controllerNames(), "td3")
+      .option("controller", "local controller: " + joinedControllerNames(), "td3")
       .option("policy",
               std::string("trained policy (safetensors) for the td3 controllers (default ") +
-                  kShippedPolicy + ")")
+                  bench::kShippedPolicy + ")")
       .option("planner", "global planner on the belief (unknown space free)", "thetastar")
       .option("corruption", "sensor corruption spec, e.g. sectors:fraction=25%,k=2")
       .option("time-limit", "simulated seconds (default: the scene's time_limit)")
@@ -46,8 +46,13 @@ int runExplore(int argc, char** argv) {
   const std::uint64_t seed = args.getSeed("seed");
   world::Scene scene = world::loadScene(args.require("scene"));
   if (has_time_limit) scene.time_limit = time_limit;
-  ControllerFactory make_controller(args.get("controller"), args.get("policy"));
-  if (!make_controller.usesGlobalPlan())
+  bench::MethodSpec method;
+  method.controller = args.get("controller");
+  method.policy = args.get("policy");
+  method.corruption = args.get("corruption");
+  method.planner = args.get("planner");
+  bench::ControllerChoice choice = bench::makeController(method, scene);
+  if (!choice.uses_global_plan)
     throw UsageError("--controller " + world::quote(args.get("controller")) +
                      " ignores the global plan; exploration needs one");
   world::SimulatorConfig sim_config;
@@ -58,10 +63,10 @@ int runExplore(int argc, char** argv) {
   options.unknown_is_free = true;
   options.seed = static_cast<std::uint32_t>(seed);
   auto planner = planning::makePlanner(args.get("planner"), scene.grid, options);
-  auto controller = make_controller.make(scene);
   planning::ExplorationConfig config;
-  config.navigator.waypoints = make_controller.waypoints();
-  const planning::ExplorationResult r = planning::explore(*planner, *controller, sim, config, seed);
+  config.navigator.waypoints = choice.waypoints;
+  const planning::ExplorationResult r =
+      planning::explore(*planner, *choice.controller, sim, config, seed);
   const world::TrajectoryScore score = world::scoreTrajectory(scene, r.navigation.trajectory);
   if (args.has("out")) r.map->save(args.get("out"));
   if (args.has("png")) {

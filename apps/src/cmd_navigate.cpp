@@ -7,7 +7,7 @@
 #include <variant>
 
 #include "commands.hpp"
-#include "controllers.hpp"
+#include "hybridnav/bench/navigation_method.hpp"
 #include "hybridnav/bench/navigation_runs.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/world/barn.hpp"
@@ -23,11 +23,7 @@ namespace {
 
 using world::Scene;
 
-/// The scenes of a navigate call: one entry per run.
-struct RunScene {
-  Scene scene;
-  std::uint64_t sim_seed = 0;
-};
+using RunScene = bench::NavigationScene;
 
 /// Every run of a navigate call holds its scene from the start: bounded before any is loaded.
 void requireRunCount(std::size_t scenes, long runs) {
@@ -126,10 +122,15 @@ int runNavigate(int argc, char** argv) {
   args.option("scene", "scene YAML")
       .option("barn", "BARN dataset folder (instead of --scene)")
       .option("worlds", "BARN worlds: test (index % 6 == 0), train, all, or N,M,A-B", "test")
-      .option("controller", "local controller: " + controllerNames(), "td3")
+      .option("controller", "local controller: " + joinedControllerNames(), "td3")
       .option("policy",
               std::string("trained policy (safetensors) for the td3 controllers (default ") +
-                  kShippedPolicy + ")")
+                  bench::kShippedPolicy + ")")
+      .option("robot",
+              "robot profile: disc (0.25 m, 0.5 m/s) or jackal (the BARN kit's; its LiDAR "
+              "too); default: the scene's own robot")
+      .flag("safety-filter",
+            "check each command's arc against the scan and send the nearest safe one instead")
       .option("planner", "global planner (hybridnav plan-bench --help lists them)", "thetastar")
       .option("map", "known (the scene's map) or unknown (built from the LiDAR while driving)",
               "known")
@@ -170,43 +171,38 @@ int runNavigate(int argc, char** argv) {
     switch_radius = args.getPositive("switch-radius", kMaxWaypointSpacing);
   const std::vector<RunScene> scenes = runScenes(args, runs, seed);
 
-  ControllerFactory make_controller(args.get("controller"), args.get("policy"));
-  planning::WaypointConfig waypoints = make_controller.waypoints();
-  if (spacing) waypoints.spacing = *spacing;
-  if (switch_radius) waypoints.switch_radius = *switch_radius;
-  std::vector<bench::RunRow> rows;
-  Progress progress("navigate", static_cast<long>(scenes.size()), "runs");
-  for (std::size_t k = 0; k < scenes.size(); ++k) {
-    const Scene& scene = scenes[k].scene;
-    world::SimulatorConfig sim_config;
-    sim_config.collision_mode = world::CollisionMode::StopAndCount;
-    sim_config.corruption = args.get("corruption");
-    world::Simulator sim(scene, sim_config);
-    planning::PlannerOptions options;
-    options.unknown_is_free = map_mode == "unknown";
-    options.seed = static_cast<std::uint32_t>(scenes[k].sim_seed);
-    auto planner = planning::makePlanner(args.get("planner"), scene.grid, options);
-    auto controller = make_controller.make(scene);
-    planning::NavigatorConfig nav_config;
-    nav_config.map_mode =
-        map_mode == "known" ? planning::MapMode::Known : planning::MapMode::Unknown;
-    nav_config.use_global_plan = make_controller.usesGlobalPlan();
-    nav_config.waypoints = waypoints;
-    nav_config.clearance_margin = margin;
-    nav_config.fill_dead_beams = !args.has("raw-scan");
-    planning::Navigator navigator(*planner, *controller, nav_config);
-    const planning::NavigationResult result = navigator.run(sim, scenes[k].sim_seed);
-    rows.push_back(
-        bench::scoreRun(static_cast<int>(k), scene, result, bench::referenceLength(scene)));
-    if (k == 0 && args.has("png")) {
-      bench::SceneCanvas canvas(scene);
-      bench::drawRun(canvas, scene, result, rows.back());
-      canvas.writePng(args.get("png"));
-    }
-    if (k == 0 && args.has("trajectory"))
-      world::saveTrajectoryCsv(args.get("trajectory"), result.trajectory, result.twists);
-    if (scenes.size() > 1) progress.update(static_cast<long>(k + 1));
+  bench::MethodSpec method;
+  method.planner = args.get("planner");
+  method.controller = args.get("controller");
+  method.policy = args.get("policy");
+  method.corruption = args.get("corruption");
+  method.map = map_mode == "known" ? planning::MapMode::Known : planning::MapMode::Unknown;
+  method.fill_dead_beams = !args.has("raw-scan");
+  method.margin = margin;
+  method.safety_filter = args.has("safety-filter");
+  method.robot = args.get("robot");
+  if (spacing || switch_radius) {
+    planning::WaypointConfig w =
+        bench::makeController(method, bench::prepareScene(scenes.front().scene, method)).waypoints;
+    if (spacing) w.spacing = *spacing;
+    if (switch_radius) w.switch_radius = *switch_radius;
+    method.waypoints = w;
   }
+  method.validate();
+  Progress progress("navigate", static_cast<long>(scenes.size()), "runs");
+  const std::vector<bench::RunRow> rows = bench::runNavigation(
+      scenes, method,
+      [&](std::size_t k, const Scene& scene, const planning::NavigationResult& result,
+          const bench::RunRow& row) {
+        if (k == 0 && args.has("png")) {
+          bench::SceneCanvas canvas(scene);
+          bench::drawRun(canvas, scene, result, row);
+          canvas.writePng(args.get("png"));
+        }
+        if (k == 0 && args.has("trajectory"))
+          world::saveTrajectoryCsv(args.get("trajectory"), result.trajectory, result.twists);
+        if (scenes.size() > 1) progress.update(static_cast<long>(k + 1));
+      });
   if (scenes.size() > 1) progress.finish();
   const bench::RunSummary summary = bench::summarize(rows);
   if (args.has("json")) {
@@ -218,6 +214,8 @@ int runNavigate(int argc, char** argv) {
                      .set("map", map_mode)
                      .set("corruption", args.get("corruption"))
                      .set("raw_scan", args.has("raw-scan"))
+                     .set("robot", method.robot.empty() ? Json() : Json(method.robot))
+                     .set("safety_filter", method.safety_filter)
                      .set("runs", list)
                      .set("summary", summaryJson(summary))
                      .dump()

@@ -1,6 +1,14 @@
 #include "commands.hpp"
 
+#include "hybridnav/bench/navigation_method.hpp"
+
 namespace hybridnav::cli {
+
+std::string joinedControllerNames() {
+  std::string list;
+  for (const std::string& n : bench::controllerNames()) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
 
 std::vector<Command> allCommands() {
   return {
@@ -14,7 +22,7 @@ std::vector<Command> allCommands() {
       {"navigate", "plan, track with a local controller, score what was driven", runNavigate},
       {"score", "score any trajectory CSV against a scene with FCL", runScore},
       {"explore", "map an unknown scene from frontier to frontier, write the OctoMap", runExplore},
-      {"train", "train a TD3 policy (config file or built-in pendulum), checkpoints, resume",
+      {"train", "train a TD3 or PPO policy (config file or built-in pendulum), checkpoints, resume",
        runTrain},
       {"eval", "evaluate a policy file on a config's environment (held-out seeds)", runEval},
       {"td3-bench", "TD3 gradient updates per second at given network sizes", runTd3Bench},

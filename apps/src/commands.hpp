@@ -1,5 +1,6 @@
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "cli.hpp"
@@ -8,6 +9,9 @@ namespace hybridnav::cli {
 
 /// \brief Every subcommand of `hybridnav`, in the order `--help` lists them.
 std::vector<Command> allCommands();
+
+/// \brief The registered local controllers, comma separated (for --help).
+std::string joinedControllerNames();
 
 int runScene(int argc, char** argv);
 int runRender(int argc, char** argv);

@@ -1,0 +1,81 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hybridnav/bench/navigation_runs.hpp"
+#include "hybridnav/planning/local_controller.hpp"
+#include "hybridnav/planning/navigator.hpp"
+#include "hybridnav/world/scene.hpp"
+
+namespace hybridnav::bench {
+
+/// \brief The policy the learned controllers use when a method names none: the clean-trained
+/// one of the shipped pair (the navigator fills dead beams from its map, so damage reaches
+/// it only with fill_dead_beams off).
+inline constexpr const char* kShippedPolicy = "data/policies/td3_clean.safetensors";
+
+/// \brief A navigation method as a value: global planner, local controller (with its policy),
+/// sensor damage, map mode, dead-beam repair, waypoint rule, safety filter and robot.
+struct MethodSpec {
+  std::string planner = "thetastar";  ///< a name of the planner registry
+  std::string controller = "td3";     ///< a name of controllerNames()
+  std::filesystem::path policy;       ///< learned controllers; empty: kShippedPolicy
+  std::string corruption;             ///< sensor damage spec; "" clean
+  planning::MapMode map = planning::MapMode::Known;
+  bool fill_dead_beams = true;  ///< dead beams filled from the map before control
+  std::optional<planning::WaypointConfig> waypoints;  ///< default: the controller's own
+  double margin = 0.15;                               ///< planned paths keep radius + this free (m)
+  bool safety_filter = false;  ///< planning::SafetyFilter around the controller
+  std::string robot;           ///< a robot profile; "" keeps the scene's robot
+  /// \brief Throws InputError naming the field on an unknown name or a bad value.
+  void validate() const;
+};
+
+/// \brief A controller with what a method needs to know about it.
+struct ControllerChoice {
+  std::unique_ptr<planning::LocalController> controller;
+  planning::WaypointConfig waypoints{0.5, 0.4};  ///< the handoff it was made for
+  bool uses_global_plan = true;                  ///< false: end-to-end, straight at the goal
+};
+
+/// \brief Makes a controller of `spec.controller` for `scene` (whose robot and LiDAR it may
+/// read); InputError when the scene does not fit it (e.g. a policy trained for another LiDAR).
+using ControllerFactory =
+    std::function<ControllerChoice(const world::Scene& scene, const MethodSpec& spec)>;
+
+/// \brief Adds a controller under `name` (or replaces one), so that navigate, the studies and
+/// library users reach it by name like a built-in one.
+void registerController(const std::string& name, ControllerFactory factory);
+/// \brief Registered names: td3 (a trained policy tracking the waypoints), e2e-td3 (the same
+/// driving straight at the goal), pure-pursuit, dwa, then the added ones.
+std::vector<std::string> controllerNames();
+/// \brief The controller of spec for the scene, inside a SafetyFilter when spec asks for one.
+ControllerChoice makeController(const MethodSpec& spec, const world::Scene& scene);
+
+/// \brief One scene of a set of runs and the seed of its run.
+struct NavigationScene {
+  world::Scene scene;
+  std::uint64_t seed = 0;
+};
+
+/// \brief What one run produced, for callers that draw or save it.
+using RunObserver =
+    std::function<void(std::size_t index, const world::Scene& scene,
+                       const planning::NavigationResult& result, const RunRow& row)>;
+
+/// \brief The scene as the method drives it (the robot profile applied).
+world::Scene prepareScene(world::Scene scene, const MethodSpec& spec);
+
+/// \brief Drives every scene with the method (plan on the robot's map, track the waypoints,
+/// score what it drove with FCL) and returns the scored rows in scene order; `observer` sees
+/// each run as it ends.
+std::vector<RunRow> runNavigation(const std::vector<NavigationScene>& scenes,
+                                  const MethodSpec& spec, const RunObserver& observer = {});
+
+}  // namespace hybridnav::bench

@@ -1,0 +1,153 @@
+// The composition layer: methods as values, the controller registry, runs over scenes.
+#include "hybridnav/bench/navigation_method.hpp"
+
+#include <map>
+#include <mutex>
+
+#include "hybridnav/learning/observation.hpp"
+#include "hybridnav/learning/policy.hpp"
+#include "hybridnav/learning/td3_controller.hpp"
+#include "hybridnav/planning/limits.hpp"
+#include "hybridnav/planning/planner_registry.hpp"
+#include "hybridnav/planning/safety_filter.hpp"
+#include "hybridnav/world/corruption.hpp"
+#include "hybridnav/world/error.hpp"
+#include "hybridnav/world/robot_profile.hpp"
+
+namespace hybridnav::bench {
+namespace {
+
+using world::InputError;
+
+/// A learned policy behind the controller contract; the policy file is read per call (cheap
+/// next to a run) so that factories stay stateless.
+ControllerChoice learned(const world::Scene& scene, const MethodSpec& spec, bool end_to_end) {
+  const std::filesystem::path path = spec.policy.empty() ? kShippedPolicy : spec.policy;
+  const learning::LoadedPolicy policy = learning::loadPolicy(path);
+  const learning::NavSpec nav = learning::NavSpec::fromJson(policy.spec_json);
+  nav.requireSensor(scene.lidar);
+  ControllerChoice c;
+  c.controller =
+      std::make_unique<learning::Td3Controller>(policy.actor, nav, end_to_end ? "e2e-td3" : "td3");
+  c.waypoints = {1.5, 0.6};  // a policy tracks local goals 1-4 m away
+  c.uses_global_plan = !end_to_end;
+  return c;
+}
+
+struct Registry {
+  std::mutex mutex;
+  std::vector<std::pair<std::string, ControllerFactory>> entries;
+  Registry() {
+    entries.emplace_back(
+        "td3", [](const world::Scene& s, const MethodSpec& m) { return learned(s, m, false); });
+    entries.emplace_back(
+        "e2e-td3", [](const world::Scene& s, const MethodSpec& m) { return learned(s, m, true); });
+    entries.emplace_back("pure-pursuit", [](const world::Scene& s, const MethodSpec&) {
+      planning::PurePursuitConfig c;
+      c.v_max = s.robot.limits.v_max;
+      c.w_max = s.robot.limits.w_max;
+      return ControllerChoice{std::make_unique<planning::PurePursuit>(c), {0.5, 0.4}, true};
+    });
+    entries.emplace_back("dwa", [](const world::Scene& s, const MethodSpec&) {
+      planning::DwaConfig c;
+      c.limits = s.robot.limits;
+      c.robot_radius = s.robot.footprint.boundingRadius();
+      return ControllerChoice{std::make_unique<planning::Dwa>(c), {0.5, 0.4}, true};
+    });
+  }
+};
+
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+ControllerFactory factoryOf(const std::string& name) {
+  Registry& r = registry();
+  std::lock_guard lock(r.mutex);
+  for (const auto& [n, f] : r.entries)
+    if (n == name) return f;
+  return {};
+}
+
+}  // namespace
+
+void registerController(const std::string& name, ControllerFactory factory) {
+  if (name.empty() || !factory) throw InputError("registerController: a name and a factory");
+  Registry& r = registry();
+  std::lock_guard lock(r.mutex);
+  for (auto& [n, f] : r.entries)
+    if (n == name) {
+      f = std::move(factory);
+      return;
+    }
+  r.entries.emplace_back(name, std::move(factory));
+}
+
+std::vector<std::string> controllerNames() {
+  Registry& r = registry();
+  std::lock_guard lock(r.mutex);
+  std::vector<std::string> names;
+  for (const auto& entry : r.entries) names.push_back(entry.first);
+  return names;
+}
+
+void MethodSpec::validate() const {
+  if (!factoryOf(controller)) {
+    std::string list;
+    for (const auto& n : controllerNames()) list += (list.empty() ? "" : ", ") + n;
+    throw InputError("controller: unknown " + world::quote(controller) + " (valid: " + list + ")");
+  }
+  if (!robot.empty()) world::robotProfile(robot);  // throws listing the profiles
+  if (!corruption.empty()) world::Corruption::parse(corruption);
+  if (!(margin >= 0.0 && margin <= planning::kMaxClearanceMargin))
+    throw InputError("margin must be in [0, " + std::to_string(planning::kMaxClearanceMargin) +
+                     "] m, got " + std::to_string(margin));
+  if (waypoints) waypoints->validate();
+}
+
+ControllerChoice makeController(const MethodSpec& spec, const world::Scene& scene) {
+  spec.validate();
+  ControllerChoice c = factoryOf(spec.controller)(scene, spec);
+  if (spec.waypoints) c.waypoints = *spec.waypoints;
+  if (spec.safety_filter)
+    c.controller = std::make_unique<planning::SafetyFilter>(std::move(c.controller), scene.robot);
+  return c;
+}
+
+world::Scene prepareScene(world::Scene scene, const MethodSpec& spec) {
+  if (!spec.robot.empty())
+    scene = world::withRobot(std::move(scene), world::robotProfile(spec.robot));
+  return scene;
+}
+
+std::vector<RunRow> runNavigation(const std::vector<NavigationScene>& scenes,
+                                  const MethodSpec& spec, const RunObserver& observer) {
+  spec.validate();
+  std::vector<RunRow> rows;
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    const world::Scene scene = prepareScene(scenes[k].scene, spec);
+    world::SimulatorConfig sim_config;
+    sim_config.collision_mode = world::CollisionMode::StopAndCount;
+    sim_config.corruption = spec.corruption;
+    world::Simulator sim(scene, sim_config);
+    planning::PlannerOptions options;
+    options.unknown_is_free = spec.map == planning::MapMode::Unknown;
+    options.seed = static_cast<std::uint32_t>(scenes[k].seed);
+    auto planner = planning::makePlanner(spec.planner, scene.grid, options);
+    ControllerChoice choice = makeController(spec, scene);
+    planning::NavigatorConfig nav;
+    nav.map_mode = spec.map;
+    nav.use_global_plan = choice.uses_global_plan;
+    nav.waypoints = choice.waypoints;
+    nav.clearance_margin = spec.margin;
+    nav.fill_dead_beams = spec.fill_dead_beams;
+    planning::Navigator navigator(*planner, *choice.controller, nav);
+    const planning::NavigationResult result = navigator.run(sim, scenes[k].seed);
+    rows.push_back(scoreRun(static_cast<int>(k), scene, result, referenceLength(scene)));
+    if (observer) observer(k, scene, result, rows.back());
+  }
+  return rows;
+}
+
+}  // namespace hybridnav::bench

@@ -1,0 +1,89 @@
+// The composition layer: MethodSpec validation, the controller registry, and runs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "hybridnav/bench/navigation_method.hpp"
+#include "hybridnav/planning/safety_filter.hpp"
+#include "hybridnav/world/error.hpp"
+#include "test_support.hpp"
+
+using namespace hybridnav;
+using bench::MethodSpec;
+
+namespace {
+
+/// An open 8 x 8 m room, start and goal 5 m apart.
+world::Scene room() {
+  world::Scene s;
+  s.name = "room";
+  s.grid = test::walledGrid(160, 160, 0.05);
+  s.start = {1.5, 4.0, 0.0};
+  s.goal = {6.5, 4.0, 0.0};
+  s.time_limit = 60.0;
+  return s;
+}
+
+/// A controller from outside the library: drives straight at 0.4 m/s.
+class Straight final : public planning::LocalController {
+ public:
+  world::Twist command(const planning::Observation& o) override {
+    const world::Vec2 local = o.pose.inverseTransform(o.waypoint.position());
+    return {0.4, std::clamp(2.0 * std::atan2(local.y, local.x), -1.0, 1.0)};
+  }
+  std::string name() const override { return "straight"; }
+};
+
+}  // namespace
+
+TEST(MethodSpec, ValidateNamesTheBadField) {
+  MethodSpec m;
+  m.controller = "teleport";
+  try {
+    m.validate();
+    FAIL() << "no error";
+  } catch (const world::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("controller: unknown 'teleport'"), std::string::npos);
+  }
+  m.controller = "dwa";
+  m.robot = "husky";
+  EXPECT_THROW(m.validate(), world::InputError);
+  m.robot = "jackal";
+  m.corruption = "sectors:k=banana";
+  EXPECT_THROW(m.validate(), world::InputError);
+  m.corruption = "";
+  m.margin = -1.0;
+  EXPECT_THROW(m.validate(), world::InputError);
+  m.margin = 0.1;
+  EXPECT_NO_THROW(m.validate());
+}
+
+TEST(ControllerRegistry, AnOutsideControllerRunsLikeABuiltInOne) {
+  bench::registerController("straight", [](const world::Scene&, const MethodSpec&) {
+    return bench::ControllerChoice{std::make_unique<Straight>(), {0.5, 0.4}, true};
+  });
+  const auto names = bench::controllerNames();
+  EXPECT_NE(std::find(names.begin(), names.end(), "straight"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "dwa"), names.end());
+  MethodSpec m;
+  m.controller = "straight";
+  const std::vector<bench::RunRow> rows = bench::runNavigation({{room(), 1}}, m);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_TRUE(rows[0].score.success);
+  EXPECT_NEAR(rows[0].score.distance, 5.0, 0.5);
+}
+
+TEST(ControllerRegistry, TheSafetyFilterAndTheRobotProfileComeFromTheSpec) {
+  MethodSpec m;
+  m.controller = "dwa";
+  m.safety_filter = true;
+  m.robot = "jackal";
+  const world::Scene scene = bench::prepareScene(room(), m);
+  EXPECT_EQ(scene.robot.footprint.kind, world::Footprint::Kind::Rectangle);
+  EXPECT_EQ(scene.lidar.beams, 720);
+  bench::ControllerChoice c = bench::makeController(m, scene);
+  EXPECT_EQ(c.controller->name(), "dwa+safety");
+  EXPECT_NE(dynamic_cast<planning::SafetyFilter*>(c.controller.get()), nullptr);
+  const std::vector<bench::RunRow> rows = bench::runNavigation({{room(), 3}}, m);
+  EXPECT_TRUE(rows.at(0).score.success);
+}
