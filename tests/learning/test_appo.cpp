@@ -86,16 +86,19 @@ TEST(RolloutQueue, CloseWakesAWaitingLearnerAndRefusesLaterPushes) {
 }
 
 TEST(AppoTrainer, FourWorkersLearnThePendulumAndShutDownAtTheEnd) {
-  AppoTrainer t(appoConfig(40'960, 4, 2));
+  // 80 segments of 1024 steps; in 8 runs of this test: -197 to -349 over 10 episodes, where
+  // an untrained policy scores about -1200 (the workers run free: not bit-exact).
+  TrainingConfig c = appoConfig(81'920, 4, 2);
+  c.trainer.eval_episodes = 10;
+  AppoTrainer t(c);
   const TrainerResult r = t.run();
-  EXPECT_GE(r.steps, 40'960);
+  EXPECT_GE(r.steps, 81'920);
   EXPECT_GT(t.version(), 0);
-  EXPECT_GT(r.final_eval.mean_return, -1000.0);  // an untrained policy scores about -1200
+  EXPECT_GT(r.final_eval.mean_return, -700.0);
   // run() returned: every worker thread has been joined (a second run continues cleanly).
-  TrainingConfig more = appoConfig(49'152, 4, 2);
-  AppoTrainer u(more);
+  AppoTrainer u(appoConfig(8'192, 4, 2));
   u.run();
-  EXPECT_GE(u.step(), 49'152);
+  EXPECT_GE(u.step(), 8'192);
 }
 
 TEST(AppoTrainer, AWorkersErrorReachesTheLearnerAndStopsTheOthers) {
