@@ -30,7 +30,7 @@ add_test(NAME install.find_package_consumer
 set_tests_properties(install.find_package_consumer PROPERTIES LABELS install TIMEOUT 300)
 hybridnav_add_test_suite(mapping LIBS hybridnav::mapping)
 hybridnav_add_test_suite(planning LIBS hybridnav::planning)
-hybridnav_add_test_suite(bench LIBS hybridnav::bench SQLite::SQLite3)
+hybridnav_add_test_suite(bench LIBS hybridnav::bench SQLite::SQLite3 PkgConfig::CAIRO)
 
 # The command line end to end: real runs and bad input (exit code 2, one line on stderr).
 if(TARGET hybridnav)

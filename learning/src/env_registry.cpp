@@ -13,6 +13,7 @@
 #include "hybridnav/world/corruption.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/limits.hpp"
+#include "hybridnav/world/robot_profile.hpp"
 
 namespace hybridnav::learning {
 namespace {
@@ -173,7 +174,7 @@ void readObservation(const YAML::Node& env, NavSpec& spec) {
 NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) {
   requireKeys(env, "env",
               {"type", "observation", "action", "reward", "goals", "max_steps", "scene_pool",
-               "scene_seed", "corruption", "curriculum", "stages", "unseen_obstacles"});
+               "scene_seed", "corruption", "curriculum", "stages", "unseen_obstacles", "robot"});
   NavEnvConfig c;
   readObservation(env, c.spec);
   if (const YAML::Node a = env["action"]) {
@@ -258,6 +259,15 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
       for (auto& scene : sceneEntry(scenes[j], base, where + ".scenes[" + std::to_string(j) + "]"))
         s.scenes.push_back(std::move(scene));
     c.stages.push_back(std::move(s));
+  }
+  // env.robot: every scene is driven by that profile's robot with its LiDAR.
+  if (const YAML::Node r = env["robot"]) {
+    std::string name;
+    read(env, "robot", name, "env");
+    const world::RobotProfile& profile = world::robotProfile(name);
+    for (CurriculumStage& stage : c.stages)
+      for (world::LoadedScene& scene : stage.scenes)
+        scene.scene = world::withRobot(std::move(scene.scene), profile);
   }
   // The policy's sensor is the first scene's; every other scene must match it.
   const world::LidarSpec& lidar = c.stages.front().scenes.front().scene.lidar;

@@ -250,10 +250,9 @@ Eigen::VectorXf NavEnv::reset(std::uint64_t seed) {
   if (config_.unseen.count > 0) placeUnseenObstacles(*draw, rng);
   Pooled& p = *draw->pool;
   current_ = &p;
-  waypoints_ =
-      planning::WaypointHandoff(draw->path, {draw->spacing, config_.waypoint_switch_radius})
-          .waypoints();
-  waypoint_ = waypoints_.size() > 1 ? 1 : 0;
+  handoff_ = planning::WaypointHandoff(draw->path, {draw->spacing, config_.waypoint_switch_radius});
+  waypoints_ = handoff_.waypoints();
+  waypoint_ = handoff_.currentIndex();
   corrupted_ = !config_.corruptions.empty() && rng.bernoulli(config_.corruption_probability);
   p.sim->setCorruption(corrupted_
                            ? world::Corruption::parse(
@@ -285,11 +284,7 @@ StepResult NavEnv::step(const Eigen::Ref<const Eigen::VectorXf>& action) {
   const world::Twist cmd = config_.spec.toTwist(action[0], action[1]);
   const world::StepResult& st = current_->sim->step(cmd);
   ++steps_;
-  // Advance past waypoints within the switch radius (the goal is the last one).
-  while (waypoint_ + 1 < waypoints_.size() &&
-         world::distance(st.pose.position(), waypoints_[waypoint_].position()) <
-             config_.waypoint_switch_radius)
-    ++waypoint_;
+  waypoint_ = handoff_.update(st.pose);  // the navigator's rule: project onto the path
   const double d = remainingDistance();
   const Pose2D& target = waypoints_[waypoint_];
   const world::Vec2 local = st.pose.inverseTransform(target.position());

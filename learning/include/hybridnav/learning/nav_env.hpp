@@ -9,6 +9,7 @@
 #include "hybridnav/learning/environment.hpp"
 #include "hybridnav/learning/observation.hpp"
 #include "hybridnav/mapping/scan_repair.hpp"
+#include "hybridnav/planning/waypoint_handoff.hpp"
 #include "hybridnav/world/random.hpp"
 #include "hybridnav/world/scene.hpp"
 #include "hybridnav/world/scene_io.hpp"
@@ -181,6 +182,7 @@ class NavEnv final : public Environment {
   std::vector<std::uint8_t> recent_;  // outcomes of the last episodes in the stage
   Pooled* current_ = nullptr;
   ObservationBuilder builder_;
+  planning::WaypointHandoff handoff_;  // the same rule as planning::Navigator
   std::vector<world::Pose2D> waypoints_;
   std::size_t waypoint_ = 0;
   Eigen::Vector2f last_action_ = Eigen::Vector2f::Zero();
