@@ -41,3 +41,6 @@ endif()
 
 # OpenMPI (libopenmpi-dev) for rollout workers on other ranks (train --workers mpi) when present.
 find_package(MPI COMPONENTS CXX QUIET)
+
+# nlohmann-json for the command line's JSON output.
+find_package(nlohmann_json 3 QUIET)

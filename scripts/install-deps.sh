@@ -16,6 +16,7 @@ packages=(
   libsqlite3-dev
   libopenblas-dev libdnnl-dev
   libopenmpi-dev openmpi-bin
+  nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -83,6 +83,11 @@ class Progress {
  public:
   Progress(std::string what, long total, std::string unit);
   void update(long done);
+  /// \brief The same when the total is known only once the work has started.
+  void update(long done, long total) {
+    total_ = total;
+    update(done);
+  }
   void finish();
 
  private:

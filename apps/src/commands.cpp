@@ -26,6 +26,7 @@ std::vector<Command> allCommands() {
        runTrain},
       {"eval", "evaluate a policy file on a config's environment (held-out seeds)", runEval},
       {"td3-bench", "TD3 gradient updates per second at given network sizes", runTd3Bench},
+      {"study", "the papers' experiments, one command each with a table (and a picture)", runStudy},
   };
 }
 

@@ -1,0 +1,126 @@
+// `hybridnav study NAME`: the experiments of the papers behind hybridnav, one command each.
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+#include "hybridnav/bench/studies.hpp"
+#include "hybridnav/world/error.hpp"
+#include "table.hpp"
+
+namespace hybridnav::cli {
+namespace {
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::vector<int> percentList(const std::string& s) {
+  std::vector<int> out;
+  for (const std::string& item : splitList(s)) {
+    std::size_t used = 0;
+    int v = -1;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || v < 0 || v > 90)
+      throw UsageError("--fractions: " + world::quote(item) + " is not a percentage in [0, 90]");
+    out.push_back(v);
+  }
+  if (out.empty()) throw UsageError("--fractions needs at least one percentage");
+  return out;
+}
+
+nlohmann::json lineJson(const bench::RobustnessLine& l) {
+  return {{"scenes", l.scenes},
+          {"controller", l.controller},
+          {"repaired", l.repaired},
+          {"success", l.success},
+          {"collisions_per_run", l.collisions_per_run}};
+}
+
+int runRobustness(int argc, char** argv) {
+  Args args;
+  args.option("clean", "policy trained without damage", "data/policies/td3_clean.safetensors")
+      .option("damaged", "policy trained with damage", "data/policies/td3_local.safetensors")
+      .option("static", "Scene 1: static scene files, comma separated",
+              "data/scenes/office_01.yaml,data/scenes/warehouse_01.yaml,data/scenes/maze_01.yaml")
+      .option("dynamic", "Scene 2: scenes with pedestrians, comma separated",
+              "data/scenes/crowd_01.yaml,data/scenes/crowd_02.yaml,data/scenes/crowd_03.yaml")
+      .option("fractions", "dead fractions of the field of view (%), comma separated", "0,10,25,40")
+      .option("runs", "runs per scene file (generated scenes: a new layout each)", "10")
+      .option("seed", "seed of the first run", "1")
+      .option("robot", "robot profile (default: the scenes' own robot)")
+      .option("png", "the study's picture")
+      .flag("json", "print one JSON object")
+      .flag("help", "show this help");
+  args.parse(argc, argv, 2);
+  if (args.has("help")) {
+    std::cout << "usage: hybridnav study robustness [--clean P] [--damaged P] [--png OUT] "
+                 "[options]\n\nThe imperfect-sensor study: success against the dead fraction "
+                 "of the LiDAR's field of view\n(two dead sectors per episode) for a "
+                 "clean-trained and a damage-trained policy and DWA,\non static scenes (Scene "
+                 "1) and scenes with pedestrians (Scene 2), with the dead beams\nhanded to "
+                 "the controller raw (0) or repaired from the robot's map.\n\n"
+              << args.help();
+    return 0;
+  }
+  args.requireOutputFolders({"png"});
+  bench::RobustnessConfig c;
+  c.clean_policy = args.get("clean");
+  c.damaged_policy = args.get("damaged");
+  for (const auto& f : splitList(args.get("static"))) c.static_scenes.push_back(f);
+  for (const auto& f : splitList(args.get("dynamic"))) c.dynamic_scenes.push_back(f);
+  c.dead_percent = percentList(args.get("fractions"));
+  c.runs = static_cast<int>(args.getInt("runs", 1, 1000));
+  c.seed = args.getSeed("seed");
+  c.robot = args.get("robot");
+  Progress progress("study robustness", 1, "runs");
+  const std::vector<bench::RobustnessLine> lines =
+      bench::runRobustnessStudy(c, [&](long done, long total) { progress.update(done, total); });
+  progress.finish();
+  if (args.has("png")) bench::drawRobustness(args.get("png"), c, lines);
+  if (args.has("json")) {
+    nlohmann::json out = {{"dead_percent", c.dead_percent}, {"lines", nlohmann::json::array()}};
+    for (const auto& l : lines) out["lines"].push_back(lineJson(l));
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  std::vector<std::string> header{"scenes", "controller", "dead beams"};
+  for (int p : c.dead_percent) header.push_back(std::to_string(p) + " % dead");
+  Table t(header);
+  for (const auto& l : lines) {
+    std::vector<std::string> row{l.scenes, l.controller, l.repaired ? "repaired" : "raw"};
+    for (std::size_t k = 0; k < l.success.size(); ++k)
+      row.push_back(fmt("%.0f %% (%.2f)", 100 * l.success[k], l.collisions_per_run[k]));
+    t.add(row);
+  }
+  std::cout << "success rate (collisions per run), " << c.runs << " runs per scene file\n";
+  t.print();
+  if (args.has("png")) std::cout << "picture: " << args.get("png") << '\n';
+  return 0;
+}
+
+}  // namespace
+
+int runStudy(int argc, char** argv) {
+  const std::string names = "robustness";
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::cout << "usage: hybridnav study NAME [options]   (hybridnav study NAME --help)\n\n"
+                 "studies: robustness (success against the dead fraction of the field of view "
+                 "for clean- and\ndamage-trained policies, static and pedestrian scenes, raw "
+                 "and repaired scans)\n";
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string name = argv[1];
+  if (name == "robustness") return runRobustness(argc, argv);
+  throw UsageError("unknown study " + world::quote(name) + " (studies: " + names + ")");
+}
+
+}  // namespace hybridnav::cli
