@@ -29,7 +29,10 @@ ControllerChoice learned(const world::Scene& scene, const MethodSpec& spec, bool
   ControllerChoice c;
   c.controller =
       std::make_unique<learning::Td3Controller>(policy.actor, nav, end_to_end ? "e2e-td3" : "td3");
-  c.waypoints = {1.5, 0.6};  // a policy tracks local goals 1-4 m away
+  // The handoff the policy was trained to track; local-goal policies get goals 1.5 m apart.
+  const auto trained = policy.waypoints();
+  c.waypoints = trained ? planning::WaypointConfig{trained->first, trained->second}
+                        : planning::WaypointConfig{1.5, 0.6};
   c.uses_global_plan = !end_to_end;
   return c;
 }

@@ -410,7 +410,8 @@ TrainerResult AppoTrainer::run(const ProgressCallback& progress) {
 }
 
 void AppoTrainer::savePolicy(const std::filesystem::path& path) const {
-  learning::savePolicy(path, agent_.actor(), env_.spec_json, trainingConfigJson(config_));
+  learning::savePolicy(path, agent_.actor(), env_.spec_json, trainingConfigJson(config_),
+                       env_.waypoints_json);
 }
 
 void AppoTrainer::saveCheckpoint(const std::filesystem::path& path) const {

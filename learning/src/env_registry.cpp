@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "hybridnav/learning/json.hpp"
 #include "hybridnav/learning/limits.hpp"
 #include "hybridnav/learning/nav_env.hpp"
 #include "hybridnav/learning/pendulum.hpp"
@@ -356,6 +357,13 @@ EnvironmentHandle makeEnvironment(const std::string& env_yaml,
     eval.advance = false;
     eval.path_goal_fraction = 0.0;  // held out: local goals
     h.make_train = [config] { return std::make_unique<NavEnv>(config); };
+    const bool paths =
+        config.goal_mode == GoalMode::PathWaypoints ||
+        (config.goal_mode == GoalMode::Tasks && config.local_target == LocalTarget::Path) ||
+        config.path_goal_fraction > 0.0;
+    if (paths)
+      h.waypoints_json = "{\"spacing\":" + jsonNumber(config.waypoint_spacing) +
+                         ",\"switch_radius\":" + jsonNumber(config.waypoint_switch_radius) + "}";
     h.train = std::make_unique<NavEnv>(std::move(config));
     h.eval = std::make_unique<NavEnv>(std::move(eval));
     return h;

@@ -22,7 +22,7 @@ void requireJson(const std::string& json, const std::string& what, bool object) 
 }  // namespace
 
 void savePolicy(const std::filesystem::path& path, const Mlp& actor, const std::string& spec_json,
-                const std::string& config_json) {
+                const std::string& config_json, const std::string& waypoints_json) {
   requireJson(spec_json, "policy spec", true);
   const std::string config = config_json.empty() ? "{}" : config_json;
   requireJson(config, "policy config", false);
@@ -33,7 +33,26 @@ void savePolicy(const std::filesystem::path& path, const Mlp& actor, const std::
   st.setMetadata("architecture", detail::architectureJson(actor));
   st.setMetadata("spec", spec_json);
   st.setMetadata("config", config);
+  if (!waypoints_json.empty()) {
+    requireJson(waypoints_json, "policy waypoints", true);
+    st.setMetadata("waypoints", waypoints_json);
+  }
   st.save(path);
+}
+
+std::optional<std::pair<double, double>> LoadedPolicy::waypoints() const {
+  const auto it = metadata.find("waypoints");
+  if (it == metadata.end()) return std::nullopt;
+  const JsonValue v = JsonValue::parse(it->second, source + ": metadata 'waypoints'");
+  const JsonValue* spacing = v.find("spacing");
+  const JsonValue* radius = v.find("switch_radius");
+  if (!spacing || !radius || !spacing->isNumber() || !radius->isNumber() ||
+      !(spacing->asDouble() > 0.0) || !(radius->asDouble() >= 0.0))
+    throw InputError(source +
+                     ": metadata 'waypoints' needs a positive spacing and a "
+                     "non-negative switch_radius, got " +
+                     it->second);
+  return std::pair{spacing->asDouble(), radius->asDouble()};
 }
 
 void savePolicy(const std::filesystem::path& path, const Td3Agent& agent,

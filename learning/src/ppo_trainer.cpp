@@ -271,7 +271,8 @@ TrainerResult PpoTrainer::run(const ProgressCallback& progress) {
 }
 
 void PpoTrainer::savePolicy(const std::filesystem::path& path) const {
-  learning::savePolicy(path, agent_.actor(), env_.spec_json, trainingConfigJson(config_));
+  learning::savePolicy(path, agent_.actor(), env_.spec_json, trainingConfigJson(config_),
+                       env_.waypoints_json);
 }
 
 void PpoTrainer::saveCheckpoint(const std::filesystem::path& path) const {

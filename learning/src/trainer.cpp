@@ -278,7 +278,8 @@ TrainerResult Trainer::run(const ProgressCallback& progress) {
 }
 
 void Trainer::savePolicy(const std::filesystem::path& path) const {
-  learning::savePolicy(path, agent_, env_.spec_json, trainingConfigJson(config_));
+  learning::savePolicy(path, agent_.actor(), env_.spec_json, trainingConfigJson(config_),
+                       env_.waypoints_json);
 }
 
 }  // namespace hybridnav::learning

@@ -191,3 +191,19 @@ TEST_F(PolicyFile, RequireSpecNamesTheFirstDifferingField) {
   EXPECT_THROW(requireSpec(p, R"({"env":"test","observation_dim":5,"action_dim":2,"k":3})"),
                InputError);
 }
+
+TEST_F(PolicyFile, CarriesTheWaypointRuleItWasTrainedWith) {
+  const std::string spec = R"({"env":"x","observation_dim":5,"action_dim":2})";
+  savePolicy(path("local.safetensors"), smallActor(1), spec, "{}");
+  EXPECT_FALSE(loadPolicy(path("local.safetensors")).waypoints().has_value());
+  savePolicy(path("path.safetensors"), smallActor(1), spec, "{}",
+             R"({"spacing":1.25,"switch_radius":0.5})");
+  const auto w = loadPolicy(path("path.safetensors")).waypoints();
+  ASSERT_TRUE(w.has_value());
+  EXPECT_EQ(w->first, 1.25);
+  EXPECT_EQ(w->second, 0.5);
+  savePolicy(path("bad.safetensors"), smallActor(1), spec, "{}", R"({"spacing":-1})");
+  EXPECT_THROW(loadPolicy(path("bad.safetensors")).waypoints(), InputError);
+  EXPECT_THROW(savePolicy(path("x.safetensors"), smallActor(1), spec, "{}", "not json"),
+               InputError);
+}

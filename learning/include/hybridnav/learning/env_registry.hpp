@@ -20,6 +20,9 @@ struct EnvironmentHandle {
   /// \brief Builds another training environment equal to `train` as it was constructed (for
   /// parallel rollouts); empty when the handle was assembled by hand.
   std::function<std::unique_ptr<Environment>()> make_train;
+  /// \brief {"spacing", "switch_radius"} of the waypoint handoff training tracks (navigation
+  /// on global-path waypoints), stored in policy files; empty otherwise.
+  std::string waypoints_json;
 };
 
 /// \brief Builds the environment that the `env:` block of a training config describes.

@@ -2,7 +2,9 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "hybridnav/learning/network.hpp"
 #include "hybridnav/learning/td3.hpp"
@@ -11,6 +13,10 @@ namespace hybridnav::learning {
 
 /// \brief A trained actor read from a policy file (or from the actor of a checkpoint).
 struct LoadedPolicy {
+  /// \brief The waypoint handoff the policy was trained with, from the file's metadata
+  /// (nullopt for policies trained on local goals only).
+  std::optional<std::pair<double, double>> waypoints() const;
+
   Mlp actor;                                    ///< observation -> action in [-1, 1]^n
   std::string spec_json;                        ///< observation/action spec it was trained with
   std::string config_json;                      ///< the training config (JSON)
@@ -27,10 +33,11 @@ struct LoadedPolicy {
 /// layer list with PyTorch class names, e.g. {"type":"Linear","out_features":400},
 /// {"type":"ReLU"}, {"type":"Tanh"}; Conv1d with in_channels, out_channels, kernel_size, stride,
 /// passthrough rows and its fused activation), "spec" (`spec_json`, a JSON object) and "config"
-/// (`config_json`, JSON; empty means {}). Throws InputError on malformed JSON or an unwritable
-/// path.
+/// (`config_json`, JSON; empty means {}) and, when given, "waypoints" (`waypoints_json`: the
+/// {"spacing", "switch_radius"} of the waypoint handoff it was trained to track, so that
+/// deployment uses the same rule). Throws InputError on malformed JSON or an unwritable path.
 void savePolicy(const std::filesystem::path& path, const Mlp& actor, const std::string& spec_json,
-                const std::string& config_json);
+                const std::string& config_json, const std::string& waypoints_json = "");
 /// \brief savePolicy of the agent's actor.
 void savePolicy(const std::filesystem::path& path, const Td3Agent& agent,
                 const std::string& spec_json, const std::string& config_json);
