@@ -36,6 +36,7 @@ void PpoConfig::validate() const {
   if (activation != Activation::Tanh && activation != Activation::Relu)
     throw InputError("ppo.activation must be tanh or relu");
   requireRange(log_std_init, -20.0, 2.0, "log_std_init");
+  if (encoder) encoder->validate();
   requireRange(steps_per_env, 1, 1 << 24, "steps_per_env");
   requireRange(gamma, 0.0, 1.0, "gamma");
   requireRange(gae_lambda, 0.0, 1.0, "gae_lambda");
@@ -176,9 +177,12 @@ template PpoLossInfo ppoLoss<double>(BasicMlp<double>&, const Eigen::VectorXd&, 
 
 void initializeOrthogonal(Mlp& net, const std::vector<double>& gains, world::Rng& rng) {
   std::size_t layer = 0;
-  net.params().setZero();
-  for (const auto& t : net.tensors()) {
-    if (t.shape.size() != 2) continue;  // biases stay 0
+  const auto tensors = net.tensors();
+  for (std::size_t n = 0; n < tensors.size(); ++n) {
+    const auto& t = tensors[n];
+    if (t.shape.size() != 2) continue;  // Conv1d weights keep their initialisation
+    if (n + 1 < tensors.size() && tensors[n + 1].shape.size() == 1)
+      net.params().segment(tensors[n + 1].offset, tensors[n + 1].size()).setZero();
     if (layer >= gains.size())
       throw InputError("orthogonal init: " + std::to_string(gains.size()) +
                        " gains for a network with more Linear layers");
@@ -208,8 +212,20 @@ PpoAgent::PpoAgent(int observation_dim, int action_dim, const PpoConfig& config,
     throw InputError("ppo: observation and action dimensions must be >= 1, got " +
                      std::to_string(observation_dim) + " and " + std::to_string(action_dim));
   const Layer hidden = hiddenLayer(config_.activation);
-  actor_ = Mlp(observation_dim, mlpLayers(config_.actor_hidden, action_dim, hidden), rng_);
-  critic_ = Mlp(observation_dim, mlpLayers(config_.critic_hidden, 1, hidden), rng_);
+  std::vector<Layer> actor_layers, critic_layers;
+  if (config_.encoder) {
+    const int scan_rows = config_.encoder->inputRows();
+    if (scan_rows > observation_dim)
+      throw InputError("ppo.encoder reads " + std::to_string(scan_rows) +
+                       " rows but the observation has " + std::to_string(observation_dim));
+    actor_layers = convEncoderLayers(*config_.encoder, observation_dim - scan_rows);
+    critic_layers = actor_layers;
+  }
+  for (const Layer& l : mlpLayers(config_.actor_hidden, action_dim, hidden))
+    actor_layers.push_back(l);
+  for (const Layer& l : mlpLayers(config_.critic_hidden, 1, hidden)) critic_layers.push_back(l);
+  actor_ = Mlp(observation_dim, actor_layers, rng_);
+  critic_ = Mlp(observation_dim, critic_layers, rng_);
   if (config_.ortho_init) {
     std::vector<double> actor_gains(config_.actor_hidden.size(), std::sqrt(2.0));
     actor_gains.push_back(0.01);

@@ -236,6 +236,13 @@ void parsePpo(const Reader& r, const YAML::Node& n, PpoConfig& c) {
                  r.fail(f, "must be tanh or relu");
              }},
             {"log_std_init", f64(c.log_std_init)},
+            {"encoder",
+             [&](auto& v, auto& f) {
+               if (v.IsNull())
+                 c.encoder.reset();
+               else
+                 c.encoder = parseEncoder(r, v, f);
+             }},
             {"ortho_init", flag(c.ortho_init)},
             {"steps_per_env", i32(c.steps_per_env)},
             {"gamma", f32(c.gamma)},
@@ -332,6 +339,19 @@ YAML::Node resolveEnvFile(const YAML::Node& env, const std::string& source,
   YAML::Node over = YAML::Clone(env);
   over.remove("file");
   return YAML::Load(mergeYaml(YAML::Dump(loaded), YAML::Dump(over), source));
+}
+
+std::string encoderJson(const std::optional<ConvEncoder>& e) {
+  if (!e) return "null";
+  std::string out = "{\"channels\":" + std::to_string(e->channels) +
+                    ",\"bins\":" + std::to_string(e->bins) + ",\"stages\":[";
+  for (std::size_t i = 0; i < e->stages.size(); ++i) {
+    const auto& s = e->stages[i];
+    out += std::string(i ? "," : "") + "{\"out_channels\":" + std::to_string(s.out_channels) +
+           ",\"kernel\":" + std::to_string(s.kernel) + ",\"stride\":" + std::to_string(s.stride) +
+           "}";
+  }
+  return out + "],\"activation\":\"" + std::string(activationText(e->activation)) + "\"}";
 }
 
 }  // namespace
@@ -461,18 +481,7 @@ TrainingConfig pendulumPpoTrainingConfig() {
 }
 
 std::string td3ConfigJson(const Td3Config& c) {
-  std::string encoder = "null";
-  if (c.encoder) {
-    encoder = "{\"channels\":" + std::to_string(c.encoder->channels) +
-              ",\"bins\":" + std::to_string(c.encoder->bins) + ",\"stages\":[";
-    for (std::size_t i = 0; i < c.encoder->stages.size(); ++i) {
-      const auto& s = c.encoder->stages[i];
-      encoder += std::string(i ? "," : "") + "{\"out_channels\":" + std::to_string(s.out_channels) +
-                 ",\"kernel\":" + std::to_string(s.kernel) +
-                 ",\"stride\":" + std::to_string(s.stride) + "}";
-    }
-    encoder += "],\"activation\":\"" + std::string(activationText(c.encoder->activation)) + "\"}";
-  }
+  const std::string encoder = encoderJson(c.encoder);
   return "{\"actor_hidden\":" + intList(c.actor_hidden) +
          ",\"critic_hidden\":" + intList(c.critic_hidden) + ",\"encoder\":" + encoder +
          ",\"num_critics\":" + std::to_string(c.num_critics) + ",\"gamma\":" + jsonNumber(c.gamma) +
@@ -502,7 +511,7 @@ Algorithm parseAlgorithm(const std::string& name, const std::string& where) {
 }
 
 std::string ppoConfigJson(const PpoConfig& c) {
-  return "{\"actor_hidden\":" + intList(c.actor_hidden) +
+  return "{\"actor_hidden\":" + intList(c.actor_hidden) + ",\"encoder\":" + encoderJson(c.encoder) +
          ",\"critic_hidden\":" + intList(c.critic_hidden) + ",\"activation\":\"" +
          activationText(c.activation) + "\",\"log_std_init\":" + jsonNumber(c.log_std_init) +
          ",\"ortho_init\":" + boolText(c.ortho_init) +

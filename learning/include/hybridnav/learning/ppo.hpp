@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "hybridnav/learning/adam.hpp"
@@ -24,6 +25,8 @@ struct PpoConfig {
   Activation activation = Activation::Tanh;  ///< hidden activation of both (Tanh or Relu)
   double log_std_init = 0.0;  ///< initial state-independent log standard deviation per action
   bool ortho_init = true;     ///< orthogonal weights (gain sqrt 2, 0.01 policy, 1 value), 0 bias
+  std::optional<ConvEncoder> encoder;  ///< Conv1d stages over the scan block in front of both
+                                       ///< networks (each its own); none: plain MLPs
 
   // Rollouts.
   int steps_per_env = 2048;  ///< rollout length per environment copy (SB3 n_steps)
@@ -169,8 +172,8 @@ class PpoAgent {
 };
 
 /// \brief Orthogonal initialisation as torch.nn.init.orthogonal_: each Linear weight becomes
-/// gain x the Q of a QR decomposition of a Gaussian matrix (signs fixed by R's diagonal), biases
-/// 0. `gains` holds one gain per Linear layer in order.
+/// gain x the Q of a QR decomposition of a Gaussian matrix (signs fixed by R's diagonal), its
+/// bias 0; Conv1d layers keep what they had. `gains` holds one gain per Linear layer in order.
 void initializeOrthogonal(Mlp& net, const std::vector<double>& gains, world::Rng& rng);
 
 }  // namespace hybridnav::learning
