@@ -367,21 +367,29 @@ template <class Scalar>
 void BasicMlp<Scalar>::backward(const Eigen::Ref<const Matrix>& dy, Workspace& ws,
                                 Vector& grads) const {
   if (grads.size() != params_.size()) grads.resize(params_.size());
-  runBackward(dy, ws, grads.data(), first_param_op_);
+  runBackward(dy, ws, grads.data(), first_param_op_, false);
 }
 
 template <class Scalar>
 const typename BasicMlp<Scalar>::Matrix& BasicMlp<Scalar>::inputGradient(
     const Eigen::Ref<const Matrix>& dy, Workspace& ws) const {
-  runBackward(dy, ws, nullptr, 0);
+  runBackward(dy, ws, nullptr, 0, true);
+  return ws.deltas[0];
+}
+
+template <class Scalar>
+const typename BasicMlp<Scalar>::Matrix& BasicMlp<Scalar>::backwardWithInputGradient(
+    const Eigen::Ref<const Matrix>& dy, Workspace& ws, Vector& grads) const {
+  if (grads.size() != params_.size()) grads.resize(params_.size());
+  runBackward(dy, ws, grads.data(), 0, true);
   return ws.deltas[0];
 }
 
 /// Backward from the output down to op `stop`: parameter gradients into `grads` unless it is
-/// null, input gradients of every op above `stop` (and of `stop` itself without grads).
+/// null, input gradients of every op above `stop` (and of `stop` itself if input_grad_at_stop).
 template <class Scalar>
 void BasicMlp<Scalar>::runBackward(const Eigen::Ref<const Matrix>& dy, Workspace& ws, Scalar* grads,
-                                   std::size_t stop) const {
+                                   std::size_t stop, bool input_grad_at_stop) const {
   const Matrix* y = ws.acts.empty() ? nullptr : &ws.acts.back();
   if (!y || y->size() == 0 || dy.rows() != y->rows() || dy.cols() != y->cols())
     throw InputError("network backward: gradient must be " + std::to_string(y ? y->rows() : 0) +
@@ -389,7 +397,8 @@ void BasicMlp<Scalar>::runBackward(const Eigen::Ref<const Matrix>& dy, Workspace
                      " (the last forward's output), got " + std::to_string(dy.rows()) + " x " +
                      std::to_string(dy.cols()));
   ws.deltas.back() = dy;
-  for (std::size_t i = ops_.size(); i-- > stop;) backwardOp(i, ws, grads, !grads || i > stop);
+  for (std::size_t i = ops_.size(); i-- > stop;)
+    backwardOp(i, ws, grads, i > stop || input_grad_at_stop);
 }
 
 template <class Scalar>

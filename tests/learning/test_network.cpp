@@ -259,3 +259,18 @@ TEST(Network, RejectsInconsistentShapes) {
   encoder.stages = {{4, 5, 2}, {4, 3, 1}};  // lengths 8 -> 2, then kernel 3 does not fit
   EXPECT_THROW(encoder.validate(), InputError);
 }
+
+TEST(NetworkGradients, BackwardWithInputGradientEqualsBothPasses) {
+  Rng rng(12);
+  const MlpD net(2 * 9 + 2, {Conv1d{2, 3, 3, 2, 2}, Linear{5}, Tanh{}, Linear{2}}, rng);
+  const Eigen::MatrixXd x = randomMatrix(2 * 9 + 2, 4, rng), dy = randomMatrix(2, 4, rng);
+  MlpD::Workspace a, b;
+  Eigen::VectorXd grads_a, grads_b;
+  net.forward(x, a);
+  net.backward(dy, a, grads_a);
+  const Eigen::MatrixXd dx_a = net.inputGradient(dy, a);
+  net.forward(x, b);
+  const Eigen::MatrixXd dx_b = net.backwardWithInputGradient(dy, b, grads_b);
+  EXPECT_EQ(grads_a, grads_b);
+  EXPECT_EQ(dx_a, dx_b);
+}

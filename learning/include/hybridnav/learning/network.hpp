@@ -156,6 +156,10 @@ class BasicMlp {
   const Matrix& inputGradient(const Eigen::Ref<const Matrix>& dy) { return inputGradient(dy, ws_); }
   /// \brief The same for the forward() that filled `ws`; the result lives in `ws`.
   const Matrix& inputGradient(const Eigen::Ref<const Matrix>& dy, Workspace& ws) const;
+  /// \brief backward() and inputGradient() in one pass: parameter gradients into `grads`
+  /// (overwritten) and dL/dx returned (it lives in `ws`).
+  const Matrix& backwardWithInputGradient(const Eigen::Ref<const Matrix>& dy, Workspace& ws,
+                                          Vector& grads) const;
 
   /// \brief The same network with parameters converted to another scalar type.
   template <class Other>
@@ -181,7 +185,7 @@ class BasicMlp {
   void forwardOp(std::size_t i, Workspace& ws) const;
   void backwardOp(std::size_t i, Workspace& ws, Scalar* grads, bool input_grad) const;
   void runBackward(const Eigen::Ref<const Matrix>& dy, Workspace& ws, Scalar* grads,
-                   std::size_t stop) const;
+                   std::size_t stop, bool input_grad_at_stop) const;
   void prepare(Workspace& ws) const;
 
   int input_dim_ = 0;
