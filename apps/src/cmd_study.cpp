@@ -4,7 +4,9 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "hybridnav/bench/laser_study.hpp"
 #include "hybridnav/bench/studies.hpp"
+#include "hybridnav/learning/limits.hpp"
 #include "hybridnav/world/error.hpp"
 #include "table.hpp"
 
@@ -107,19 +109,118 @@ int runRobustness(int argc, char** argv) {
   return 0;
 }
 
+nlohmann::json tasksJson(const std::vector<bench::MethodTasks>& methods) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& m : methods) {
+    nlohmann::json tasks = nlohmann::json::array();
+    for (const auto& t : m.tasks)
+      tasks.push_back({{"task", t.task},
+                       {"episodes", t.evaluation.episodes},
+                       {"success_rate", t.evaluation.success_rate},
+                       {"collision_rate", t.evaluation.collision_rate},
+                       {"timeout_rate", t.evaluation.timeout_rate},
+                       {"mean_return", t.evaluation.mean_return}});
+    out.push_back({{"method", m.method},
+                   {"policy", m.policy.string()},
+                   {"train_seconds", m.train_seconds},
+                   {"tasks", tasks}});
+  }
+  return out;
+}
+
+void printTasks(const std::vector<bench::MethodTasks>& methods, int episodes) {
+  std::vector<std::string> header{"method"};
+  for (const auto& t : methods.front().tasks) header.push_back(t.task);
+  header.push_back("mean");
+  Table table(header);
+  for (const auto& m : methods) {
+    std::vector<std::string> row{m.method};
+    double sum = 0.0;
+    for (const auto& t : m.tasks) {
+      row.push_back(fmt("%.0f %%", 100 * t.evaluation.success_rate));
+      sum += t.evaluation.success_rate;
+    }
+    row.push_back(fmt("%.1f %%", 100 * sum / static_cast<double>(m.tasks.size())));
+    table.add(row);
+  }
+  std::cout << "success rate per task, " << episodes << " episodes each\n";
+  table.print();
+}
+
+/// study tasks | hard-mode | unseen-obstacles | transfer: the laser-navigation experiments.
+int runLaser(const std::string& name, int argc, char** argv) {
+  Args args;
+  args.option("configs", "folder of the laser_*.yaml training configs", "data/configs")
+      .option("out", "folder for the trained policies and their logs", "out/laser-nav")
+      .option("episodes", "evaluation episodes per task", name == "unseen-obstacles" ? "25" : "50")
+      .option("steps", "training steps of every method (default: each config's)")
+      .option("png", "transfer: the two learning curves")
+      .flag("retrain", "train even when the out folder already holds a method's policy")
+      .flag("json", "print one JSON object")
+      .flag("help", "show this help");
+  args.parse(argc, argv, 2);
+  if (args.has("help")) {
+    std::cout << "usage: hybridnav study " << name
+              << " [--out DIR] [--episodes N] [--retrain] [--json]\n\n"
+                 "The laser-navigation study on the office tasks "
+                 "(data/configs/office_tasks_env.yaml): end-to-end\nDDPG (the task's goal), "
+                 "DDPG with the global path's local target (ADDPG) and asynchronous PPO\nwith "
+                 "a worker per task, trained once into --out and evaluated task by task. "
+                 "hard-mode starts\nnear the corridor facing away from the target; "
+                 "unseen-obstacles adds three discs on the\npath that the planner does not "
+                 "know; transfer trains APPO on the warehouse tasks from the\noffice policy "
+                 "and from scratch.\n\n"
+              << args.help();
+    return 0;
+  }
+  args.requireOutputFolders({"png"});
+  bench::LaserStudyConfig c;
+  c.config_dir = args.get("configs");
+  c.out_dir = args.get("out");
+  c.episodes = static_cast<int>(args.getInt("episodes", 1, 10'000));
+  if (args.has("steps")) c.steps = args.getInt("steps", 1, learning::kMaxTrainSteps);
+  c.retrain = args.has("retrain");
+  Progress progress("study " + name, 1, "methods");
+  const auto report = [&](long done, long total) { progress.update(done, total); };
+  std::vector<bench::MethodTasks> methods;
+  if (name == "transfer") {
+    methods = bench::laserTransferStudy(c, args.get("png"), report);
+  } else {
+    const std::string overrides = name == "hard-mode"          ? "goals: {hard_starts: true}"
+                                  : name == "unseen-obstacles" ? "unseen_obstacles: {count: 3}"
+                                                               : "";
+    methods = bench::laserTasksStudy(c, overrides, report);
+  }
+  progress.finish();
+  if (args.has("json")) {
+    std::cout << nlohmann::json{{"study", name}, {"methods", tasksJson(methods)}}.dump() << '\n';
+    return 0;
+  }
+  printTasks(methods, c.episodes);
+  if (args.has("png")) std::cout << "picture: " << args.get("png") << '\n';
+  return 0;
+}
+
 }  // namespace
 
 int runStudy(int argc, char** argv) {
-  const std::string names = "robustness";
+  const std::string names = "robustness, tasks, hard-mode, unseen-obstacles, transfer";
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::cout << "usage: hybridnav study NAME [options]   (hybridnav study NAME --help)\n\n"
-                 "studies: robustness (success against the dead fraction of the field of view "
-                 "for clean- and\ndamage-trained policies, static and pedestrian scenes, raw "
-                 "and repaired scans)\n";
+                 "studies:\n  robustness        success against the dead fraction of the "
+                 "field of view for clean- and\n                    damage-trained policies, "
+                 "static and pedestrian scenes, raw and repaired scans\n  tasks             "
+                 "end-to-end DDPG, ADDPG and APPO on the four office tasks, per task\n  "
+                 "hard-mode         the same from hard starts (near the corridor, facing away)\n"
+                 "  unseen-obstacles  the same with obstacles the global plan does not know\n"
+                 "  transfer          APPO office -> warehouse with --init against from "
+                 "scratch, curves\n";
     return argc < 2 ? 2 : 0;
   }
   const std::string name = argv[1];
   if (name == "robustness") return runRobustness(argc, argv);
+  if (name == "tasks" || name == "hard-mode" || name == "unseen-obstacles" || name == "transfer")
+    return runLaser(name, argc, argv);
   throw UsageError("unknown study " + world::quote(name) + " (studies: " + names + ")");
 }
 
