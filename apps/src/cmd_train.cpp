@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
@@ -17,6 +18,7 @@
 #include "hybridnav/learning/mpi_rollouts.hpp"
 #include "hybridnav/learning/policy.hpp"
 #include "hybridnav/learning/ppo_trainer.hpp"
+#include "hybridnav/learning/sector_predictor.hpp"
 #include "hybridnav/learning/td3_bench.hpp"
 #include "hybridnav/learning/train_config.hpp"
 #include "hybridnav/learning/trainer.hpp"
@@ -254,6 +256,7 @@ int runEval(int argc, char** argv) {
       .option("corruption",
               "damage every episode's sensor with this spec (none: never), "
               "instead of the config's corruption block")
+      .option("predictor", "with --fill predictor: the sector predictor file (train-predictor)")
       .option("fill",
               "dead beams reach the policy as 0 (none) or filled from the episode's earlier "
               "scans (memory); default: the config's env.corruption.fill")
@@ -277,7 +280,8 @@ int runEval(int argc, char** argv) {
     std::string env_yaml = args.has("corruption")
                                ? learning::withCorruption(config.env_yaml, args.get("corruption"))
                                : config.env_yaml;
-    if (args.has("fill")) env_yaml = learning::withDeadBeamFill(env_yaml, args.get("fill"));
+    if (args.has("fill"))
+      env_yaml = learning::withDeadBeamFill(env_yaml, args.get("fill"), args.get("predictor"));
     env = learning::makeEnvironment(env_yaml, config.base_dir);
   } catch (const world::InputError& e) {
     throw world::InputError(config.source + ": " + e.what());
@@ -299,6 +303,61 @@ int runEval(int argc, char** argv) {
   std::cout << "policy " << policy_path << ", seeds " << seed << ".." << seed + episodes - 1
             << '\n';
   printEvaluation(e);
+  return 0;
+}
+
+int runTrainPredictor(int argc, char** argv) {
+  Args args;
+  args.option("config", "training config whose env: block damages some episodes")
+      .option("policy", "the policy that drives while the scans are collected")
+      .option("out", "predictor file to write (safetensors)")
+      .option("steps", "damaged scans to collect for training (and as many held out)", "60000")
+      .option("epochs", "passes over the collected scans", "20")
+      .option("seed", "seed of the collection and the training", "1")
+      .flag("json", "print one JSON object")
+      .flag("help", "show this help");
+  args.parse(argc, argv, 1);
+  args.requireOutputFolders({"out"});
+  if (args.has("help")) {
+    std::cout << "usage: hybridnav train-predictor --config FILE --policy P --out PREDICTOR "
+                 "[--steps N] [--json]\n\nTrains a damaged-sector predictor by supervision: "
+                 "drives the policy in the config's\nenvironment, collects every damaged scan "
+                 "with its clean twin, fits a small MLP from the live\nbeams and the scan "
+                 "memory to the clean bins, and scores it against the memory on held-out\n"
+                 "episodes. Use it with eval --fill predictor --predictor FILE or "
+                 "env.corruption.fill: predictor.\n\n"
+              << args.help();
+    return 0;
+  }
+  const learning::TrainingConfig config = learning::loadTrainingConfig(args.require("config"));
+  learning::LoadedPolicy policy = learning::loadPolicy(args.require("policy"));
+  const std::string out = args.require("out");
+  learning::SectorPredictorConfig pc;
+  pc.epochs = static_cast<int>(args.getInt("epochs", 1, 10'000));
+  learning::PredictorReport report;
+  const learning::SectorPredictor p = learning::trainSectorPredictor(
+      policy.actor, config.env_yaml, config.base_dir, args.getInt("steps", 1, 100'000'000), pc,
+      args.getSeed("seed"), &report);
+  p.save(out);
+  if (args.has("json")) {
+    std::cout << nlohmann::json{{"predictor", out},
+                                {"train_samples", report.train_samples},
+                                {"test_samples", report.test_samples},
+                                {"live_only_mse", report.live_only_mse},
+                                {"memory_mse", report.memory_mse},
+                                {"predictor_mse", report.predictor_mse}}
+                     .dump()
+              << '\n';
+    return 0;
+  }
+  std::cout << "trained on " << report.train_samples << " damaged scans, scored on "
+            << report.test_samples << " held out\n";
+  Table t({"dead bins from", "mean squared error (range / range_scale)"});
+  t.add({"live beams only", fmt("%.4f", report.live_only_mse)});
+  t.add({"scan memory", fmt("%.4f", report.memory_mse)});
+  t.add({"predictor", fmt("%.4f", report.predictor_mse)});
+  t.print();
+  std::cout << "predictor: " << out << '\n';
   return 0;
 }
 

@@ -25,6 +25,8 @@ std::vector<Command> allCommands() {
       {"train", "train a TD3 or PPO policy (config file or built-in pendulum), checkpoints, resume",
        runTrain},
       {"eval", "evaluate a policy file on a config's environment (held-out seeds)", runEval},
+      {"train-predictor", "train a damaged-sector predictor by supervision in NavEnv",
+       runTrainPredictor},
       {"td3-bench", "TD3 gradient updates per second at given network sizes", runTd3Bench},
       {"study", "the papers' experiments, one command each with a table (and a picture)", runStudy},
   };

@@ -35,10 +35,11 @@ std::string emit(const YAML::Node& node) {
   return out.c_str();
 }
 
-/// Whether a dead-beam fill setting asks for the scan memory ("none" or "memory").
+/// Whether a dead-beam fill setting asks for the scan memory ("none", "memory" or
+/// "predictor", which also needs the memory).
 bool fillFromMemory(const std::string& fill, const std::string& field) {
-  if (fill != "none" && fill != "memory")
-    throw InputError(field + " must be none or memory, got " + world::quote(fill));
+  if (fill != "none" && fill != "memory" && fill != "predictor")
+    throw InputError(field + " must be none, memory or predictor, got " + world::quote(fill));
   return fill == "memory";
 }
 
@@ -232,11 +233,19 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
   read(env, "scene_pool", c.scene_pool, "env");
   read(env, "scene_seed", c.scene_seed, "env");
   if (const YAML::Node k = env["corruption"]) {
-    requireKeys(k, "env.corruption", {"probability", "specs", "fill"});
+    requireKeys(k, "env.corruption", {"probability", "specs", "fill", "predictor"});
     read(k, "probability", c.corruption_probability, "env.corruption");
     std::string fill = "none";
     read(k, "fill", fill, "env.corruption");
     c.fill_dead_from_memory = fillFromMemory(fill, "env.corruption.fill");
+    std::string predictor;
+    read(k, "predictor", predictor, "env.corruption");
+    if ((fill == "predictor") != !predictor.empty())
+      throw InputError("env.corruption: fill predictor and a predictor file go together");
+    if (!predictor.empty())
+      c.predictor = std::filesystem::path(predictor).is_relative()
+                        ? base / predictor
+                        : std::filesystem::path(predictor);
     read(k, "specs", c.corruptions, "env.corruption");
     for (const auto& spec : c.corruptions) world::Corruption::parse(spec);  // fail early
   }
@@ -299,10 +308,17 @@ std::string withCorruption(const std::string& env_yaml, const std::string& spec)
   return emit(node);
 }
 
-std::string withDeadBeamFill(const std::string& env_yaml, const std::string& fill) {
+std::string withDeadBeamFill(const std::string& env_yaml, const std::string& fill,
+                             const std::string& predictor) {
   fillFromMemory(fill, "dead-beam fill");
+  if ((fill == "predictor") != !predictor.empty())
+    throw InputError("dead-beam fill: predictor and a predictor file go together");
   YAML::Node node = loadEnvYaml(env_yaml);
   node["corruption"]["fill"] = fill;
+  if (predictor.empty())
+    node["corruption"].remove("predictor");
+  else
+    node["corruption"]["predictor"] = std::filesystem::absolute(predictor).string();
   return emit(node);
 }
 

@@ -98,6 +98,8 @@ void NavEnvConfig::validate() const {
   if (goal_mode == GoalMode::Tasks && tasks.empty())
     throw InputError("env.goals.mode tasks needs env.goals.tasks");
   if (tasks.size() > 1024) throw InputError("env.goals.tasks: at most 1024 tasks");
+  if (!predictor.empty() && fill_dead_from_memory)
+    throw InputError("env.corruption.fill: memory and a predictor exclude each other");
   if (start_stage < 0 || start_stage >= static_cast<int>(stages.size()))
     throw InputError("env: start_stage " + std::to_string(start_stage) + " is not a stage");
 }
@@ -105,6 +107,9 @@ void NavEnvConfig::validate() const {
 NavEnv::NavEnv(NavEnvConfig config) : config_(std::move(config)), builder_(config_.spec) {
   config_.validate();
   stage_ = config_.start_stage;
+  if (!config_.predictor.empty())
+    predictor_ =
+        std::make_unique<SectorPredictor>(SectorPredictor::load(config_.predictor, config_.spec));
   buildPools();
   if (config_.goal_mode == GoalMode::Tasks) checkTasks();
 }
@@ -264,7 +269,10 @@ Eigen::VectorXf NavEnv::reset(std::uint64_t seed) {
   last_action_.setZero();
   steps_ = 0;
   last_distance_ = remainingDistance();
-  if (config_.fill_dead_from_memory) memory_.emplace(*current_->scene.grid);
+  if (config_.fill_dead_from_memory || predictor_ || collect_)
+    memory_.emplace(*current_->scene.grid);
+  else
+    memory_.reset();
   return observe(current_->sim->state());
 }
 
@@ -276,6 +284,23 @@ Eigen::VectorXf NavEnv::observe(const world::StepResult& st) {
   memory_->insert(st.pose, lidar, st.scan);
   filled_.assign(st.scan.begin(), st.scan.end());
   memory_->fill(st.pose, lidar, filled_);
+  const bool damaged = std::find(st.scan.begin(), st.scan.end(), 0.0f) != st.scan.end();
+  if (collect_ && damaged) {
+    sample_inputs_.push_back(predictorInput(config_.spec, st.scan, filled_));
+    sample_targets_.push_back(predictorTarget(config_.spec, st.clean_scan));
+  }
+  if (predictor_) {
+    filled_.assign(st.scan.begin(), st.scan.end());
+    if (damaged) {
+      std::vector<float> memory_filled(st.scan.begin(), st.scan.end());
+      memory_->fill(st.pose, lidar, memory_filled);
+      predictor_->fill(filled_,
+                       predictor_->predict(predictorInput(config_.spec, st.scan, memory_filled)));
+    }
+    return builder_.build(filled_, st.pose, target, next, last_action_);
+  }
+  if (!config_.fill_dead_from_memory)
+    return builder_.build(st.scan, st.pose, target, next, last_action_);
   return builder_.build(filled_, st.pose, target, next, last_action_);
 }
 
@@ -342,6 +367,22 @@ void NavEnv::restorePersistentState(const std::string& state) {
   stage_ = stage;
   recent_.assign(outcomes.begin(), outcomes.end());
   for (auto& r : recent_) r = r == '1' ? 1 : 0;
+}
+
+void NavEnv::collectPredictorSamples(bool on) {
+  collect_ = on;
+}
+
+std::pair<Eigen::MatrixXf, Eigen::MatrixXf> NavEnv::takePredictorSamples() {
+  const auto n = static_cast<Eigen::Index>(sample_inputs_.size());
+  Eigen::MatrixXf in(3 * config_.spec.bins, n), out(config_.spec.bins, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    in.col(j) = sample_inputs_[static_cast<std::size_t>(j)];
+    out.col(j) = sample_targets_[static_cast<std::size_t>(j)];
+  }
+  sample_inputs_.clear();
+  sample_targets_.clear();
+  return {std::move(in), std::move(out)};
 }
 
 std::string NavEnv::taskName(int task) const {

@@ -49,9 +49,11 @@ EnvironmentDims environmentDims(const std::string& env_yaml);
 /// or never when `spec` is empty or "none" (to evaluate one policy clean and damaged).
 std::string withCorruption(const std::string& env_yaml, const std::string& spec);
 
-/// \brief The env: block with env.corruption.fill set to `fill` (none or memory: dead beams
-/// filled from a ScanMemory of the episode's earlier scans). InputError on another value.
-std::string withDeadBeamFill(const std::string& env_yaml, const std::string& fill);
+/// \brief The env: block with env.corruption.fill set to `fill`: none, memory (dead beams filled
+/// from a ScanMemory of the episode's earlier scans) or predictor (from the SectorPredictor file
+/// `predictor`). InputError on another value.
+std::string withDeadBeamFill(const std::string& env_yaml, const std::string& fill,
+                             const std::string& predictor = "");
 
 /// \brief YAML mapping `over` merged into `base` (both YAML text): mappings key by key,
 /// anything else replaced; InputError naming `where` on malformed YAML. This is how a config

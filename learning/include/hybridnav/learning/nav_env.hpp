@@ -1,13 +1,16 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hybridnav/learning/environment.hpp"
 #include "hybridnav/learning/observation.hpp"
+#include "hybridnav/learning/sector_predictor.hpp"
 #include "hybridnav/mapping/scan_repair.hpp"
 #include "hybridnav/planning/waypoint_handoff.hpp"
 #include "hybridnav/world/random.hpp"
@@ -116,6 +119,9 @@ struct NavEnvConfig {
   /// \brief Dead beams reach the policy as the ranges of a ScanMemory of the episode's own
   /// earlier scans (what a robot without a map can know), instead of as 0.
   bool fill_dead_from_memory = false;
+  /// \brief A SectorPredictor file: dead beams reach the policy as its prediction (from the
+  /// live beams and the scan memory); empty: none. Excludes fill_dead_from_memory.
+  std::filesystem::path predictor;
   std::uint64_t scene_seed = 1;  ///< seed of the generated layouts (eval: another)
   void validate() const;
 };
@@ -142,6 +148,12 @@ class NavEnv final : public Environment {
   void selectTask(int task) override;
   /// \brief The task of the current episode (-1 outside the Tasks mode).
   int currentTask() const { return current_task_; }
+
+  /// \brief Collect (predictorInput, predictorTarget) of every step whose scan has a dead beam,
+  /// to train a SectorPredictor by supervision (the clean scan is known here).
+  void collectPredictorSamples(bool on);
+  /// \brief The samples collected so far (columns), then forgets them.
+  std::pair<Eigen::MatrixXf, Eigen::MatrixXf> takePredictorSamples();
 
   /// \brief The curriculum: stage and the outcomes of its recent episodes ("" = the start).
   std::string persistentState() const override;
@@ -190,8 +202,11 @@ class NavEnv final : public Environment {
   int steps_ = 0;
   bool corrupted_ = false;
   int current_task_ = -1;
-  std::optional<mapping::ScanMemory> memory_;  // fill_dead_from_memory
+  std::optional<mapping::ScanMemory> memory_;  // memory or predictor fill, sample collection
   std::vector<float> filled_;
+  std::unique_ptr<SectorPredictor> predictor_;
+  bool collect_ = false;
+  std::vector<Eigen::VectorXf> sample_inputs_, sample_targets_;
 };
 
 /// \brief Parses the `env:` block of a training config (type: navigation) into a config.
