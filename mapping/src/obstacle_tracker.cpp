@@ -36,6 +36,10 @@ Eigen::Matrix2d innovationCovariance(const Track& t, double measurement_std) {
 void TrackerConfig::validate() const {
   requirePositive(acceleration_std, "tracker.acceleration_std");
   requirePositive(measurement_std, "tracker.measurement_std");
+  if (!(spacing_noise >= 0.0) || !std::isfinite(spacing_noise))
+    throw world::InputError("tracker.spacing_noise must be >= 0, got " +
+                            std::to_string(spacing_noise));
+  requirePositive(occluded_std, "tracker.occluded_std");
   requirePositive(initial_velocity_std, "tracker.initial_velocity_std");
   requirePositive(gate, "tracker.gate");
   requirePositive(max_coast_time, "tracker.max_coast_time");
@@ -87,9 +91,14 @@ void ObstacleTracker::correctTrack(Track& track, world::Vec2 measurement, double
                      measurement_std * measurement_std * K * K.transpose();
 }
 
-double ObstacleTracker::mahalanobis(const Track& track, world::Vec2 measurement) const {
-  const Eigen::Vector2d y(measurement.x - track.position.x, measurement.y - track.position.y);
-  return std::sqrt(y.dot(innovationCovariance(track, config_.measurement_std).ldlt().solve(y)));
+double ObstacleTracker::measurementStd(const Cluster& cluster) const {
+  const double std = std::hypot(config_.measurement_std, config_.spacing_noise * cluster.spacing);
+  return cluster.occluded ? std::max(std, config_.occluded_std) : std;
+}
+
+double ObstacleTracker::mahalanobis(const Track& track, const Cluster& cluster) const {
+  const Eigen::Vector2d y(cluster.center.x - track.position.x, cluster.center.y - track.position.y);
+  return std::sqrt(y.dot(innovationCovariance(track, measurementStd(cluster)).ldlt().solve(y)));
 }
 
 void ObstacleTracker::update(double time, std::span<const Cluster> clusters,
@@ -109,7 +118,7 @@ void ObstacleTracker::update(double time, std::span<const Cluster> clusters,
   std::vector<Pair> pairs;
   for (std::size_t t = 0; t < tracks_.size(); ++t)
     for (std::size_t c = 0; c < clusters.size(); ++c) {
-      const double d = mahalanobis(tracks_[t], clusters[c].center);
+      const double d = mahalanobis(tracks_[t], clusters[c]);
       if (d <= config_.gate) pairs.push_back({d, t, c});
     }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
@@ -131,8 +140,8 @@ void ObstacleTracker::update(double time, std::span<const Cluster> clusters,
       continue;
     }
     const Cluster& c = clusters[*match[t]];
-    correctTrack(track, c.center, config_.measurement_std);
-    track.radius += config_.radius_smoothing * (c.radius - track.radius);
+    correctTrack(track, c.center, measurementStd(c));
+    if (!c.occluded) track.radius += config_.radius_smoothing * (c.radius - track.radius);
     ++track.hits;
     track.misses = 0;
     track.last_update = time;
@@ -143,10 +152,10 @@ void ObstacleTracker::update(double time, std::span<const Cluster> clusters,
            time - t.last_update > config_.max_coast_time;
   });
 
-  const double p0 = config_.measurement_std * config_.measurement_std;
   const double v0 = config_.initial_velocity_std * config_.initial_velocity_std;
   for (std::size_t c = 0; c < clusters.size(); ++c) {
     if (used[c]) continue;
+    const double p0 = std::pow(measurementStd(clusters[c]), 2);
     Track t;
     t.id = next_id_++;
     t.time = t.last_update = time;

@@ -9,6 +9,7 @@
 namespace hybridnav::mapping {
 namespace {
 
+constexpr double kOcclusionTolerance = 0.01;  // a neighbour this much nearer hides an end (m)
 constexpr double kMaxSine = 0.99;  // a run wider than this encloses the sensor: no disc fit
 
 void requirePositive(double v, const std::string& field) {
@@ -22,9 +23,10 @@ void requireBeams(std::size_t n, const world::LidarSpec& spec, const char* what)
                             std::to_string(spec.beams) + "-beam LiDAR");
 }
 
-/// A live return short of max_range.
-bool hasReturn(float r, const world::LidarSpec& spec) {
-  return r > 0.0f && r < spec.max_range - 1e-6;
+/// A live return short of max_range by more than `margin` (m): a noisy sensor reads a little
+/// under max_range where nothing is in range.
+bool hasReturn(float r, const world::LidarSpec& spec, double margin = 1e-6) {
+  return r > 0.0f && r < spec.max_range - margin;
 }
 
 DistanceMap distanceOf(const world::OccupancyGrid& map, const ClassifierConfig& config) {
@@ -56,6 +58,14 @@ Cluster summarize(const Run& run, world::Vec2 origin, const world::LidarSpec& sp
       std::min(kMaxSine, std::sin(std::min(0.5 * beams * spec.angleIncrement(), 0.5 * world::kPi)));
   const double radius = r_near * s / (1.0 - s);
   c.radius = radius;
+  c.spacing = r_near * spec.angleIncrement();
+  const bool circle = spec.fov >= 2.0 * world::kPi - 1e-9;
+  const auto hidden = [&](int beyond, int end) {
+    if (!circle && (beyond < 0 || beyond >= n)) return true;  // the edge of the field of view
+    const float r = ranges[static_cast<std::size_t>((beyond + n) % n)];
+    return r == 0.0f || r < ranges[static_cast<std::size_t>(end)] - kOcclusionTolerance;
+  };
+  c.occluded = hidden(c.first_beam - 1, c.first_beam) || hidden(c.last_beam + 1, c.last_beam);
   const world::Vec2 toward = c.centroid - origin;
   const double d = toward.norm();
   c.center = d > 1e-9 ? origin + ((r_near + radius) / d) * toward : c.centroid;
@@ -91,9 +101,14 @@ void ReturnClassifier::updateMap(const world::OccupancyGrid& map, const CellBox&
 }
 
 ReturnClass ReturnClassifier::classifyPoint(world::Vec2 p) const {
-  if (!(p.x >= lo_.x && p.y >= lo_.y && p.x < hi_.x && p.y < hi_.y)) return ReturnClass::Dynamic;
-  return distance_.clearance(p) <= config_.static_tolerance ? ReturnClass::Static
-                                                            : ReturnClass::Dynamic;
+  // Off the map, only the tolerance band around it can hold a point near a map obstacle
+  // (a noisy return off the far face of a border wall).
+  const double eps = 1e-9;
+  const world::Vec2 q{std::clamp(p.x, lo_.x, hi_.x - eps), std::clamp(p.y, lo_.y, hi_.y - eps)};
+  const double off = world::distance(p, q);
+  if (!(off <= config_.static_tolerance)) return ReturnClass::Dynamic;
+  return distance_.clearance(q) + off <= config_.static_tolerance ? ReturnClass::Static
+                                                                  : ReturnClass::Dynamic;
 }
 
 void ReturnClassifier::classify(const world::Pose2D& robot_pose, const world::LidarSpec& spec,
@@ -104,7 +119,7 @@ void ReturnClassifier::classify(const world::Pose2D& robot_pose, const world::Li
   const double heading = robot_pose.theta + spec.mount.theta;
   for (int k = 0; k < spec.beams; ++k) {
     const float r = ranges[static_cast<std::size_t>(k)];
-    if (!hasReturn(r, spec)) {
+    if (!hasReturn(r, spec, config_.static_tolerance)) {
       out[static_cast<std::size_t>(k)] = ReturnClass::None;
       continue;
     }

@@ -93,6 +93,7 @@ TEST(ObstacleTracker, ConvergesToAConstantVelocityAndPredictsAhead) {
 
 TEST(ObstacleTracker, GatesByMahalanobisDistance) {
   TrackerConfig config;
+  config.acceleration_std = 2.0;
   config.measurement_std = 0.1;
   config.initial_velocity_std = 0.1;
   config.gate = 3.0;
@@ -103,7 +104,7 @@ TEST(ObstacleTracker, GatesByMahalanobisDistance) {
   // innovation variance 1.03: the distance of an offset d is d / sqrt(1.03).
   Track predicted = tracker.tracks()[0];
   ObstacleTracker::predictTrack(predicted, 1.0, config.acceleration_std);
-  EXPECT_NEAR(tracker.mahalanobis(predicted, {1.0, 0.0}), 1.0 / std::sqrt(1.03), 1e-9);
+  EXPECT_NEAR(tracker.mahalanobis(predicted, clusterAt({1.0, 0.0})), 1.0 / std::sqrt(1.03), 1e-9);
   // Inside the gate: the same track. Outside: a new one (and the old one is missed).
   tracker.update(1.0, one({2.9, 0.0}));
   ASSERT_EQ(tracker.tracks().size(), 1u);
@@ -218,6 +219,7 @@ TEST(ReturnClassifier, LabelsPointsAgainstTheMap) {
   EXPECT_EQ(classifier.classifyPoint({3.0, 2.5}), ReturnClass::Dynamic);    // open floor
   EXPECT_EQ(classifier.classifyPoint({1.25, 1.25}), ReturnClass::Dynamic);  // unknown cells
   EXPECT_EQ(classifier.classifyPoint({-0.5, 1.0}), ReturnClass::Dynamic);   // off the map
+  EXPECT_EQ(classifier.classifyPoint({-0.04, 1.0}), ReturnClass::Static);   // ... by a wall
   EXPECT_EQ(classifier.classifyPoint({7.0, 1.0}), ReturnClass::Dynamic);
 }
 
@@ -244,7 +246,8 @@ TEST(ReturnClassifier, ExactlyTheBeamsOnAPersonAreDynamic) {
     const world::Vec2 end = o + scan[kk] * world::Vec2{std::cos(a), std::sin(a)};
     const bool on_person = std::abs(world::distance(end, person.position) - 0.25) < 1e-3;
     ReturnClass expected = on_person ? ReturnClass::Dynamic : ReturnClass::Static;
-    if (scan[kk] == 0.0f || scan[kk] >= spec.max_range) expected = ReturnClass::None;
+    // No return: dead, or at max_range within the tolerance (where a noisy sensor reads).
+    if (scan[kk] == 0.0f || scan[kk] >= spec.max_range - 0.1) expected = ReturnClass::None;
     EXPECT_EQ(classes[kk], expected) << "beam " << k << " range " << scan[kk];
     dynamic += classes[kk] == ReturnClass::Dynamic;
   }

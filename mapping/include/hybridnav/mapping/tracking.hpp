@@ -20,7 +20,7 @@ namespace hybridnav::mapping {
 
 /// \brief What one beam's return is, judged against the robot's map.
 enum class ReturnClass : std::uint8_t {
-  None,     ///< no return: a dead beam (0) or nothing within max_range
+  None,     ///< no return: a dead beam (0), or max_range (within the static tolerance)
   Static,   ///< the end point lies on an obstacle of the map
   Dynamic,  ///< the end point lies in free, unknown or off-map space: something the map lacks
 };
@@ -36,8 +36,9 @@ struct ClassifierConfig {
 /// \brief Labels the returns of a scan static (on the map's obstacles) or dynamic (anything
 /// else) with one O(1) clearance lookup per beam in a DistanceMap of the map.
 ///
-/// Unknown cells do not count as obstacles and end points outside the map are dynamic: only
-/// what the map positively holds is static. The map is the known grid or the current belief;
+/// Unknown cells do not count as obstacles and end points outside the map are dynamic unless
+/// they lie within the tolerance of an obstacle at its edge: only what the map positively
+/// holds is static. The map is the known grid or the current belief;
 /// updateMap() follows a belief as it grows.
 class ReturnClassifier {
  public:
@@ -79,6 +80,11 @@ struct Cluster {
   int first_beam = 0;      ///< first beam of the run
   int last_beam = 0;       ///< last beam of the run (below first_beam when it wraps past beam 0)
   int points = 0;          ///< dynamic returns in it
+  double spacing = 0.0;    ///< distance between neighbouring beams at its nearest range (m)
+  /// \brief An end of the run is cut off, not a tangent: the beam beyond it is dead, outside
+  /// the field of view or returns nearer (something in front). Radius and centre are then
+  /// unreliable.
+  bool occluded = false;
 };
 
 /// \brief Groups the dynamic returns of a scan into objects.
@@ -105,8 +111,10 @@ std::vector<Cluster> clusterReturns(const world::Pose2D& robot_pose, const world
 
 /// \brief Settings of an ObstacleTracker. Times in s, as the scans' time stamps.
 struct TrackerConfig {
-  double acceleration_std = 2.0;      ///< white-acceleration process noise (m/s^2)
-  double measurement_std = 0.05;      ///< noise of a cluster's centre (m)
+  double acceleration_std = 1.5;      ///< white-acceleration process noise (m/s^2)
+  double measurement_std = 0.05;      ///< noise of a cluster's centre (m) ...
+  double spacing_noise = 0.3;         ///< ... plus this times its beam spacing (quantised tangents)
+  double occluded_std = 0.3;          ///< noise of the centre of an occluded cluster, at least (m)
   double initial_velocity_std = 1.5;  ///< velocity uncertainty of a new track (m/s)
   double gate = 3.5;                  ///< a cluster beyond this Mahalanobis distance is no match
   int confirm_hits = 3;               ///< updates that confirm a track
@@ -162,8 +170,11 @@ class ObstacleTracker {
   /// \brief The confirmed tracks predicted to `time` (mean and covariance); the tracker is
   /// left unchanged.
   std::vector<Track> predict(double time) const;
-  /// \brief Mahalanobis distance of a measured position from the track's predicted one.
-  double mahalanobis(const Track& track, world::Vec2 measurement) const;
+  /// \brief Mahalanobis distance of a cluster's centre from the track's position.
+  double mahalanobis(const Track& track, const Cluster& cluster) const;
+  /// \brief The position noise of a cluster's centre (m): measurement_std and spacing_noise,
+  /// or occluded_std for an occluded cluster.
+  double measurementStd(const Cluster& cluster) const;
   const TrackerConfig& config() const { return config_; }
 
   /// \brief The Kalman prediction of one track over dt >= 0 (s).
