@@ -3,10 +3,27 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::mapping {
+namespace {
+
+/// Distance along the ray from o at `angle` to the disc (center, radius); 0 from inside it,
+/// infinity when the ray misses it.
+double rayDisc(world::Vec2 o, double angle, world::Vec2 center, double radius) {
+  const world::Vec2 u{std::cos(angle), std::sin(angle)};
+  const world::Vec2 oc = center - o;
+  const double c = oc.squaredNorm() - radius * radius;
+  if (c <= 0.0) return 0.0;
+  const double b = u.dot(oc);
+  const double disc = b * b - c;
+  if (b <= 0.0 || disc < 0.0) return std::numeric_limits<double>::infinity();
+  return b - std::sqrt(disc);
+}
+
+}  // namespace
 
 double castGridRay(const world::OccupancyGrid& map, world::Vec2 origin, double angle,
                    double max_range) {
@@ -43,16 +60,27 @@ double castGridRay(const world::OccupancyGrid& map, world::Vec2 origin, double a
 
 std::size_t fillDeadBeams(const world::OccupancyGrid& map, const world::Pose2D& robot_pose,
                           const world::LidarSpec& spec, std::span<float> ranges) {
+  return fillDeadBeams(map, {}, 0.0, robot_pose, spec, ranges);
+}
+
+std::size_t fillDeadBeams(const world::OccupancyGrid& map, std::span<const Track> tracks,
+                          double time, const world::Pose2D& robot_pose,
+                          const world::LidarSpec& spec, std::span<float> ranges) {
   if (static_cast<int>(ranges.size()) != spec.beams)
     throw world::InputError("fillDeadBeams: " + std::to_string(ranges.size()) + " ranges for a " +
                             std::to_string(spec.beams) + "-beam LiDAR");
   const world::Vec2 origin = robot_pose.transform(spec.mount.position());
   const double heading = robot_pose.theta + spec.mount.theta;
+  std::vector<world::Vec2> centers;
+  for (const Track& t : tracks) centers.push_back(t.positionAt(time));
   std::size_t filled = 0;
   for (int k = 0; k < spec.beams; ++k) {
     float& r = ranges[static_cast<std::size_t>(k)];
     if (r != 0.0f) continue;
-    const double d = castGridRay(map, origin, heading + spec.beamAngle(k), spec.max_range);
+    const double angle = heading + spec.beamAngle(k);
+    double d = castGridRay(map, origin, angle, spec.max_range);
+    for (std::size_t m = 0; m < tracks.size(); ++m)
+      d = std::min(d, rayDisc(origin, angle, centers[m], tracks[m].radius));
     r = static_cast<float>(std::clamp(d, spec.min_range, spec.max_range));
     ++filled;
   }

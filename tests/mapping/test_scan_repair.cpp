@@ -54,6 +54,37 @@ TEST(ScanRepair, DeadBeamsGetTheRangesTheExactLidarMeasuresOnTheSameMap) {
   EXPECT_THROW(mapping::fillDeadBeams(*grid, pose, spec, wrong), world::InputError);
 }
 
+TEST(ScanRepair, DeadBeamsAlsoMeetTheTracksAtTheirPredictedPositions) {
+  const auto grid = roomWithPillar();
+  world::LidarSpec spec;
+  spec.beams = 360;
+  spec.max_range = 4.0;
+  const world::Lidar lidar(spec, grid);
+  const world::Pose2D pose{1.0, 2.0, 0.3};
+  // A track seen at t = 2 s at (1.5, 1.0) walking at (0.4, 0.3) m/s, filled at t = 3 s: the
+  // exact LiDAR's ranges to a disc at (1.9, 1.3).
+  mapping::Track track;
+  track.time = 2.0;
+  track.position = {1.5, 1.0};
+  track.velocity = {0.4, 0.3};
+  track.radius = 0.25;
+  const world::AgentState person{{1.9, 1.3}, {}, 0.25};
+  std::vector<float> truth(360);
+  lidar.scan(pose, std::span(&person, 1), truth);
+  std::vector<float> scan(360, 0.0f);  // all dead
+  EXPECT_EQ(mapping::fillDeadBeams(*grid, std::span(&track, 1), 3.0, pose, spec, scan), 360u);
+  for (std::size_t k = 0; k < scan.size(); ++k)
+    EXPECT_NEAR(scan[k], truth[k], 1e-4) << "beam " << k;
+  // Live beams are left alone; no tracks is the map-only fill; inside a disc reads min_range.
+  std::vector<float> live = truth;
+  live[5] = 0.0f;
+  EXPECT_EQ(mapping::fillDeadBeams(*grid, std::span(&track, 1), 3.0, pose, spec, live), 1u);
+  const world::Pose2D inside{1.85, 1.3, 0.0};
+  std::fill(scan.begin(), scan.end(), 0.0f);
+  mapping::fillDeadBeams(*grid, std::span(&track, 1), 3.0, inside, spec, scan);
+  EXPECT_EQ(scan[0], static_cast<float>(spec.min_range));
+}
+
 TEST(ScanMemory, FillsDeadBeamsWithObstaclesSeenFromEarlierPoses) {
   const auto grid = roomWithPillar();
   world::LidarSpec spec;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hybridnav/mapping/scan_repair.hpp"
 #include "hybridnav/mapping/tracking.hpp"
 #include "hybridnav/world/agent_system.hpp"
 #include "hybridnav/world/corruption.hpp"
@@ -289,4 +290,72 @@ TEST(TrackingScenario, WallsAndPillarsAreNeverTracked) {
     EXPECT_EQ(r.max_tracks, 0) << corruption;
     EXPECT_EQ(r.ghosts, 0) << corruption;
   }
+}
+
+TEST(TrackingScenario, TrackedPeopleStayVisibleInADeadSector) {
+  // One person stands and one walks into a sector of the scan that goes dead for 2 s; the
+  // dead beams are filled from the map and the tracks' predicted discs.
+  const auto grid = room();
+  world::AgentSystem agents(
+      {constantVelocity({8.0, 6.5}, {0.0, 0.0}), constantVelocity({9.5, 4.0}, {-0.2, 0.8})}, grid);
+  agents.reset(1);
+  world::LidarSpec spec;
+  const world::Lidar lidar(spec, grid);
+  mapping::Perception perception(*grid);
+  const world::Pose2D pose{6.0, 5.0, 0.0};
+  const auto dead = [&](int k) {  // bearings 10 .. 80 degrees
+    const double a = spec.beamAngle(k);
+    return a >= 10.0 * world::kPi / 180.0 && a <= 80.0 * world::kPi / 180.0;
+  };
+  std::vector<float> clean(360), scan(360), map_only(360);
+  double worst = 0.0, sum_sq = 0.0, map_error = 0.0;
+  int compared = 0;
+  for (int step = 0; step <= 50; ++step) {
+    const double t = step * kDt;
+    if (step > 0) agents.step(kDt);
+    lidar.scan(pose, agents.states(), clean);
+    scan = clean;
+    const bool damaged = t >= 3.0 - 1e-9;
+    for (int k = 0; k < spec.beams; ++k)
+      if (damaged && dead(k)) scan[static_cast<std::size_t>(k)] = 0.0f;
+    perception.update(t, pose, spec, scan);
+    if (!damaged) continue;
+    ASSERT_EQ(perception.tracks().size(), 2u) << "t = " << t;
+    map_only = scan;
+    mapping::fillDeadBeams(*grid, pose, spec, map_only);
+    mapping::fillDeadBeams(*grid, perception.tracks(), t, pose, spec, scan);
+    for (int k = 0; k < spec.beams; ++k) {
+      if (!dead(k)) continue;
+      const auto kk = static_cast<std::size_t>(k);
+      // Beams through a person, away from its rim (where a hair of error flips hit and miss).
+      const double a = spec.beamAngle(k);
+      const Vec2 u{std::cos(a), std::sin(a)};
+      bool through = false, rim = false;
+      for (const world::AgentState& p : agents.states()) {
+        const Vec2 c = p.position - pose.position();
+        const double miss = u.dot(c) > 0.0 ? std::abs(u.cross(c)) : 1e9;
+        through = through || miss < 0.7 * p.radius;
+        rim = rim || miss < p.radius + 0.1;
+      }
+      if (rim && !through) continue;
+      if (!through) {
+        // Everything else of the sector: the map's range, as without tracks.
+        EXPECT_NEAR(scan[kk], map_only[kk], 1e-6) << "t = " << t << ", beam " << k;
+        continue;
+      }
+      const double error = std::abs(scan[kk] - clean[kk]);
+      worst = std::max(worst, error);
+      sum_sq += error * error;
+      map_error = std::max(map_error, static_cast<double>(std::abs(map_only[kk] - clean[kk])));
+      ++compared;
+    }
+  }
+  std::printf(
+      "dead sector: %d beams through people filled, range RMSE %.3f m, worst %.3f m "
+      "(map alone: %.2f m off)\n",
+      compared, std::sqrt(sum_sq / std::max(1, compared)), worst, map_error);
+  EXPECT_GT(compared, 100);
+  EXPECT_LT(worst, 0.1);
+  EXPECT_LT(std::sqrt(sum_sq / compared), 0.03);
+  EXPECT_GT(map_error, 1.0);  // the map alone sees the wall behind them
 }

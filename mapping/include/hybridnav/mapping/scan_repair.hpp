@@ -4,6 +4,7 @@
 #include <span>
 #include <vector>
 
+#include "hybridnav/mapping/tracking.hpp"
 #include "hybridnav/world/geometry.hpp"
 #include "hybridnav/world/lidar_spec.hpp"
 #include "hybridnav/world/occupancy_grid.hpp"
@@ -19,6 +20,14 @@ namespace hybridnav::mapping {
 /// Returns how many beams were filled. This is how the hybrid lets its map stand in for a broken
 /// sensor sector: with the known map, or the belief built so far while driving.
 std::size_t fillDeadBeams(const world::OccupancyGrid& map, const world::Pose2D& robot_pose,
+                          const world::LidarSpec& spec, std::span<float> ranges);
+
+/// \brief As fillDeadBeams above, and each dead beam also meets the discs of `tracks` (their
+/// radius) at the positions predicted for `time` (s): the nearer of map and track wins, so a
+/// tracked person inside a dead sector stays visible. A beam starting inside a disc reads
+/// min_range, as the LiDAR does.
+std::size_t fillDeadBeams(const world::OccupancyGrid& map, std::span<const Track> tracks,
+                          double time, const world::Pose2D& robot_pose,
                           const world::LidarSpec& spec, std::span<float> ranges);
 
 /// \brief The range along one ray through the map (m), as fillDeadBeams casts it.
