@@ -66,8 +66,8 @@ std::size_t Perception::maskMovingReturns(std::span<float> ranges) const {
                             " ranges for a scan of " + std::to_string(classes_.size()) + " beams");
   std::size_t masked = 0;
   const int n = static_cast<int>(ranges.size());
-  for (const Track& t : confirmed_) {
-    if (!t.detection || t.speed() < config_.moving_speed) continue;
+  for (const Track& t : tracker_.tracks()) {
+    if (!t.detection || (t.confirmed && t.speed() < config_.moving_speed)) continue;
     const Cluster& c = clusters_[*t.detection];
     const int count = (c.last_beam - c.first_beam + n) % n + 1;
     for (int s = 0; s < count; ++s) {

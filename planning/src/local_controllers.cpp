@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hybridnav/planning/local_controller.hpp"
@@ -14,6 +15,8 @@ namespace {
 using world::Pose2D;
 using world::Twist;
 using world::Vec2;
+
+constexpr double kMaxTrackHorizon = 60.0;  // s: bounds the rollout loop
 
 void requirePositive(double v, const std::string& field) {
   if (!(v > 0.0) || !std::isfinite(v))
@@ -32,6 +35,60 @@ std::vector<Vec2> scanPoints(const Observation& o, int n) {
     pts.push_back(o.lidar.mount.transform({r * std::cos(a), r * std::sin(a)}));
   }
   return pts;
+}
+
+/// A tracked obstacle in the robot frame: position (m), velocity (m/s), radius plus margin.
+struct Mover {
+  Vec2 position;
+  Vec2 velocity;
+  double reach;
+};
+
+std::vector<Mover> movers(const Observation& o, double margin) {
+  std::vector<Mover> out;
+  const double c = std::cos(o.pose.theta), s = std::sin(o.pose.theta);
+  for (const mapping::Track& t : o.tracks)
+    out.push_back({o.pose.inverseTransform(t.position),
+                   {c * t.velocity.x + s * t.velocity.y, -s * t.velocity.x + c * t.velocity.y},
+                   t.radius + margin});
+  return out;
+}
+
+/// How a rollout went: its end pose and smallest clearance; whether it hit a scan point; when
+/// it first came within reach of a mover (s, infinity when never).
+struct Rollout {
+  Pose2D end;
+  double clearance;
+  bool blocked = false;
+  double meets = std::numeric_limits<double>::infinity();
+};
+
+/// Rolls `twist` out from the robot frame's origin for `steps` of dt against the scan points
+/// and the movers at each step's time, then holds the end pose against the movers until
+/// `mover_steps`; coming within `keep` of a scan point blocks it, of a mover sets `meets`.
+Rollout rollout(Twist twist, int steps, int mover_steps, double dt, const std::vector<Vec2>& pts,
+                const std::vector<Mover>& movers, double keep, double clearance) {
+  Rollout r{{}, clearance};
+  for (int s = 0; s < std::max(steps, mover_steps); ++s) {
+    if (s < steps) {
+      r.end = world::integrateUnicycle(r.end, twist, dt);
+      for (const Vec2& q : pts) {
+        const double d = world::distance(r.end.position(), q);
+        r.blocked = r.blocked || d < keep;
+        r.clearance = std::min(r.clearance, d);
+      }
+      if (r.blocked) return r;
+    } else if (r.meets < std::numeric_limits<double>::infinity()) {
+      break;
+    }
+    const double tau = (s + 1) * dt;
+    for (const Mover& m : movers) {
+      const double d = world::distance(r.end.position(), m.position + tau * m.velocity) - m.reach;
+      if (d < keep) r.meets = std::min(r.meets, tau);
+      if (s < steps) r.clearance = std::min(r.clearance, d);
+    }
+  }
+  return r;
 }
 
 }  // namespace
@@ -81,6 +138,11 @@ void DwaConfig::validate() const {
   if (!(safety_margin >= 0.0)) throw world::InputError("dwa.safety_margin must be >= 0");
   requirePositive(clearance_cap, "dwa.clearance_cap");
   if (max_points < 1) throw world::InputError("dwa.max_points must be >= 1");
+  if (!(track_margin >= 0.0) || !std::isfinite(track_margin))
+    throw world::InputError("dwa.track_margin must be >= 0, got " + std::to_string(track_margin));
+  if (!(track_horizon >= 0.0) || !(track_horizon <= kMaxTrackHorizon))
+    throw world::InputError("dwa.track_horizon must be in [0, " + std::to_string(kMaxTrackHorizon) +
+                            "] s, got " + std::to_string(track_horizon));
 }
 
 Dwa::Dwa(DwaConfig config) : config_(config) {
@@ -90,6 +152,7 @@ Dwa::Dwa(DwaConfig config) : config_(config) {
 Twist Dwa::command(const Observation& o) {
   const world::DiffDriveLimits& lim = config_.limits;
   const std::vector<Vec2> pts = scanPoints(o, config_.max_points);
+  const std::vector<Mover> tracked = movers(o, config_.track_margin);
   const Vec2 target = o.pose.inverseTransform(o.waypoint.position());
   const double d0 = target.norm();
   // The dynamic window: reachable within one control period.
@@ -101,44 +164,41 @@ Twist Dwa::command(const Observation& o) {
                w_hi = std::min(lim.w_max, o.twist.w + dw);
   const double keep = config_.robot_radius + config_.safety_margin;
   const int steps = std::max(1, static_cast<int>(std::round(config_.horizon / config_.sim_dt)));
+  const int track_steps = static_cast<int>(std::round(config_.track_horizon / config_.sim_dt));
 
   double best_score = -std::numeric_limits<double>::infinity();
   Twist best{0.0, std::clamp(std::atan2(target.y, target.x), w_lo, w_hi)};  // no safe option: turn
+  // When every candidate meets a track: the one that meets it last, then the best scored.
+  std::pair<double, double> least_bad{0.0, -std::numeric_limits<double>::infinity()};
+  Twist yield = best;
   for (int a = 0; a < config_.v_samples; ++a) {
     const double v = v_lo + (v_hi - v_lo) * a / (config_.v_samples - 1);
     for (int b = 0; b < config_.w_samples; ++b) {
       const double w = w_lo + (w_hi - w_lo) * b / (config_.w_samples - 1);
-      Pose2D p{};  // robot frame
-      double clearance = config_.clearance_cap + keep;
-      bool safe = true;
-      for (int s = 0; s < steps && safe; ++s) {
-        p = world::integrateUnicycle(p, {v, w}, config_.sim_dt);
-        for (const Vec2& q : pts) {
-          const double d = world::distance(p.position(), q);
-          clearance = std::min(clearance, d);
-          if (d < keep) {
-            safe = false;
-            break;
-          }
-        }
-      }
-      if (!safe) continue;
-      const Vec2 to_target = target - p.position();
+      const Rollout r = rollout({v, w}, steps, tracked.empty() ? 0 : track_steps, config_.sim_dt,
+                                pts, tracked, keep, config_.clearance_cap + keep);
+      if (r.blocked) continue;
+      const Vec2 to_target = target - r.end.position();
       const double heading_error =
-          std::abs(world::wrapAngle(std::atan2(to_target.y, to_target.x) - p.theta));
+          std::abs(world::wrapAngle(std::atan2(to_target.y, to_target.x) - r.end.theta));
       const double score =
           config_.heading_weight * (1.0 - heading_error / world::kPi) +
-          config_.clearance_weight * std::min(clearance - keep, config_.clearance_cap) /
+          config_.clearance_weight * std::min(r.clearance - keep, config_.clearance_cap) /
               config_.clearance_cap +
           config_.velocity_weight * v / lim.v_max +
           config_.progress_weight * (d0 - to_target.norm()) / (lim.v_max * config_.horizon);
-      if (score > best_score) {
+      if (r.meets < std::numeric_limits<double>::infinity()) {
+        if (std::pair(r.meets, score) > least_bad) {
+          least_bad = {r.meets, score};
+          yield = {v, w};
+        }
+      } else if (score > best_score) {
         best_score = score;
         best = {v, w};
       }
     }
   }
-  return best;
+  return best_score > -std::numeric_limits<double>::infinity() ? best : yield;
 }
 
 }  // namespace hybridnav::planning

@@ -10,6 +10,7 @@
 #include "hybridnav/mapping/distance_map.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
 #include "hybridnav/mapping/scan_repair.hpp"
+#include "hybridnav/mapping/tracking.hpp"
 #include "hybridnav/planning/limits.hpp"
 #include "hybridnav/world/error.hpp"
 
@@ -63,6 +64,7 @@ void NavigatorConfig::validate() const {
                             std::to_string(mapping_interval));
   if (recovery_backup_time < 0.0 || recovery_rotate_time < 0.0)
     throw world::InputError("navigator: recovery times must be >= 0");
+  perception.validate();
 }
 
 const char* legOutcomeName(LegOutcome outcome) {
@@ -93,7 +95,9 @@ struct NavigationSession::Impl {
   std::optional<mapping::DistanceMap> distance;  // the belief's clearance (path validity)
   bool map_dirty = false, planned = false;
   int step = 0, snapshot_every = 0;
-  std::vector<float> repaired;  // the scan with dead beams filled from the map
+  std::vector<float> repaired;                    // the scan with dead beams filled from the map
+  std::optional<mapping::Perception> perception;  // tracks of what the map lacks
+  std::vector<float> map_scan;                    // the scan without moving returns
 
   // The current leg.
   Pose2D goal{};
@@ -171,17 +175,51 @@ struct NavigationSession::Impl {
       out.scans.push_back({state->pose, state->scan});
   }
 
+  // The perception step on the current scan (before the belief integrates it).
+  void perceive() {
+    if (perception) perception->update(state->time, state->pose, sim->scene().lidar, state->scan);
+  }
+
+  // The scan as the controller gets it: dead beams filled from the map (and the tracks).
+  std::span<const float> controllerScan() {
+    if (!config.fill_dead_beams ||
+        std::find(state->scan.begin(), state->scan.end(), 0.0f) == state->scan.end())
+      return state->scan;
+    const world::Scene& scene = sim->scene();
+    const world::OccupancyGrid& map = online ? belief->grid() : *scene.grid;
+    repaired.assign(state->scan.begin(), state->scan.end());
+    if (perception)
+      mapping::fillDeadBeams(map, perception->tracks(), state->time, state->pose, scene.lidar,
+                             repaired);
+    else
+      mapping::fillDeadBeams(map, state->pose, scene.lidar, repaired);
+    return repaired;
+  }
+
   bool episodeOver() const {
     return state->timed_out ||
            (state->collided && sim->config().collision_mode == world::CollisionMode::EndEpisode);
+  }
+
+  // Inserts the current scan into the belief, without the returns of tracks that move or are
+  // not known to stand still yet: people do not belong in the map. The changed cells, if any.
+  std::optional<mapping::CellBox> integrateScan() {
+    std::span<const float> scan = state->scan;
+    if (perception) {
+      map_scan.assign(state->scan.begin(), state->scan.end());
+      if (perception->maskMovingReturns(map_scan) > 0) scan = map_scan;
+    }
+    belief->insertScan(state->pose, sim->scene().lidar, scan);
+    const std::optional<mapping::CellBox> box = belief->takeChanges();
+    if (box && perception) perception->updateMap(belief->grid(), *box);
+    return box;
   }
 
   // Online mapping after a step: integrates the scan, flags the path when newly seen
   // obstacles block it, and returns whether to replan now.
   bool updateBelief() {
     if (!online || step % config.mapping_interval != 0) return false;
-    belief->insertScan(state->pose, sim->scene().lidar, state->scan);
-    if (const auto box = belief->takeChanges()) {
+    if (const auto box = integrateScan()) {
       const world::OccupancyGrid& grid = belief->grid();
       distance->update(grid, box->i0, box->j0, box->i1, box->j1);
       map_dirty = true;
@@ -231,14 +269,8 @@ struct NavigationSession::Impl {
         Observation obs;
         obs.pose = state->pose;
         obs.twist = state->twist;
-        obs.scan = state->scan;
-        if (config.fill_dead_beams &&
-            std::find(state->scan.begin(), state->scan.end(), 0.0f) != state->scan.end()) {
-          repaired.assign(state->scan.begin(), state->scan.end());
-          mapping::fillDeadBeams(online ? belief->grid() : *scene.grid, state->pose, scene.lidar,
-                                 repaired);
-          obs.scan = repaired;
-        }
+        obs.scan = controllerScan();
+        if (perception) obs.tracks = perception->tracks();
         obs.lidar = scene.lidar;
         obs.waypoint = handoff.current();
         obs.next_waypoint = handoff.next();
@@ -250,6 +282,7 @@ struct NavigationSession::Impl {
       state = &sim->step(cmd);
       ++step;
       record();
+      perceive();
       if (state->reached_goal) return LegOutcome::Reached;
       if (episodeOver()) return LegOutcome::EpisodeOver;
 
@@ -298,10 +331,13 @@ NavigationSession::NavigationSession(GlobalPlanner& planner, LocalController& co
   m.online = config.map_mode == MapMode::Unknown;
   controller.reset();
   m.state = &sim.reset(seed);
+  if (m.online) m.belief.emplace(*scene.grid);
+  if (config.track_obstacles) {
+    m.perception.emplace(m.online ? m.belief->grid() : *scene.grid, config.perception);
+    m.perceive();
+  }
   if (m.online) {
-    m.belief.emplace(*scene.grid);
-    m.belief->insertScan(m.state->pose, scene.lidar, m.state->scan);
-    m.belief->takeChanges();
+    m.integrateScan();
     if (!planner.updateMap(m.belief->grid()))
       throw world::InputError("planner '" + planner.name() +
                               "' cannot plan on a map built while driving (unknown-map mode)");

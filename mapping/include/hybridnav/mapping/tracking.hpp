@@ -197,8 +197,8 @@ struct PerceptionConfig {
   ClassifierConfig classifier{};
   ClusterConfig clustering{};
   TrackerConfig tracker{};
-  /// \brief A confirmed track at least this fast is moving (m/s): its returns are kept out of
-  /// a map built from the scans (maskMovingReturns).
+  /// \brief A confirmed track at least this fast is moving (m/s): its returns, like those of
+  /// tentative tracks, are kept out of a map built from the scans (maskMovingReturns).
   double moving_speed = 0.3;
   void validate() const;
 };
@@ -232,9 +232,10 @@ class Perception {
   std::span<const Track> tracks() const { return confirmed_; }
   const ObstacleTracker& tracker() const { return tracker_; }
   const PerceptionConfig& config() const { return config_; }
-  /// \brief Sets to 0 the dynamic returns of the last scan's clusters that updated a moving
-  /// confirmed track, so that a map built from `ranges` (the last scan) ignores them.
-  /// Returns how many beams it zeroed.
+  /// \brief Sets to 0 the dynamic returns of the last scan's clusters that updated or started
+  /// a track not known to stand still (tentative, or confirmed and at least moving_speed
+  /// fast), so that a map built from `ranges` (the last scan) leaves people out while what
+  /// stands still joins it a few scans late. Returns how many beams it zeroed.
   std::size_t maskMovingReturns(std::span<float> ranges) const;
 
  private:

@@ -3,6 +3,7 @@
 #include <span>
 #include <string>
 
+#include "hybridnav/mapping/tracking.hpp"
 #include "hybridnav/world/geometry.hpp"
 #include "hybridnav/world/lidar_spec.hpp"
 #include "hybridnav/world/robot.hpp"
@@ -12,7 +13,7 @@ namespace hybridnav::planning {
 /// \brief What a local controller sees at one control step.
 ///
 /// The scan is the sensor's output as the robot gets it (possibly corrupted: 0 = dead
-/// beam); it is valid for the duration of the command() call only.
+/// beam); it and the tracks are valid for the duration of the command() call only.
 struct Observation {
   world::Pose2D pose{};           ///< robot pose (m, rad)
   world::Twist twist{};           ///< current velocity (m/s, rad/s)
@@ -23,6 +24,9 @@ struct Observation {
   world::Pose2D goal{};           ///< the final goal
   bool final_waypoint = false;    ///< the waypoint is the goal
   double dt = 0.1;                ///< control period (s)
+  /// \brief Confirmed tracks of obstacles the map lacks (people), at the scan's time, world
+  /// frame; empty when nothing tracks them.
+  std::span<const mapping::Track> tracks;
 };
 
 /// \brief A local controller: observation in, velocity command out.
@@ -75,6 +79,8 @@ struct DwaConfig {
   double progress_weight = 1.0;     ///< distance gained toward the waypoint
   double clearance_cap = 1.0;       ///< clearance beyond this earns nothing more (m)
   int max_points = 120;             ///< scan points kept as obstacles (subsampled)
+  double track_margin = 0.1;        ///< extra clearance kept from a track's predicted disc (m)
+  double track_horizon = 3.0;  ///< tracks also may not reach a rollout's end pose this soon (s)
   void validate() const;
 };
 
@@ -83,6 +89,14 @@ struct DwaConfig {
 /// the horizon against the scan's points, drop those that come within radius + margin, and
 /// take the best weighted sum of heading, clearance, speed and progress toward the waypoint.
 /// Dead beams (0) are ignored. The BARN challenge's baseline is a DWA planner.
+///
+/// Velocity-aware with tracks: each rollout step at time tau is also checked against every
+/// track's disc moved on to position + tau velocity (dropped within radius + safety_margin +
+/// track_margin of it; its clearance counts toward the clearance term), and so is the
+/// rollout's end pose, where the robot would wait, from the horizon up to track_horizon. The
+/// robot thus yields to a person about to cross its path instead of seeing only where the
+/// person stands now, and does not stop on the person's way. When every candidate clear of the
+/// scan meets a track, it takes the one that meets it last.
 class Dwa final : public LocalController {
  public:
   explicit Dwa(DwaConfig config = {});

@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "hybridnav/mapping/tracking.hpp"
 #include "hybridnav/planning/global_planner.hpp"
 #include "hybridnav/planning/local_controller.hpp"
 #include "hybridnav/planning/waypoint_handoff.hpp"
@@ -43,6 +44,13 @@ struct NavigatorConfig {
   /// \brief Damaged beams (reading 0) reach the local controller as the ranges the robot's
   /// map predicts (the known map, or the belief built so far); false passes them as 0.
   bool fill_dead_beams = true;
+  /// \brief Perception each control step: the scan's returns are classified against the
+  /// robot's map (known or belief), the ones the map lacks clustered and tracked; the
+  /// confirmed tracks reach the controller (Observation::tracks), dead beams are filled from
+  /// the map and the tracks' predicted discs, and an online belief leaves out the returns of
+  /// moving tracks. false: no tracks, dead beams from the map alone.
+  bool track_obstacles = true;
+  mapping::PerceptionConfig perception{};  ///< settings of the tracking
   void validate() const;
 };
 
