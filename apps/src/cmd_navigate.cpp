@@ -136,6 +136,9 @@ int runNavigate(int argc, char** argv) {
       .option("corruption", "sensor corruption spec, e.g. sectors:fraction=25%,k=2")
       .flag("raw-scan",
             "hand damaged beams to the controller as 0 (default: filled from the robot's map)")
+      .flag("no-tracking",
+            "no tracks of moving obstacles (default: classified against the map and tracked; "
+            "the controller gets the tracks, dead beams are filled from map and tracks)")
       .option("spacing", "waypoint spacing along the path in m (default: 1.5 for td3, else 0.5)")
       .option("switch-radius",
               "a waypoint this close counts as reached, m (default: 0.6 for td3, else 0.4)")
@@ -194,6 +197,7 @@ int runNavigate(int argc, char** argv) {
     nav_config.waypoints = waypoints;
     nav_config.clearance_margin = margin;
     nav_config.fill_dead_beams = !args.has("raw-scan");
+    nav_config.track_obstacles = !args.has("no-tracking");
     planning::Navigator navigator(*planner, *controller, nav_config);
     const planning::NavigationResult result = navigator.run(sim, scenes[k].sim_seed);
     rows.push_back(
@@ -218,6 +222,7 @@ int runNavigate(int argc, char** argv) {
                      .set("map", map_mode)
                      .set("corruption", args.get("corruption"))
                      .set("raw_scan", args.has("raw-scan"))
+                     .set("tracking", !args.has("no-tracking"))
                      .set("runs", list)
                      .set("summary", summaryJson(summary))
                      .dump()

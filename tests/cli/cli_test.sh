@@ -86,12 +86,16 @@ if "$hn" navigate --scene "$scene" --controller pure-pursuit --json --trajectory
     --png "$tmp/run.png" >"$tmp/nav.json" 2>"$tmp/err"; then
   expect_contains navigate "$tmp/nav.json" '"goal_reached":true'
   expect_contains navigate "$tmp/nav.json" '"success_rate":1'
+  expect_contains navigate "$tmp/nav.json" '"tracking":true'
   "$hn" score --scene "$scene" --trajectory "$tmp/run.csv" --json >"$tmp/score.json" 2>&1 || bad score
   expect_contains score "$tmp/score.json" '"goal_reached":true'
   expect_contains score "$tmp/score.json" '"collisions":0'
 else
   bad "navigate: $(cat "$tmp/err")"
 fi
+"$hn" navigate --scene "$scene" --controller dwa --no-tracking --json >"$tmp/nav_plain.json" \
+    2>"$tmp/err" || bad "navigate --no-tracking: $(cat "$tmp/err")"
+expect_contains navigate-no-tracking "$tmp/nav_plain.json" '"tracking":false'
 expect_bad_input missing-policy navigate --scene "$scene" --policy "$tmp/none.safetensors"
 sed 's/beams: 360/beams: 180/' "$src/data/scenes/office_01.yaml" >"$tmp/office_180.yaml"
 expect_bad_input lidar-mismatch navigate --scene "$tmp/office_180.yaml" \
