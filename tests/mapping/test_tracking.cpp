@@ -332,3 +332,47 @@ TEST(ClusterReturns, GapsSplitAndTheRunWrapsPastBeamZero) {
   EXPECT_TRUE(clustersOf({}, spec, std::span(&wide, 1)).empty());
   EXPECT_EQ(clustersOf({}, spec, std::span(&wide, 1), {.max_radius = 2.0}).size(), 1u);
 }
+
+TEST(Perception, KeepsMoversAndNewcomersOutOfAMapButLetsWhatStandsStillIn) {
+  // A person walks through the room and a crate the map lacks stands by the pillar.
+  const auto grid = room();
+  world::LidarSpec spec;
+  const world::Circle crate{{4.6, 1.2}, 0.2};
+  const world::Lidar lidar(spec, grid, {crate});
+  mapping::Perception perception(*grid);
+  const world::Pose2D pose{1.0, 3.5, -0.4};
+  const auto beamsOn = [&](world::Vec2 center, double radius, std::span<const float> scan) {
+    std::vector<std::size_t> beams;
+    for (int k = 0; k < spec.beams; ++k) {
+      const double a = pose.theta + spec.beamAngle(k);
+      const world::Vec2 end = pose.position() + scan[static_cast<std::size_t>(k)] *
+                                                    world::Vec2{std::cos(a), std::sin(a)};
+      if (std::abs(world::distance(end, center) - radius) < 1e-3)
+        beams.push_back(static_cast<std::size_t>(k));
+    }
+    return beams;
+  };
+  for (int step = 0; step <= 20; ++step) {
+    const double t = 0.1 * step;
+    const world::AgentState person{{2.0 + 0.6 * t, 1.5}, {0.6, 0.0}, 0.25};
+    const std::vector<float> scan = lidar.scan(pose, std::span(&person, 1));
+    perception.update(t, pose, spec, scan);
+    std::vector<float> masked = scan;
+    const std::size_t zeroed = perception.maskMovingReturns(masked);
+    const auto on_person = beamsOn(person.position, person.radius, scan);
+    const auto on_crate = beamsOn(crate.center, crate.radius, scan);
+    ASSERT_GT(on_person.size(), 5u);
+    for (const std::size_t k : on_person) EXPECT_EQ(masked[k], 0.0f) << "t = " << t;
+    // The crate is new at first (kept out), then a confirmed track that stands still.
+    for (const std::size_t k : on_crate) EXPECT_EQ(masked[k] == 0.0f, step < 2) << "t = " << t;
+    EXPECT_EQ(zeroed, on_person.size() + (step < 2 ? on_crate.size() : 0)) << "t = " << t;
+  }
+  ASSERT_EQ(perception.tracks().size(), 2u);
+  for (const Track& t : perception.tracks()) {
+    const bool is_person = t.speed() > 0.3;
+    EXPECT_NEAR(t.position.x, is_person ? 3.2 : crate.center.x, 0.05);
+    EXPECT_NEAR(t.radius, is_person ? 0.25 : 0.2, 0.05);
+  }
+  std::vector<float> wrong(10);
+  EXPECT_THROW(perception.maskMovingReturns(wrong), world::InputError);
+}
