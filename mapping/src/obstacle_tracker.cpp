@@ -101,15 +101,8 @@ double ObstacleTracker::mahalanobis(const Track& track, const Cluster& cluster) 
   return std::sqrt(y.dot(innovationCovariance(track, measurementStd(cluster)).ldlt().solve(y)));
 }
 
-void ObstacleTracker::update(double time, std::span<const Cluster> clusters,
-                             const std::function<bool(const Track&)>& observable) {
-  if (!std::isfinite(time) || (time_ && time < *time_))
-    throw world::InputError("tracker: update time " + std::to_string(time) +
-                            " is before the last one (" + std::to_string(time_.value_or(0.0)) +
-                            ")");
-  time_ = time;
-  for (Track& t : tracks_) predictTrack(t, time - t.time, config_.acceleration_std);
-
+std::vector<std::optional<std::size_t>> ObstacleTracker::associate(
+    std::span<const Cluster> clusters) const {
   // Greedy global nearest neighbour: gated pairs, closest first.
   struct Pair {
     double distance;
@@ -131,7 +124,34 @@ void ObstacleTracker::update(double time, std::span<const Cluster> clusters,
     match[p.track] = p.cluster;
     used[p.cluster] = true;
   }
+  return match;
+}
 
+Track ObstacleTracker::startTrack(double time, const Cluster& cluster, std::size_t index) {
+  const double p0 = std::pow(measurementStd(cluster), 2);
+  const double v0 = config_.initial_velocity_std * config_.initial_velocity_std;
+  Track t;
+  t.id = next_id_++;
+  t.time = t.last_update = time;
+  t.position = cluster.center;
+  t.covariance.diagonal() << p0, p0, v0, v0;
+  t.radius = cluster.radius;
+  t.hits = 1;
+  t.confirmed = config_.confirm_hits <= 1;
+  t.detection = index;
+  return t;
+}
+
+void ObstacleTracker::update(double time, std::span<const Cluster> clusters,
+                             const std::function<bool(const Track&)>& observable) {
+  if (!std::isfinite(time) || (time_ && time < *time_))
+    throw world::InputError("tracker: update time " + std::to_string(time) +
+                            " is before the last one (" + std::to_string(time_.value_or(0.0)) +
+                            ")");
+  time_ = time;
+  for (Track& t : tracks_) predictTrack(t, time - t.time, config_.acceleration_std);
+  const std::vector<std::optional<std::size_t>> match = associate(clusters);
+  std::vector<bool> used(clusters.size(), false);
   for (std::size_t t = 0; t < tracks_.size(); ++t) {
     Track& track = tracks_[t];
     track.detection = match[t];
@@ -140,6 +160,7 @@ void ObstacleTracker::update(double time, std::span<const Cluster> clusters,
       continue;
     }
     const Cluster& c = clusters[*match[t]];
+    used[*match[t]] = true;
     correctTrack(track, c.center, measurementStd(c));
     if (!c.occluded) track.radius += config_.radius_smoothing * (c.radius - track.radius);
     ++track.hits;
@@ -151,22 +172,8 @@ void ObstacleTracker::update(double time, std::span<const Cluster> clusters,
     return (!t.confirmed && t.misses > 0) || t.misses >= config_.max_misses ||
            time - t.last_update > config_.max_coast_time;
   });
-
-  const double v0 = config_.initial_velocity_std * config_.initial_velocity_std;
-  for (std::size_t c = 0; c < clusters.size(); ++c) {
-    if (used[c]) continue;
-    const double p0 = std::pow(measurementStd(clusters[c]), 2);
-    Track t;
-    t.id = next_id_++;
-    t.time = t.last_update = time;
-    t.position = clusters[c].center;
-    t.covariance.diagonal() << p0, p0, v0, v0;
-    t.radius = clusters[c].radius;
-    t.hits = 1;
-    t.confirmed = config_.confirm_hits <= 1;
-    t.detection = c;
-    tracks_.push_back(t);
-  }
+  for (std::size_t c = 0; c < clusters.size(); ++c)
+    if (!used[c]) tracks_.push_back(startTrack(time, clusters[c], c));
 }
 
 std::vector<Track> ObstacleTracker::confirmed() const {

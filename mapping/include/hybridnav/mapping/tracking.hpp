@@ -183,6 +183,10 @@ class ObstacleTracker {
   static void correctTrack(Track& track, world::Vec2 measurement, double measurement_std);
 
  private:
+  /// The cluster matched to each track, if any.
+  std::vector<std::optional<std::size_t>> associate(std::span<const Cluster> clusters) const;
+  Track startTrack(double time, const Cluster& cluster, std::size_t index);
+
   TrackerConfig config_;
   std::vector<Track> tracks_;
   std::uint64_t next_id_ = 1;
