@@ -172,14 +172,17 @@ Report run(const Scenario& s, mapping::PerceptionConfig config = {}) {
 }
 
 void print(const char* name, const Report& r) {
-  std::printf(
-      "%s: steady position RMSE %.3f m, velocity RMSE %.3f m/s (%d samples; while seen "
-      "%.3f m, %.3f m/s); with turns "
-      "%.3f m, %.3f m/s (%d); tracked %.1f %% of views; track-scans away from people %d, "
-      "updated there %d\n",
-      name, r.steady.positionRmse(), r.steady.velocityRmse(), r.steady.samples,
-      r.seen.positionRmse(), r.seen.velocityRmse(), r.all.positionRmse(), r.all.velocityRmse(),
-      r.all.samples, 100.0 * r.tracked / std::max(1, r.visible), r.ghosts, r.false_fixes);
+  std::printf("%s:\n", name);
+  if (r.steady.samples > 0)
+    std::printf(
+        "  steady: position RMSE %.3f m, velocity RMSE %.3f m/s over %d samples (while "
+        "seen: %.3f m, %.3f m/s)\n",
+        r.steady.positionRmse(), r.steady.velocityRmse(), r.steady.samples, r.seen.positionRmse(),
+        r.seen.velocityRmse());
+  std::printf("  all: position RMSE %.3f m, velocity RMSE %.3f m/s over %d samples\n",
+              r.all.positionRmse(), r.all.velocityRmse(), r.all.samples);
+  std::printf("  tracked in %.1f %% of views; track-scans away from people %d, updated there %d\n",
+              100.0 * r.tracked / std::max(1, r.visible), r.ghosts, r.false_fixes);
 }
 
 world::Pose2D standing(double) {
