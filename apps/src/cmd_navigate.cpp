@@ -137,6 +137,9 @@ int runNavigate(int argc, char** argv) {
       .option("corruption", "sensor corruption spec, e.g. sectors:fraction=25%,k=2")
       .flag("raw-scan",
             "hand damaged beams to the controller as 0 (default: filled from the robot's map)")
+      .flag("no-tracking",
+            "no tracks of moving obstacles (default: classified against the map and tracked; "
+            "the controller gets the tracks, dead beams are filled from map and tracks)")
       .option("spacing", "waypoint spacing along the path in m (default: 1.5 for td3, else 0.5)")
       .option("switch-radius",
               "a waypoint this close counts as reached, m (default: 0.6 for td3, else 0.4)")
@@ -181,6 +184,7 @@ int runNavigate(int argc, char** argv) {
   method.margin = margin;
   method.safety_filter = args.has("safety-filter");
   method.robot = args.get("robot");
+  method.track_obstacles = !args.has("no-tracking");
   if (spacing || switch_radius) {
     planning::WaypointConfig w =
         bench::makeController(method, bench::prepareScene(scenes.front().scene, method)).waypoints;

@@ -145,6 +145,7 @@ std::vector<RunRow> runNavigation(const std::vector<NavigationScene>& scenes,
     nav.waypoints = choice.waypoints;
     nav.clearance_margin = spec.margin;
     nav.fill_dead_beams = spec.fill_dead_beams;
+    nav.track_obstacles = spec.track_obstacles;
     planning::Navigator navigator(*planner, *choice.controller, nav);
     const planning::NavigationResult result = navigator.run(sim, scenes[k].seed);
     rows.push_back(scoreRun(static_cast<int>(k), scene, result, referenceLength(scene)));

@@ -29,6 +29,7 @@ struct MethodSpec {
   std::string corruption;             ///< sensor damage spec; "" clean
   planning::MapMode map = planning::MapMode::Known;
   bool fill_dead_beams = true;  ///< dead beams filled from the map before control
+  bool track_obstacles = true;  ///< track what the map lacks (planning::NavigatorConfig)
   std::optional<planning::WaypointConfig> waypoints;  ///< default: the controller's own
   double margin = 0.15;                               ///< planned paths keep radius + this free (m)
   bool safety_filter = false;  ///< planning::SafetyFilter around the controller
