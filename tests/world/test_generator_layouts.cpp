@@ -325,7 +325,8 @@ TEST(RandomObstacles, AnAxisAlignedBoxCoversExactlyItsCells) {
   c.placement.min_start_goal_distance = 1.0;
   int whole = 0;
   for (int seed = 0; seed < 20; ++seed) {
-    const OccupancyGrid& g = *generateScene(c, seed).grid;
+    const Scene scene = generateScene(c, seed);
+    const OccupancyGrid& g = *scene.grid;
     int i0 = g.width(), i1 = -1, j0 = g.height(), j1 = -1, n = 0;
     for (int j = 2; j < g.height() - 2; ++j) {
       for (int i = 2; i < g.width() - 2; ++i) {

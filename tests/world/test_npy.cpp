@@ -39,10 +39,11 @@ std::string dict(const std::string& descr, const std::string& shape,
   return "{'descr': '" + descr + "', 'fortran_order': " + order + ", 'shape': " + shape + ", }";
 }
 
-/// Little-endian bytes of an integer of `size` bytes.
+/// Little-endian bytes of an integer of `size` bytes (zero-extended beyond 8).
 std::string le(std::uint64_t v, std::size_t size) {
   std::string s;
-  for (std::size_t k = 0; k < size; ++k) s.push_back(static_cast<char>((v >> (8 * k)) & 0xFF));
+  for (std::size_t k = 0; k < size; ++k)
+    s.push_back(k < 8 ? static_cast<char>((v >> (8 * k)) & 0xFF) : '\0');
   return s;
 }
 
