@@ -50,6 +50,7 @@ std::optional<Dtype> parseDtype(const std::string& name) {
 
 /// Copies n elements of `size` bytes, swapping byte order on a big-endian host.
 void copyLittleEndian(char* dst, const char* src, std::size_t n, std::size_t size) {
+  if (n == 0) return;  // an empty tensor's buffers may be null, which memcpy does not allow
   if constexpr (std::endian::native == std::endian::little) {
     std::memcpy(dst, src, n * size);
   } else {

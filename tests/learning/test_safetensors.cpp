@@ -103,10 +103,19 @@ TEST(Safetensors, AlignsEachTensorToItsElementSize) {
 }
 
 TEST(Safetensors, EmptyTensorsAndEmptyFiles) {
+  // Empty vectors may hold null data pointers: no copy may reach memcpy with them (UBSan).
   SafeTensors st;
   st.add<float>("empty", {0, 4}, std::vector<float>{});
+  st.add<double>("d", {0}, std::vector<double>{});
+  st.add<std::int64_t>("i", {3, 0}, std::vector<std::int64_t>{});
+  st.add<std::uint64_t>("u", {0}, std::vector<std::uint64_t>{});
+  st.add<std::uint8_t>("b", {0}, std::vector<std::uint8_t>{});
   const SafeTensors back = SafeTensors::deserialize(st.serialize(), "x");
   EXPECT_TRUE(back.read<float>("empty", {0, 4}).empty());
+  EXPECT_TRUE(back.readAny<double>("d").empty());
+  EXPECT_TRUE(back.read<std::int64_t>("i", {3, 0}).empty());
+  EXPECT_TRUE(back.readAny<std::uint64_t>("u").empty());
+  EXPECT_TRUE(back.readAny<std::uint8_t>("b").empty());
   EXPECT_TRUE(SafeTensors::deserialize(SafeTensors().serialize(), "x").tensors().empty());
 }
 
