@@ -2,6 +2,7 @@
 
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "bt_format.hpp"
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
 
@@ -72,9 +74,21 @@ struct OccupancyMap::Impl {
     if (!node) return CellState::Unknown;
     return tree.isNodeOccupied(node) ? CellState::Occupied : CellState::Free;
   }
-  void refreshWindow() {
-    for (int j = 0; j < window.height(); ++j)
-      for (int i = 0; i < window.width(); ++i) window.set(i, j, stateOf(tree.search(key(i, j))));
+  /// Sets every window cell to the state of the leaf holding it in the slab: O(leaves + cells).
+  void projectLeaves() {
+    const int depth = static_cast<int>(tree.getTreeDepth());
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      const int span = 1 << (depth - static_cast<int>(it.getDepth()));
+      const octomap::OcTreeKey base = it.getIndexKey();
+      if (key_z < base[2] || key_z >= base[2] + span) continue;
+      const CellState s = tree.isNodeOccupied(*it) ? CellState::Occupied : CellState::Free;
+      const int i0 = std::max(0, static_cast<int>(base[0]) - static_cast<int>(key_x0));
+      const int j0 = std::max(0, static_cast<int>(base[1]) - static_cast<int>(key_y0));
+      const int i1 = std::min(window.width(), static_cast<int>(base[0]) + span - int(key_x0));
+      const int j1 = std::min(window.height(), static_cast<int>(base[1]) + span - int(key_y0));
+      for (int j = j0; j < j1; ++j)
+        for (int i = i0; i < i1; ++i) window.set(i, j, s);
+    }
   }
 };
 
@@ -183,7 +197,9 @@ CellState OccupancyMap::state(world::Vec2 p) const {
 world::OccupancyGrid OccupancyMap::toGrid() const {
   return impl_->window;
 }
-const world::OccupancyGrid& OccupancyMap::grid() const { return impl_->window; }
+const world::OccupancyGrid& OccupancyMap::grid() const {
+  return impl_->window;
+}
 std::optional<CellBox> OccupancyMap::takeChanges() {
   return std::exchange(impl_->dirty, std::nullopt);
 }
@@ -205,27 +221,37 @@ void OccupancyMap::save(const std::filesystem::path& path) const {
 }
 
 OccupancyMap OccupancyMap::load(const std::filesystem::path& path) {
-  std::istringstream in(world::readFile(path), std::ios::binary);
-  std::string first;
-  std::getline(in, first);
-  if (first.rfind("# Octomap OcTree binary file", 0) != 0)
-    throw world::InputError(path.string() + ": not an OctoMap binary (.bt) file");
-  in.seekg(0);
-  octomap::OcTree tree(0.1);
-  if (!tree.readBinary(in) || tree.getResolution() <= 0.0)
-    throw world::InputError(path.string() + ": truncated or unreadable OctoMap binary file");
+  return fromBinary(world::readFile(path), path.string());
+}
+
+OccupancyMap OccupancyMap::fromBinary(std::string_view bytes, const std::string& source) {
+  const bt::Checked checked = bt::check(bytes, source);
+  // The checked node stream goes straight to the node reader (readBinary would parse the
+  // header again and print progress on stderr).
+  octomap::OcTree tree(checked.resolution);
+  if (checked.nodes > 0) {
+    std::istringstream in(std::string(checked.data), std::ios::binary);
+    tree.readBinaryData(in);
+  }
+  if (tree.size() != checked.nodes)
+    throw world::InputError(source + ": OctoMap read " + std::to_string(tree.size()) +
+                            " nodes of the checked " + std::to_string(checked.nodes));
   // The window: the tree's bounding box in the slab's plane, on the voxel lattice.
   double x0, y0, z0, x1, y1, z1;
   tree.getMetricMin(x0, y0, z0);
   tree.getMetricMax(x1, y1, z1);
   const double res = tree.getResolution();
-  const int w = std::max(1, static_cast<int>(std::lround((x1 - x0) / res)));
-  const int h = std::max(1, static_cast<int>(std::lround((y1 - y0) / res)));
+  const double w = std::max(1.0, std::round((x1 - x0) / res));
+  const double h = std::max(1.0, std::round((y1 - y0) / res));
+  if (w * h > static_cast<double>(kMaxWindowCells))
+    throw world::InputError(source + ": the tree's extent is " + std::to_string(std::lround(w)) +
+                            " x " + std::to_string(std::lround(h)) + " voxels, more than the " +
+                            std::to_string(kMaxWindowCells) + " cells a map window may have");
   OccupancyMap map;
   map.impl_ = std::make_unique<Impl>(res);
   map.impl_->tree.swapContent(tree);
-  map.impl_->attach(world::OccupancyGrid(w, h, res, {x0, y0}));
-  map.impl_->refreshWindow();
+  map.impl_->attach(world::OccupancyGrid(static_cast<int>(w), static_cast<int>(h), res, {x0, y0}));
+  map.impl_->projectLeaves();
   return map;
 }
 

@@ -5,6 +5,8 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
+#include <string_view>
 
 #include "hybridnav/world/geometry.hpp"
 #include "hybridnav/world/lidar_spec.hpp"
@@ -71,6 +73,17 @@ class OccupancyMap {
   /// \brief Reads a `.bt` file written by save() or another OctoMap tool; the window is the
   /// tree's bounding box. Throws InputError on a missing, truncated or foreign file.
   static OccupancyMap load(const std::filesystem::path& path);
+  /// \brief load() from the bytes of a `.bt` file; `source` names it in messages.
+  ///
+  /// OctoMap's reader trusts its input (it recurses once per level of the stream and reads
+  /// past a lying header), so the bytes are checked first: the header (`id OcTree`, a node
+  /// count below 2^32, a finite resolution in [1e-4, 1000] m), then the node stream, walked
+  /// without recursion: at most 16 levels, exactly the declared number of nodes, no inner
+  /// node without children, no bytes after the tree. The tree's extent in the slab's plane
+  /// may cover at most kMaxWindowCells cells. Any violation is an InputError naming `source`.
+  static OccupancyMap fromBinary(std::string_view bytes, const std::string& source);
+  /// \brief Largest window (cells) a loaded tree may span: 4096 x 4096.
+  static constexpr std::int64_t kMaxWindowCells = std::int64_t{1} << 24;
   /// \brief Number of leaf voxels in the tree.
   std::size_t leafCount() const;
 
