@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "hybridnav/world/atomic_file.hpp"
+
 namespace hybridnav::cli {
 
 Args& Args::option(const std::string& name, const std::string& help, std::string fallback) {
@@ -108,6 +110,11 @@ std::string Args::help() const {
     out << '\n';
   }
   return out.str();
+}
+
+void removeStaleTemporaries(const Args& args, std::initializer_list<const char*> names) {
+  for (const char* name : names)
+    if (args.has(name)) world::removeStaleTemporaries(args.get(name));
 }
 
 }  // namespace hybridnav::cli

@@ -52,6 +52,10 @@ class Args {
   std::map<std::string, std::string> values_;
 };
 
+/// \brief Removes what killed earlier runs left next to the files these options name
+/// (world::removeStaleTemporaries), before a command starts its work.
+void removeStaleTemporaries(const Args& args, std::initializer_list<const char*> names);
+
 /// \brief One subcommand: its name, a one-line summary and its entry point.
 struct Command {
   std::string name;

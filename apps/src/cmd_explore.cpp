@@ -48,6 +48,7 @@ int runExplore(int argc, char** argv) {
   if (!make_controller.usesGlobalPlan())
     throw UsageError("--controller " + args.get("controller") +
                      " ignores the global plan; exploration needs one");
+  removeStaleTemporaries(args, {"out", "png"});
   world::SimulatorConfig sim_config;
   sim_config.collision_mode = world::CollisionMode::StopAndCount;
   sim_config.corruption = args.get("corruption");

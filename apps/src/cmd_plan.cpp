@@ -226,6 +226,7 @@ int runPlanBench(int argc, char** argv) {
     set = bench::loadBarnScenarios(args.get("barn"), worlds, positiveOption(args, "radius"));
   }
 
+  removeStaleTemporaries(args, {"db", "log"});
   ProgressLine progress(!args.has("quiet"));
   const bench::PlanBenchResult result =
       bench::runPlanBenchmark(set, config, [&](std::size_t d, std::size_t t) { progress(d, t); });

@@ -1,7 +1,6 @@
 #include "hybridnav/bench/ompl_results.hpp"
 
 #include <sqlite3.h>
-#include <unistd.h>
 
 #include <cctype>
 #include <charconv>
@@ -332,11 +331,8 @@ void writeOmplLog(const PlanBenchResult& result, const std::filesystem::path& fi
 }
 
 void writeOmplDatabase(const PlanBenchResult& result, const std::filesystem::path& file) {
-  const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : ".";
-  std::string tmp_name = file.filename().string();
-  tmp_name.insert(0, 1, '.');
-  tmp_name.append(".tmp").append(std::to_string(getpid()));
-  const std::filesystem::path tmp = dir / tmp_name;
+  world::removeStaleTemporaries(file);
+  const std::filesystem::path tmp = world::temporaryPath(file);
   std::error_code ec;
   std::filesystem::remove(tmp, ec);
   try {

@@ -71,7 +71,7 @@ if "$hn" render --scene "$scene" --png "$tmp/o.png" --svg "$tmp/o.svg" \
     --corruption 'sectors:k=2,width=30deg' >/dev/null 2>"$tmp/err"; then
   [ "$(head -c 8 "$tmp/o.png" | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ] && ok || bad "png magic"
   expect_contains svg "$tmp/o.svg" "<svg"
-  ls "$tmp" | grep -q '\.tmp$' && bad "render left a temp file" || ok
+  ls -A "$tmp" | grep -q '\.tmp[0-9]*$' && bad "render left a temp file" || ok
 else
   bad "render: $(cat "$tmp/err")"
 fi

@@ -136,7 +136,7 @@ TEST(SceneIo, MapSceneWithShapesAndAgentsRoundTrips) {
   const fs::path file = dir.path() / "scenes" / "wall.yaml";
   fs::create_directories(file.parent_path());
   saveScene(scene, file, MapFileSource{map});
-  EXPECT_FALSE(fs::exists(file.string() + ".tmp"));
+  EXPECT_FALSE(fs::exists(hybridnav::world::temporaryPath(file)));
   EXPECT_THAT(readFile(file), HasSubstr("file: \"../maps/wall.map\""));  // relative to the file
 
   const LoadedScene loaded = loadSceneFile(file);

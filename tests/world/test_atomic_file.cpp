@@ -1,0 +1,106 @@
+// Atomic writes and the clean-up of temporaries that killed writers leave behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "hybridnav/world/atomic_file.hpp"
+#include "loader_fixtures.hpp"
+
+using namespace hybridnav;
+using test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A process id that is certainly not running: a child that has exited and been reaped.
+long deadPid() {
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return child;
+}
+
+std::set<std::string> filesIn(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+}  // namespace
+
+TEST(AtomicFile, TemporaryIsAHiddenSiblingNamedAfterTargetAndProcess) {
+  const fs::path t = world::temporaryPath("runs/policy.safetensors");
+  EXPECT_EQ(t, fs::path("runs") / (".policy.safetensors.tmp" + std::to_string(getpid())));
+  EXPECT_EQ(world::temporaryPath("a.csv").parent_path(), fs::path());
+}
+
+TEST(AtomicFile, RemovesOnlyStaleTemporariesOfTheTarget) {
+  const TempDir dir;
+  const std::string dead = std::to_string(deadPid());
+  const std::string live = std::to_string(getppid());  // the process that started this test
+  const std::string own = std::to_string(getpid());
+  const fs::path target = dir.path() / "ckpt.safetensors";
+  const std::set<std::string> stale = {
+      ".ckpt.safetensors.tmp" + dead, ".ckpt.safetensors.tmp" + dead + "-journal",
+      ".ckpt.safetensors.tmp4294967296",  // beyond any process id
+  };
+  const std::set<std::string> kept = {
+      "ckpt.safetensors",
+      ".ckpt.safetensors.tmp" + live,  // a writer that still runs
+      ".ckpt.safetensors.tmp" + own,
+      ".ckpt.safetensors.tmp" + live + "-journal",
+      ".ckpt.safetensors.tmp",        // no process id
+      ".ckpt.safetensors.tmp12x",     // not a process id
+      ".ckpt.safetensors.tmp-5",      // not a process id
+      "ckpt.safetensors.tmp" + dead,  // not hidden: not our pattern
+      ".ckpt.safetensors.bak" + dead,
+      ".other.safetensors.tmp" + dead,  // another target's
+      ".ckpt.safetensors.tmp" + dead + "-wal",
+  };
+  for (const auto& name : stale) dir.write(name, "x");
+  for (const auto& name : kept) dir.write(name, "x");
+  const std::string folder = ".ckpt.safetensors.tmp" + std::to_string(deadPid());
+  fs::create_directory(dir.path() / folder);  // a folder is never removed
+
+  EXPECT_EQ(world::removeStaleTemporaries(target), stale.size());
+  std::set<std::string> want = kept;
+  want.insert(folder);
+  EXPECT_EQ(filesIn(dir.path()), want);
+  EXPECT_EQ(world::removeStaleTemporaries(target), 0u);
+}
+
+TEST(AtomicFile, LegacyTemporaryFileIsRemoved) {
+  const TempDir dir;
+  dir.write("map.bt.tmp", "half a tree");
+  dir.write("map.bt", "old");
+  EXPECT_EQ(world::removeStaleTemporaries(dir.path() / "map.bt"), 1u);
+  EXPECT_EQ(filesIn(dir.path()), std::set<std::string>{"map.bt"});
+}
+
+TEST(AtomicFile, WriteReplacesTheTargetAndCleansUp) {
+  const TempDir dir;
+  const fs::path target = dir.path() / "log.csv";
+  dir.write("log.csv", "old");
+  dir.write(".log.csv.tmp" + std::to_string(deadPid()), "partial");
+  world::writeFileAtomic(target, "new contents");
+  EXPECT_EQ(world::readFile(target), "new contents");
+  EXPECT_EQ(filesIn(dir.path()), std::set<std::string>{"log.csv"});
+  EXPECT_THROW(world::writeFileAtomic(dir.path() / "missing" / "x.csv", "x"), world::InputError);
+}
+
+TEST(AtomicFile, ATargetInTheWorkingDirectory) {
+  const TempDir dir;
+  const fs::path before = fs::current_path();
+  fs::current_path(dir.path());
+  dir.write(".here.txt.tmp" + std::to_string(deadPid()), "partial");
+  EXPECT_EQ(world::removeStaleTemporaries("here.txt"), 1u);
+  world::writeFileAtomic("here.txt", "x");
+  fs::current_path(before);
+  EXPECT_EQ(filesIn(dir.path()), std::set<std::string>{"here.txt"});
+}
