@@ -117,6 +117,8 @@ int runTrain(int argc, char** argv) {
       .option("resume", "continue exactly from this checkpoint")
       .option("init", "fine-tune from this policy (actor) or checkpoint (actor and critics)")
       .option("checkpoint", "checkpoint file to write (default with --resume: that file)")
+      .option("checkpoint-every",
+              "steps between checkpoints (overrides trainer.checkpoint_every; 0: at the end)")
       .option("log", "CSV training log (overrides trainer.log)")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
@@ -124,8 +126,8 @@ int runTrain(int argc, char** argv) {
   args.requireOutputFolders({"out", "checkpoint", "log"});
   if (args.has("help")) {
     std::cout << "usage: hybridnav train --config FILE --out POLICY [--steps N] [--seed S]\n"
-                 "           [--resume CKPT | --init POLICY] [--checkpoint CKPT] [--log CSV] "
-                 "[--json]\n"
+                 "           [--resume CKPT | --init POLICY] [--checkpoint CKPT] "
+                 "[--checkpoint-every N]\n           [--log CSV] [--json]\n"
                  "       hybridnav train --env pendulum [--steps 20000] [--seed S] [--json]\n\n"
                  "Trains a TD3 policy: warm-up with random actions, then exploration noise and "
                  "gradient\nupdates; deterministic evaluations on held-out seeds; progress on "
@@ -156,6 +158,13 @@ int runTrain(int argc, char** argv) {
   } else if (args.has("resume")) {
     config.trainer.checkpoint = args.get("resume");
   }
+  if (args.has("checkpoint-every")) {
+    const long every = args.getInt("checkpoint-every");
+    if (every < 0)
+      throw UsageError("--checkpoint-every must be >= 0, got " + std::to_string(every));
+    config.trainer.checkpoint_every = every;
+  }
+  removeStaleTemporaries(args, {"out"});  // the trainer cleans up its checkpoint and log
 
   learning::Trainer trainer(config);
   if (args.has("init")) trainer.init(args.get("init"));

@@ -38,20 +38,25 @@ std::string cell(std::optional<double> v) {
   return buf;
 }
 
-/// The CSV log: created with its header, or on resume cut back to the rows up to the resumed
-/// step; then one appended and flushed row per report.
+/// The CSV log: created with its header, or on resume cut back to the complete rows up to the
+/// resumed step; then one appended and flushed row per report, at most one per step (resuming
+/// a finished run reports its final step again, which the log already holds).
 class CsvLog {
  public:
   CsvLog(const std::filesystem::path& path, std::int64_t resumed_step) {
     if (path.empty()) return;
     std::string kept = std::string(kCsvHeader) + "\n";
     if (resumed_step > 0 && std::filesystem::exists(path)) {
-      std::istringstream in(world::readFile(path));
+      std::string text = world::readFile(path);
+      text.erase(text.find_last_of('\n') + 1);  // a row cut off by a kill has no newline
+      std::istringstream in(text);
       std::string line;
       if (std::getline(in, line) && line == kCsvHeader) {
         while (std::getline(in, line)) {
           const std::int64_t step = std::atoll(line.c_str());
-          if (step <= resumed_step && !line.empty()) kept += line + "\n";
+          if (step > resumed_step || line.empty()) continue;
+          kept += line + "\n";
+          last_step_ = step;
         }
       }
     }
@@ -61,7 +66,8 @@ class CsvLog {
   }
 
   void row(const TrainerStatus& s) {
-    if (!out_.is_open()) return;
+    if (!out_.is_open() || s.step <= last_step_) return;
+    last_step_ = s.step;
     std::optional<double> eval_return, eval_success;
     if (s.evaluation) {
       eval_return = s.evaluation->mean_return;
@@ -79,6 +85,7 @@ class CsvLog {
 
  private:
   std::ofstream out_;
+  std::int64_t last_step_ = -1;  // step of the last row in the file
 };
 
 world::Rng seedStreams(const TrainingConfig& config) {
@@ -244,6 +251,8 @@ TrainerStatus Trainer::status(std::optional<Evaluation> evaluation, double inter
 TrainerResult Trainer::run(const ProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   const TrainerConfig& tc = config_.trainer;
+  for (const std::filesystem::path& file : {tc.checkpoint, tc.log})
+    if (!file.empty()) world::removeStaleTemporaries(file);
   CsvLog log(tc.log, step_);
   auto interval_start = start;
   std::int64_t interval_first = step_;

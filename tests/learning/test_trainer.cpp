@@ -340,6 +340,68 @@ TEST_F(TrainerTest, ResumedLogKeepsTheRowsUpToTheCheckpoint) {
   EXPECT_EQ(steps, (std::vector<std::int64_t>{50, 100, 150, 200, 250, 300, 350, 400}));
 }
 
+TEST_F(TrainerTest, ResumingAFinishedRunAddsNoRow) {
+  TrainingConfig c = tinyConfig(220);
+  c.trainer.log = path("log.csv");
+  c.trainer.checkpoint = path("run.ckpt");
+  Trainer(c).run();
+  const std::vector<std::string> finished = lines(path("log.csv"));
+  ASSERT_EQ(finished.size(), 1u + 4u + 1u);  // 50, 100, 150, 200, then the final 220
+  ASSERT_EQ(finished.back().substr(0, 4), "220,");
+
+  for (int again = 0; again < 2; ++again) {
+    Trainer t(c);
+    t.resume(path("run.ckpt"));
+    std::vector<TrainerStatus> reports;
+    const TrainerResult r = t.run([&](const TrainerStatus& s) { reports.push_back(s); });
+    EXPECT_EQ(r.steps, 220);
+    ASSERT_EQ(reports.size(), 1u);  // the final evaluation is still reported
+    EXPECT_EQ(reports[0].step, 220);
+    EXPECT_EQ(lines(path("log.csv")), finished);
+  }
+}
+
+TEST_F(TrainerTest, ResumedLogDropsARowCutOffByAKill) {
+  TrainingConfig c = tinyConfig(150);
+  c.trainer.log = path("log.csv");
+  c.trainer.checkpoint = path("run.ckpt");
+  c.trainer.checkpoint_every = 100;
+  TrainingConfig half = c;
+  half.trainer.steps = 100;
+  Trainer(half).run();
+  // A killed writer left the start of a row: "10" would read as step 10 <= 100.
+  std::string text = hybridnav::world::readFile(path("log.csv"));
+  ASSERT_EQ(lines(path("log.csv")).size(), 1u + 2u);
+  std::ofstream(path("log.csv"), std::ios::app) << "10";
+  Trainer t(c);
+  t.resume(path("run.ckpt"));
+  t.run();
+  std::vector<std::int64_t> steps;
+  const std::vector<std::string> rows = lines(path("log.csv"));
+  for (std::size_t i = 1; i < rows.size(); ++i) steps.push_back(std::stoll(rows[i]));
+  EXPECT_EQ(steps, (std::vector<std::int64_t>{50, 100, 150}));
+  EXPECT_EQ(hybridnav::world::readFile(path("log.csv")).substr(0, text.size()), text);
+}
+
+TEST_F(TrainerTest, StaleTemporariesOfCheckpointAndLogGoAtTheStart) {
+  TrainingConfig c = tinyConfig(60);
+  c.trainer.log = path("log.csv");
+  c.trainer.checkpoint = path("run.ckpt");
+  const std::string stale = ".tmp4294967296";  // beyond any process id: its writer is gone
+  for (const char* name : {".run.ckpt", ".log.csv", ".other.ckpt"})
+    std::ofstream(path(std::string(name) + stale)) << "partial";
+  Trainer t(c);
+  bool checked = false;
+  t.run([&](const TrainerStatus&) {
+    if (checked) return;
+    checked = true;  // at the first report, long before the checkpoint is written
+    EXPECT_FALSE(std::filesystem::exists(path(".run.ckpt" + stale)));
+    EXPECT_FALSE(std::filesystem::exists(path(".log.csv" + stale)));
+  });
+  EXPECT_TRUE(checked);
+  EXPECT_TRUE(std::filesystem::exists(path(".other.ckpt" + stale)));  // not ours to remove
+}
+
 TEST_F(TrainerTest, InitFineTunesFromAPolicyWithTheActorFrozenFirst) {
   Trainer source(tinyConfig(300));
   source.run();
