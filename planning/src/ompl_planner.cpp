@@ -678,6 +678,11 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   }
   planner->setProblemDefinition(pdef);
   planner->setup();
+  // Some planners (LazyPRM) free their graph's states only in clear(), not when destroyed.
+  struct ClearOnExit {
+    ob::Planner& planner;
+    ~ClearOnExit() { planner.clear(); }
+  } clear_on_exit{*planner};
 
   const bool post = config.simplify || config.smooth;
   const double plan_budget = request.time_limit * (post ? 1.0 - config.postprocess_fraction : 1.0);
