@@ -23,6 +23,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HybridnavDependencies)
+include(HybridnavSanitizers)
 include(HybridnavModule)
 include(GNUInstallDirs)
 

@@ -5,4 +5,5 @@ add_executable(hybridnav
 target_link_libraries(hybridnav PRIVATE hybridnav::world hybridnav::planning hybridnav::learning
                                         hybridnav::bench SQLite::SQLite3 octomap octomath)
 hybridnav_warnings(hybridnav)
+hybridnav_sanitizer_defaults(hybridnav)
 install(TARGETS hybridnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -22,6 +22,7 @@ function(hybridnav_add_module name)
   target_compile_features(${target} PUBLIC cxx_std_20)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   hybridnav_warnings(${target})
+  hybridnav_sanitizer_interface(${target})
   install(TARGETS ${target} EXPORT hybridnavTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

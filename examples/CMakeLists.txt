@@ -9,4 +9,5 @@ foreach(example ${HYBRIDNAV_EXAMPLES})
     HYBRIDNAV_EXAMPLES_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     HYBRIDNAV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   hybridnav_warnings(example_${example})
+  hybridnav_sanitizer_defaults(example_${example})
 endforeach()

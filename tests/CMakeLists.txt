@@ -13,6 +13,7 @@ function(hybridnav_add_test_suite module)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  hybridnav_sanitizer_defaults(${target})
   target_compile_definitions(${target} PRIVATE
     HYBRIDNAV_SHARED_DATA="${HYBRIDNAV_SHARED_DATA}"
     HYBRIDNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -26,6 +27,7 @@ hybridnav_add_test_suite(world LIBS hybridnav::world)
 add_test(NAME install.find_package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DGENERATOR=${CMAKE_GENERATOR}
+          -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(install.find_package_consumer PROPERTIES LABELS install TIMEOUT 300)
 hybridnav_add_test_suite(mapping LIBS hybridnav::mapping)

@@ -10,6 +10,22 @@
 
 namespace hybridnav::test {
 
+#if defined(__SANITIZE_ADDRESS__)
+#define HYBRIDNAV_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define HYBRIDNAV_TEST_SANITIZED 1
+#endif
+#endif
+
+/// \brief Factor for wall-clock budgets that a test expects to be enough (planner time
+/// limits): the AddressSanitizer build runs several times slower than Release.
+#ifdef HYBRIDNAV_TEST_SANITIZED
+inline constexpr double kTimeScale = 4.0;
+#else
+inline constexpr double kTimeScale = 1.0;
+#endif
+
 /// \brief Path inside ../shared/data. Tests that need it skip when it is absent:
 /// `if (!std::filesystem::exists(p)) GTEST_SKIP() << "no shared data at " << p;`
 inline std::filesystem::path sharedData(const std::string& relative) {

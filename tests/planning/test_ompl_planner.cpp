@@ -15,6 +15,7 @@
 #include "hybridnav/planning/ompl_planner.hpp"
 #include "hybridnav/world/error.hpp"
 #include "planner_test_maps.hpp"
+#include "test_support.hpp"
 
 using namespace hybridnav;
 using planning::ObjectiveKind;
@@ -35,7 +36,7 @@ constexpr double kToleranceCells = 0.006;
 
 PlanRequest request(double time_limit, double radius = 0.1, double margin = 0.0) {
   PlanRequest r;
-  r.time_limit = time_limit;
+  r.time_limit = time_limit * test::kTimeScale;
   r.robot_radius = radius;
   r.clearance_margin = margin;
   return r;
