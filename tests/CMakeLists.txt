@@ -40,5 +40,9 @@ if(TARGET hybridnav)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:hybridnav>
             ${PROJECT_SOURCE_DIR} ${HYBRIDNAV_SHARED_DATA})
   set_tests_properties(cli.end_to_end PROPERTIES LABELS cli TIMEOUT 300)
+  # kill -9 at random moments: resumed training, plan-bench --db, explore --out.
+  hybridnav_add_test_suite(cli LIBS hybridnav::learning hybridnav::mapping SQLite::SQLite3)
+  target_compile_definitions(test_cli PRIVATE HYBRIDNAV_CLI_BINARY="$<TARGET_FILE:hybridnav>")
+  add_dependencies(test_cli hybridnav)
 endif()
 hybridnav_add_test_suite(learning LIBS hybridnav::learning)
