@@ -149,11 +149,17 @@ BarnWorld loadBarnWorld(const std::filesystem::path& barn_dir, int index) {
   const std::string n = std::to_string(index);
   const auto grid_path = barn_dir / "grid_files" / ("grid_" + n + ".npy");
   const auto path_path = barn_dir / "path_files" / ("path_" + n + ".npy");
+  const NpyArray grid = readNpy(grid_path);
+  return barnWorldFromArrays(grid, readNpy(path_path), index, grid_path.string(),
+                             path_path.string());
+}
 
+BarnWorld barnWorldFromArrays(const NpyArray& grid, const NpyArray& path, int index,
+                              const std::string& grid_source, const std::string& path_source) {
   BarnWorld w;
   w.index = index;
-  w.grid = loadBarnGrid(grid_path);
-  w.path = pathFromNpy(readNpy(path_path), path_path.string());
+  w.grid = gridFromNpy(grid, grid_source);
+  w.path = pathFromNpy(path, path_source);
   w.start = {K::kStartX, K::kStartY, K::kStartYaw};
   w.goal = {K::kStartX, K::kStartY + K::kGoalOffsetY, K::kStartYaw};
 

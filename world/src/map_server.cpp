@@ -74,11 +74,11 @@ double readThreshold(const YAML::Node& doc, const char* key, const std::string& 
   return v;
 }
 
-MapYaml parseMapYaml(const std::filesystem::path& yaml_path) {
+MapYaml parseMapYaml(std::string_view yaml_text, const std::filesystem::path& yaml_path) {
   const std::string src = yaml_path.string();
   YAML::Node doc;
   try {
-    doc = YAML::Load(readFile(yaml_path));
+    doc = YAML::Load(std::string(yaml_text));
   } catch (const YAML::Exception& e) {
     throw InputError(src + ": invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " +
                      e.msg);
@@ -272,13 +272,11 @@ std::vector<CellState> stateTable(const MapYaml& m, int maxval) {
   return table;
 }
 
-}  // namespace
-
-OccupancyGrid loadMapServer(const std::filesystem::path& yaml_path) {
-  const MapYaml m = parseMapYaml(yaml_path);
+OccupancyGrid buildGrid(const MapYaml& m, std::string_view image_bytes,
+                        const std::filesystem::path& yaml_path) {
   PgmImage img;
   try {
-    img = PgmParser(readFile(m.image), m.image.string()).parse();
+    img = PgmParser(image_bytes, m.image.string()).parse();
   } catch (const InputError& e) {
     throw InputError(yaml_path.string() + ": field 'image': " + e.what());
   }
@@ -290,6 +288,24 @@ OccupancyGrid loadMapServer(const std::filesystem::path& yaml_path) {
     for (int x = 0; x < img.width; ++x) grid.set(x, j, table[img.samples[row + x]]);
   }
   return grid;
+}
+
+}  // namespace
+
+OccupancyGrid loadMapServer(const std::filesystem::path& yaml_path) {
+  const MapYaml m = parseMapYaml(readFile(yaml_path), yaml_path);
+  std::string image;
+  try {
+    image = readFile(m.image);
+  } catch (const InputError& e) {
+    throw InputError(yaml_path.string() + ": field 'image': " + e.what());
+  }
+  return buildGrid(m, image, yaml_path);
+}
+
+OccupancyGrid parseMapServer(std::string_view yaml_text, std::string_view image_bytes,
+                             const std::filesystem::path& yaml_path) {
+  return buildGrid(parseMapYaml(yaml_text, yaml_path), image_bytes, yaml_path);
 }
 
 }  // namespace hybridnav::world

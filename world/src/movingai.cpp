@@ -56,8 +56,14 @@ bool isPassable(char c) {
 }  // namespace
 
 OccupancyGrid loadMovingAiMap(const std::filesystem::path& path) {
-  const std::string src = path.string();
-  const std::string text = readFile(path);
+  return parseMovingAiMap(readFile(path), path.string());
+}
+
+std::vector<MovingAiScenario> loadMovingAiScen(const std::filesystem::path& path) {
+  return parseMovingAiScen(readFile(path), path.string());
+}
+
+OccupancyGrid parseMovingAiMap(std::string_view text, const std::string& src) {
   LineReader lines(text);
   auto where = [&](int line) { return src + ":" + std::to_string(line) + ": "; };
 
@@ -114,9 +120,7 @@ OccupancyGrid loadMovingAiMap(const std::filesystem::path& path) {
   return grid;
 }
 
-std::vector<MovingAiScenario> loadMovingAiScen(const std::filesystem::path& path) {
-  const std::string src = path.string();
-  const std::string text = readFile(path);
+std::vector<MovingAiScenario> parseMovingAiScen(std::string_view text, const std::string& src) {
   LineReader lines(text);
   auto where = [&](int line) { return src + ":" + std::to_string(line) + ": "; };
 

@@ -164,7 +164,11 @@ TrajectoryScore scoreTrajectory(const Scene& scene, std::span<const TimedPose> t
 }
 
 std::vector<TimedPose> loadTrajectoryCsv(const std::filesystem::path& path) {
-  std::istringstream in(readFile(path));
+  return parseTrajectoryCsv(readFile(path), path.string());
+}
+
+std::vector<TimedPose> parseTrajectoryCsv(std::string_view text, const std::string& source) {
+  std::istringstream in{std::string(text)};
   std::string line;
   int line_no = 0;
   int col_t = -1, col_x = -1, col_y = -1, col_theta = -1;
@@ -192,14 +196,14 @@ std::vector<TimedPose> loadTrajectoryCsv(const std::filesystem::path& path) {
         if (cells[c] == "theta" || cells[c] == "yaw") col_theta = c;
       }
       if (col_t < 0 || col_x < 0 || col_y < 0)
-        throw InputError(path.string() + ":" + std::to_string(line_no) +
+        throw InputError(source + ":" + std::to_string(line_no) +
                          ": header must name columns t, x, y (and optionally theta)");
       continue;
     }
     auto number = [&](int c, const char* name) {
       if (c >= static_cast<int>(cells.size()))
-        throw InputError(path.string() + ":" + std::to_string(line_no) + ": missing column '" +
-                         name + "'");
+        throw InputError(source + ":" + std::to_string(line_no) + ": missing column '" + name +
+                         "'");
       std::size_t used = 0;
       double v = 0.0;
       try {
@@ -208,7 +212,7 @@ std::vector<TimedPose> loadTrajectoryCsv(const std::filesystem::path& path) {
         used = 0;
       }
       if (used == 0 || used != cells[c].size() || !std::isfinite(v))
-        throw InputError(path.string() + ":" + std::to_string(line_no) + ": column '" + name +
+        throw InputError(source + ":" + std::to_string(line_no) + ": column '" + name +
                          "' is not a finite number: '" + cells[c] + "'");
       return v;
     };
@@ -219,7 +223,7 @@ std::vector<TimedPose> loadTrajectoryCsv(const std::filesystem::path& path) {
     p.pose.theta = col_theta >= 0 ? wrapAngle(number(col_theta, "theta")) : 0.0;
     out.push_back(p);
   }
-  if (out.empty()) throw InputError(path.string() + ": no trajectory samples");
+  if (out.empty()) throw InputError(source + ": no trajectory samples");
   if (col_theta < 0)  // headings from the direction of travel
     for (std::size_t k = 0; k < out.size(); ++k) {
       const std::size_t a = k ? k - 1 : 0, b = k + 1 < out.size() ? k + 1 : k;

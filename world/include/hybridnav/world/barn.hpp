@@ -1,10 +1,12 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include "hybridnav/world/geometry.hpp"
+#include "hybridnav/world/npy.hpp"
 #include "hybridnav/world/occupancy_grid.hpp"
 #include "hybridnav/world/robot.hpp"
 #include "hybridnav/world/scene.hpp"
@@ -69,6 +71,10 @@ struct BarnSceneConfig {
 /// obstacle) and path_files/path_N.npy (int (K, 2) cells). Throws InputError naming the file
 /// on a missing file, wrong shape, non-binary grid value or path cell outside the grid.
 BarnWorld loadBarnWorld(const std::filesystem::path& barn_dir, int index);
+
+/// \brief loadBarnWorld from the grid and path arrays; the sources name them in messages.
+BarnWorld barnWorldFromArrays(const NpyArray& grid, const NpyArray& path, int index,
+                              const std::string& grid_source, const std::string& path_source);
 
 /// \brief A bare BARN grid_N.npy as the 30 x 30 grid of BarnWorld::grid (same placement).
 OccupancyGrid loadBarnGrid(const std::filesystem::path& npy_path);

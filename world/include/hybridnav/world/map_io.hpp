@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hybridnav/world/occupancy_grid.hpp"
@@ -15,6 +16,10 @@ namespace hybridnav::world {
 /// Image row 0 is the top: it becomes grid row height - 1. Throws InputError naming the file
 /// and field on malformed input.
 OccupancyGrid loadMapServer(const std::filesystem::path& yaml_path);
+/// \brief loadMapServer from the YAML text and the image's bytes (the YAML's `image` field is
+/// checked but not read); `yaml_path` names the YAML in messages.
+OccupancyGrid parseMapServer(std::string_view yaml_text, std::string_view image_bytes,
+                             const std::filesystem::path& yaml_path);
 
 /// \brief MovingAI `.map` (octile): `.` and `G` free, everything else occupied.
 /// Resolution 1 m/cell, origin (0, 0); file row 0 (top) becomes grid row height - 1, so
@@ -35,6 +40,9 @@ struct MovingAiScenario {
   double optimal_length = 0.0;
 };
 std::vector<MovingAiScenario> loadMovingAiScen(const std::filesystem::path& path);
+/// \brief loadMovingAiMap and loadMovingAiScen from a file's text; `source` names it.
+OccupancyGrid parseMovingAiMap(std::string_view text, const std::string& source);
+std::vector<MovingAiScenario> parseMovingAiScen(std::string_view text, const std::string& source);
 
 /// \brief Any supported bare map by extension: `.yaml`/`.yml` (map_server), `.map`
 /// (MovingAI), `.npy` (BARN grid).

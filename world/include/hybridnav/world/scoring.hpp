@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <optional>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "hybridnav/world/collision.hpp"
@@ -77,6 +79,8 @@ TrajectoryScore scoreTrajectory(const Scene& scene, std::span<const TimedPose> t
 /// \brief Reads a trajectory CSV: a header naming columns `t`, `x`, `y` and optionally
 /// `theta` (or `yaw`), then one sample per line. Throws InputError naming the file and line.
 std::vector<TimedPose> loadTrajectoryCsv(const std::filesystem::path& path);
+/// \brief loadTrajectoryCsv from the file's text; `source` names it in messages.
+std::vector<TimedPose> parseTrajectoryCsv(std::string_view text, const std::string& source);
 /// \brief Writes `t,x,y,theta[,v,w]` rows atomically.
 void saveTrajectoryCsv(const std::filesystem::path& path, std::span<const TimedPose> trajectory,
                        std::span<const Twist> twists = {});
