@@ -18,6 +18,7 @@ std::vector<Command> allCommands() {
        runTrain},
       {"eval", "evaluate a policy file on a config's environment (held-out seeds)", runEval},
       {"td3-bench", "TD3 gradient updates per second at given network sizes", runTd3Bench},
+      {"soak", "long simulator and navigation runs, resident memory start/peak/end", runSoak},
   };
 }
 

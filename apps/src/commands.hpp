@@ -20,5 +20,6 @@ int runExplore(int argc, char** argv);
 int runTrain(int argc, char** argv);
 int runEval(int argc, char** argv);
 int runTd3Bench(int argc, char** argv);
+int runSoak(int argc, char** argv);
 
 }  // namespace hybridnav::cli
