@@ -43,6 +43,9 @@ if(HYBRIDNAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+if(HYBRIDNAV_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 # Package: find_package(hybridnav) from an outside project.
 include(CMakePackageConfigHelpers)
