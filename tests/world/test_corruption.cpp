@@ -183,6 +183,25 @@ TEST(CorruptionSectors, WiderThanFovIsRejected) {
   EXPECT_THROW(c.apply(scan, half), InputError);
 }
 
+TEST(CorruptionSectors, MoreSectorsThanBeamsAreRejectedBeforeAnyWork) {
+  // Found by fuzzing: k=270001437 kept apply() busy for minutes on a 90-beam scan.
+  Corruption c = Corruption::parse("sectors:fraction=12%,k=270001437");
+  const LidarSpec spec = fullCircle(90);
+  try {
+    c.check(spec);
+    ADD_FAILURE() << "accepted 270001437 sectors on 90 beams";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("k=270001437 sectors exceed the lidar's 90 beams"));
+  }
+  auto scan = scanOf(spec, 5.0f);
+  EXPECT_THROW(c.apply(scan, spec), InputError);
+  // One sector per beam is still a damaged sensor.
+  Corruption every = Corruption::parse("sectors:k=90,width=4deg");
+  every.reset(3);
+  EXPECT_NO_THROW(every.apply(scan, spec));
+  EXPECT_GT(countZeros(scan), 0);
+}
+
 TEST(CorruptionModes, EpisodeDamagePersistsAndIsRedrawnNextEpisode) {
   const LidarSpec spec = fullCircle();
   Corruption c = Corruption::parse("sectors:k=3,width=20deg+noise:sigma=0.05");

@@ -204,6 +204,9 @@ class Sectors final : public CorruptionModel {
       : k_(k), width_(width), fraction_(fraction), overlap_(overlap) {}
 
   void check(const LidarSpec& spec) const override {
+    if (k_ > spec.beams)
+      throw InputError("corruption '" + toString() + "': k=" + std::to_string(k_) +
+                       " sectors exceed the lidar's " + std::to_string(spec.beams) + " beams");
     if (width_ && width_->si() > spec.fov + kFullCircleTolerance)
       throw InputError("corruption '" + toString() + "': width=" + world::toString(*width_) +
                        " exceeds the lidar field of view (" + formatNumber(degrees(spec.fov)) +
@@ -234,7 +237,8 @@ class Sectors final : public CorruptionModel {
   /// First beam of each of k sectors of m beams on n beams (a ring when `circle`).
   std::vector<int> placeSectors(int n, int m, bool circle, Rng& rng) const {
     std::vector<int> starts;
-    const bool fits = circle ? (k_ == 1 ? m <= n : k_ * (m + 1) <= n) : k_ * m + k_ - 1 <= n;
+    const std::int64_t k = k_;
+    const bool fits = circle ? (k == 1 ? m <= n : k * (m + 1) <= n) : k * m + k - 1 <= n;
     if (overlap_ || !fits || k_ == 1) {
       const int positions = circle ? n : n - m + 1;
       for (int i = 0; i < k_; ++i)
