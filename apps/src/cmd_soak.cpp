@@ -163,6 +163,62 @@ long atLeast(const Args& args, const std::string& name, long lo) {
   return v;
 }
 
+/// The figures of a whole soak, for printing.
+struct SoakReport {
+  std::string scene;
+  long agents = 0;
+  std::string corruption;
+  long steps = 0, legs = 0;
+  double rss_start = 0.0, peak = 0.0, bound_mib = 0.0;
+  bool within = false;
+  SimSoak sim;
+  LegSoak nav;
+};
+
+void printJson(const SoakReport& r) {
+  std::cout << Json::object()
+                   .set("scene", r.scene)
+                   .set("corruption", r.corruption)
+                   .set("agents", r.agents)
+                   .set("rss_start_mib", r.rss_start / kMiB)
+                   .set("rss_peak_mib", r.peak / kMiB)
+                   .set("rss_end_mib", residentBytes() / kMiB)
+                   .set("bound_mib", r.bound_mib)
+                   .set("within_bound", r.within)
+                   .set("simulator", r.sim.memory.json()
+                                         .set("steps", r.steps)
+                                         .set("episodes", r.sim.episodes)
+                                         .set("collisions", r.sim.collisions)
+                                         .set("seconds", r.sim.seconds))
+                   .set("navigation", r.nav.memory.json()
+                                          .set("legs", r.legs)
+                                          .set("reached", r.nav.reached)
+                                          .set("sessions", r.nav.sessions)
+                                          .set("collisions", r.nav.collisions)
+                                          .set("seconds", r.nav.seconds))
+                   .dump()
+            << '\n';
+}
+
+void printTable(const SoakReport& r) {
+  std::cout << "scene " << r.scene << " (" << r.agents << " moving agents), corruption "
+            << r.corruption << '\n';
+  Table t({"part", "work", "start", "after warm-up", "peak", "end", "growth"});
+  const auto row = [&](const char* part, const std::string& work, const MemoryTrace& m) {
+    t.add({part, work, fmt("%.1f MiB", m.start / kMiB), fmt("%.1f MiB", m.warm / kMiB),
+           fmt("%.1f MiB", m.peak / kMiB), fmt("%.1f MiB", m.end / kMiB),
+           fmt("%+.2f MiB", m.growth() / kMiB)});
+  };
+  row("simulator", fmt("%ld steps, %ld episodes, %.0f s", r.steps, r.sim.episodes, r.sim.seconds),
+      r.sim.memory);
+  row("navigation", fmt("%ld legs (%ld reached), %.0f s", r.legs, r.nav.reached, r.nav.seconds),
+      r.nav.memory);
+  t.print();
+  std::cout << fmt("resident memory: start %.1f MiB, peak %.1f MiB; bound on growth %.0f MiB: ",
+                   r.rss_start / kMiB, r.peak / kMiB, r.bound_mib)
+            << (r.within ? "held" : "EXCEEDED") << '\n';
+}
+
 }  // namespace
 
 int runSoak(int argc, char** argv) {
@@ -204,51 +260,23 @@ int runSoak(int argc, char** argv) {
   if (steps > 0) sim = soakSimulator(*scene, corruption, steps, seed);
   LegSoak nav;
   if (legs > 0) nav = soakLegs(*scene, corruption, legs, controllers, args.get("planner"), seed);
-  const double peak = std::max({rss_start, sim.memory.peak, nav.memory.peak});
-  const bool within = sim.memory.growth() <= bound * kMiB && nav.memory.growth() <= bound * kMiB;
-
-  if (args.has("json")) {
-    std::cout << Json::object()
-                     .set("scene", scene->name)
-                     .set("corruption", corruption)
-                     .set("agents", static_cast<long>(scene->agents.size()))
-                     .set("rss_start_mib", rss_start / kMiB)
-                     .set("rss_peak_mib", peak / kMiB)
-                     .set("rss_end_mib", residentBytes() / kMiB)
-                     .set("bound_mib", bound)
-                     .set("within_bound", within)
-                     .set("simulator", sim.memory.json()
-                                           .set("steps", steps)
-                                           .set("episodes", sim.episodes)
-                                           .set("collisions", sim.collisions)
-                                           .set("seconds", sim.seconds))
-                     .set("navigation", nav.memory.json()
-                                            .set("legs", legs)
-                                            .set("reached", nav.reached)
-                                            .set("sessions", nav.sessions)
-                                            .set("collisions", nav.collisions)
-                                            .set("seconds", nav.seconds))
-                     .dump()
-              << '\n';
-  } else {
-    std::cout << "scene " << scene->name << " (" << scene->agents.size()
-              << " moving agents), corruption " << corruption << '\n';
-    Table t({"part", "work", "start", "after warm-up", "peak", "end", "growth"});
-    const auto row = [&](const char* part, const std::string& work, const MemoryTrace& m) {
-      t.add({part, work, fmt("%.1f MiB", m.start / kMiB), fmt("%.1f MiB", m.warm / kMiB),
-             fmt("%.1f MiB", m.peak / kMiB), fmt("%.1f MiB", m.end / kMiB),
-             fmt("%+.2f MiB", m.growth() / kMiB)});
-    };
-    row("simulator", fmt("%ld steps, %ld episodes, %.0f s", steps, sim.episodes, sim.seconds),
-        sim.memory);
-    row("navigation", fmt("%ld legs (%ld reached), %.0f s", legs, nav.reached, nav.seconds),
-        nav.memory);
-    t.print();
-    std::cout << fmt("resident memory: start %.1f MiB, peak %.1f MiB; bound on growth %.0f MiB: ",
-                     rss_start / kMiB, peak / kMiB, bound)
-              << (within ? "held" : "EXCEEDED") << '\n';
-  }
-  if (!within) {
+  SoakReport report;
+  report.scene = scene->name;
+  report.agents = static_cast<long>(scene->agents.size());
+  report.corruption = corruption;
+  report.steps = steps;
+  report.legs = legs;
+  report.rss_start = rss_start;
+  report.peak = std::max({rss_start, sim.memory.peak, nav.memory.peak});
+  report.bound_mib = bound;
+  report.within = sim.memory.growth() <= bound * kMiB && nav.memory.growth() <= bound * kMiB;
+  report.sim = sim;
+  report.nav = nav;
+  if (args.has("json"))
+    printJson(report);
+  else
+    printTable(report);
+  if (!report.within) {
     std::cerr << "hybridnav soak: resident memory grew by more than " << bound
               << " MiB after the warm-up\n";
     return 1;
