@@ -250,5 +250,26 @@ TEST(Generators, InfeasibleConfigThrowsAfterMaxAttempts) {
   RandomObstaclesConfig random;
   random.placement.min_start_goal_distance = 20.0;  // longer than the 10 m x 10 m diagonal
   random.placement.max_attempts = 2;
-  EXPECT_THAT(errorOf(random), ::testing::HasSubstr("random: no draw"));
+  EXPECT_THAT(errorOf(random),
+              ::testing::HasSubstr("min_start_goal_distance 20 m exceeds 14.07"));  // at once
+}
+
+TEST(Placement, AStartGoalDistanceLongerThanTheMapFailsOnTheFirstDraw) {
+  // Found by fuzzing a scene: 73 m in a 20 x 14 m hall made every one of 50 draws search
+  // 16 starts against every free cell before giving up.
+  RandomObstaclesConfig c;
+  c.width = 20.0;
+  c.height = 14.0;
+  c.placement.min_start_goal_distance = 73.0;
+  const double reach = std::hypot(399.0, 279.0) * 0.05;  // outermost cell centres, 400 x 280
+  try {
+    generateScene(c, 4);
+    ADD_FAILURE() << "placed a start and goal 73 m apart";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("min_start_goal_distance 73 m exceeds " +
+                                               std::to_string(reach).substr(0, 5)));
+  }
+  c.placement.min_start_goal_distance = 15.0;
+  const Scene s = generateScene(c, 4);
+  EXPECT_GE((s.goal.position() - s.start.position()).norm(), 15.0);
 }

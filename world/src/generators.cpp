@@ -489,6 +489,12 @@ std::optional<std::vector<AgentSpec>> placeAgents(
 
 std::optional<Placement> place(const OccupancyGrid& grid, const PlacementConfig& config,
                                double robot_radius, Rng& rng) {
+  // Every draw of a generator has the same extent: a distance no two cells have fails them all.
+  const double reach = std::hypot(grid.width() - 1, grid.height() - 1) * grid.resolution();
+  if (config.min_start_goal_distance > reach)
+    throw InputError("min_start_goal_distance " + show(config.min_start_goal_distance) +
+                     " m exceeds " + show(reach) +
+                     " m, the largest distance between two cells of the map");
   const std::vector<int> component = labelComponents(inflate(grid, robot_radius));
   const OccupancyGrid roomy = inflate(grid, robot_radius + config.clearance_margin);
   std::vector<std::size_t> candidates;
