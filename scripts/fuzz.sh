@@ -11,6 +11,9 @@
 #   HYBRIDNAV_FUZZ_ONLY       space-separated harness names to run (default: all)
 #   HYBRIDNAV_FUZZ_RUNS       stop each harness after this many executions instead of SECONDS
 #   HYBRIDNAV_FUZZ_JOBS       build parallelism (default 2)
+#   HYBRIDNAV_FUZZ_KEEP_GOING 1: after a hang or a memory blow-up, keep the input among the
+#                             findings and fuzz on (with HYBRIDNAV_FUZZ_RUNS: until that many
+#                             executions in all); a crash still stops the harness
 #
 # The working corpus of each harness (what libFuzzer adds) stays in
 # <build>/fuzz/<harness>/corpus between runs; findings go to <build>/fuzz/<harness>/ as
@@ -99,33 +102,57 @@ seeds() {
   esac
 }
 
+# run_harness H WORK LIMIT...: one libFuzzer run; sets execs and rate from its final stats.
+run_harness() {
+  local h=$1 work=$2
+  shift 2
+  set +e
+  "$build/tests/fuzz/fuzz_$h" "$@" -max_len="$(max_len "$h")" -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$work/" "$work/corpus" "$work/seeds" >"$work/last_run.log" 2>&1
+  rc=$?
+  set -e
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/last_run.log" | tail -n 1)
+  # Without final stats (a run ended by a hang): the last progress line, "#N<tab>...".
+  [ -n "$execs" ] || execs=$(sed -n 's/^#\([0-9]*\)\t.*/\1/p' "$work/last_run.log" | tail -n 1)
+}
+
 status=0
 printf '%-13s %12s %10s %8s  %s\n' harness executions "exec/s" corpus findings
 for h in $only; do
-  bin=$build/tests/fuzz/fuzz_$h
   work=$build/fuzz/$h
   mkdir -p "$work/corpus"
   rm -rf "$work/seeds"
   mkdir -p "$work/seeds"
   seeds "$h" "$work/seeds"
-  limit=(-max_total_time="$seconds")
-  [ -n "${HYBRIDNAV_FUZZ_RUNS:-}" ] && limit=(-runs="$HYBRIDNAV_FUZZ_RUNS")
-  log=$work/last_run.log
-  set +e
-  "$bin" "${limit[@]}" -max_len="$(max_len "$h")" -timeout=10 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$work/" "$work/corpus" "$work/seeds" >"$log" 2>&1
-  rc=$?
-  set -e
-  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
-  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
+  total=0
+  start=$SECONDS
+  while true; do
+    if [ -n "${HYBRIDNAV_FUZZ_RUNS:-}" ]; then
+      run_harness "$h" "$work" -runs=$((HYBRIDNAV_FUZZ_RUNS - total))
+    else
+      run_harness "$h" "$work" -max_total_time=$((seconds - (SECONDS - start)))
+    fi
+    total=$((total + ${execs:-0}))
+    [ "${HYBRIDNAV_FUZZ_KEEP_GOING:-0}" = 1 ] || break
+    # Go on only past a hang or a memory blow-up, while work is left.
+    grep -qE 'ERROR: libFuzzer: (timeout|out-of-memory)' "$work/last_run.log" || break
+    cp "$work/last_run.log" "$work/hang_$(date +%s).log"
+    if [ -n "${HYBRIDNAV_FUZZ_RUNS:-}" ]; then
+      [ "$total" -lt "$HYBRIDNAV_FUZZ_RUNS" ] || break
+    else
+      [ $((SECONDS - start)) -lt "$seconds" ] || break
+    fi
+  done
+  rate=$((total / (SECONDS - start > 0 ? SECONDS - start : 1)))
   size=$(find "$work/corpus" -type f | wc -l)
   findings=$(find "$work" -maxdepth 1 -type f \( -name 'crash-*' -o -name 'leak-*' -o \
     -name 'timeout-*' -o -name 'oom-*' -o -name 'slow-unit-*' \) -newer "$work/seeds" | wc -l)
-  printf '%-13s %12s %10s %8s  %s\n' "$h" "${execs:-?}" "${rate:-?}" "$size" "$findings"
-  if [ "$rc" -ne 0 ] || [ "$findings" -ne 0 ]; then
+  printf '%-13s %12s %10s %8s  %s\n' "$h" "$total" "$rate" "$size" "$findings"
+  if [ "$findings" -ne 0 ] || { [ "$rc" -ne 0 ] && [ "${HYBRIDNAV_FUZZ_KEEP_GOING:-0}" != 1 ]; }; then
     status=1
-    echo "fuzz: $h exited with $rc; see $log" >&2
-    grep -m 5 -E 'ERROR|SUMMARY|runtime error|uncaught|Test unit written' "$log" >&2 || true
+    echo "fuzz: $h exited with $rc; see $work/last_run.log" >&2
+    grep -m 5 -E 'ERROR|SUMMARY|runtime error|uncaught|Test unit written' "$work/last_run.log" >&2 ||
+      true
   fi
 done
 exit $status

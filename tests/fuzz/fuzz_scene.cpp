@@ -1,5 +1,5 @@
-// The project's scene YAML (world::parseScene). Map files named by a scene resolve against a
-// folder that does not exist, so a scene cannot make the harness read the machine's files.
+// The project's scene YAML (world::parseScene). Relative map files named by a scene resolve
+// against a folder that does not exist.
 #include "fuzz_support.hpp"
 #include "hybridnav/world/scene_io.hpp"
 
