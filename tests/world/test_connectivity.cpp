@@ -70,6 +70,23 @@ TEST(Connectivity, InflateMatchesBruteForceOnRandomGrids) {
   }
 }
 
+TEST(Connectivity, InflatingByMoreThanTheGridBlocksEveryCell) {
+  // Found by fuzzing a scene: a robot radius of 4.4e79 m overflowed the int kernel reach
+  // (UBSan: float to int conversion out of range).
+  OccupancyGrid g(12, 7, 0.5);
+  g.set(3, 3, CellState::Occupied);
+  for (double r : {3.6, 6.5, 1e6, 4.4e79, 1e300}) {  // 3.6 m: every cell within reach of an edge
+    const OccupancyGrid inflated = inflate(g, r);
+    const std::vector<char> ok = bruteTraversable(g, std::min(r, 100.0));
+    for (int j = 0; j < 7; ++j)
+      for (int i = 0; i < 12; ++i) {
+        ASSERT_FALSE(inflated.isFree(i, j)) << "radius " << r;
+        ASSERT_FALSE(ok[g.index(i, j)]) << "radius " << r;
+      }
+    EXPECT_FALSE(connected(g, {0.25, 0.25}, {5.75, 3.25}, r));
+  }
+}
+
 TEST(Connectivity, ClearanceIsTheDistanceToTheNearestCellSquare) {
   OccupancyGrid g(100, 100, 0.1);
   g.set(50, 50, CellState::Occupied);  // square [5.0, 5.1] x [5.0, 5.1]

@@ -38,6 +38,10 @@ OccupancyGrid inflate(const OccupancyGrid& grid, double radius, bool unknown_is_
   const int w = grid.width(), h = grid.height();
   if (w == 0 || h == 0) return grid;
   const double rc = radius / grid.resolution() - kTouchTolerance;
+  // Past the grid's size every cell is that close to an edge; the kernel's reach below would
+  // not fit in an int.
+  if (rc > std::max(w, h))
+    return OccupancyGrid(w, h, grid.resolution(), grid.origin(), CellState::Occupied);
   const int reach = static_cast<int>(std::ceil(rc + 0.5));
   struct Offset {
     int di, dj;
