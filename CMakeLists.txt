@@ -23,6 +23,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HybridnavDependencies)
+include(HybridnavSanitizers)
 include(HybridnavModule)
 include(GNUInstallDirs)
 
@@ -41,6 +42,9 @@ endif()
 if(HYBRIDNAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(HYBRIDNAV_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Package: find_package(hybridnav) from an outside project.

@@ -8,6 +8,7 @@
 
 #include "hybridnav/world/error.hpp"
 #include "limits.hpp"
+#include "hybridnav/world/atomic_file.hpp"
 
 namespace hybridnav::cli {
 
@@ -150,6 +151,11 @@ std::string Args::help() const {
     out << '\n';
   }
   return out.str();
+}
+
+void removeStaleTemporaries(const Args& args, std::initializer_list<const char*> names) {
+  for (const char* name : names)
+    if (args.has(name)) world::removeStaleTemporaries(args.get(name));
 }
 
 }  // namespace hybridnav::cli

@@ -55,6 +55,7 @@ int runExplore(int argc, char** argv) {
   if (!choice.uses_global_plan)
     throw UsageError("--controller " + world::quote(args.get("controller")) +
                      " ignores the global plan; exploration needs one");
+  removeStaleTemporaries(args, {"out", "png"});
   world::SimulatorConfig sim_config;
   sim_config.collision_mode = world::CollisionMode::StopAndCount;
   sim_config.corruption = args.get("corruption");

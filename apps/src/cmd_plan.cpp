@@ -212,6 +212,7 @@ int runPlanBench(int argc, char** argv) {
                                    args.getPositive("radius", planning::kMaxPlanRadius));
   }
 
+  removeStaleTemporaries(args, {"db", "log"});
   ProgressLine progress(!args.has("quiet"));
   const bench::PlanBenchResult result =
       bench::runPlanBenchmark(set, config, [&](std::size_t d, std::size_t t) { progress(d, t); });

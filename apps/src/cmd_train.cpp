@@ -130,6 +130,8 @@ int runTrain(int argc, char** argv) {
       .option("resume", "continue exactly from this checkpoint")
       .option("init", "fine-tune from this policy (actor) or checkpoint (actor and critics)")
       .option("checkpoint", "checkpoint file to write (default with --resume: that file)")
+      .option("checkpoint-every",
+              "steps between checkpoints (overrides trainer.checkpoint_every; 0: at the end)")
       .option("log", "CSV training log (overrides trainer.log)")
       .option("workers",
               "threads that step the environment copies (trainer.envs) and compute the "
@@ -142,8 +144,8 @@ int runTrain(int argc, char** argv) {
   args.requireOutputFolders({"out", "checkpoint", "log"});
   if (args.has("help")) {
     std::cout << "usage: hybridnav train --config FILE --out POLICY [--steps N] [--seed S]\n"
-                 "           [--resume CKPT | --init POLICY] [--checkpoint CKPT] [--log CSV] "
-                 "[--json]\n"
+                 "           [--resume CKPT | --init POLICY] [--checkpoint CKPT] "
+                 "[--checkpoint-every N]\n           [--log CSV] [--json]\n"
                  "       hybridnav train --env pendulum [--steps 20000] [--seed S] [--json]\n\n"
                  "Trains a TD3 policy: warm-up with random actions, then exploration noise and "
                  "gradient\nupdates; deterministic evaluations on held-out seeds; progress on "
@@ -192,6 +194,9 @@ int runTrain(int argc, char** argv) {
   }
   requireConfigOutput(config.trainer.checkpoint, "trainer.checkpoint", config.source);
   requireConfigOutput(config.trainer.log, "trainer.log", config.source);
+  if (args.has("checkpoint-every"))
+    config.trainer.checkpoint_every = args.getInt("checkpoint-every", 0, 1'000'000'000);
+  removeStaleTemporaries(args, {"out"});  // the trainer cleans up its checkpoint and log
 
   std::optional<learning::MpiSession> session;
   std::unique_ptr<learning::Rollouts> rollouts;

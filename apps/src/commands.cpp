@@ -29,6 +29,7 @@ std::vector<Command> allCommands() {
        runTrainPredictor},
       {"td3-bench", "TD3 gradient updates per second at given network sizes", runTd3Bench},
       {"study", "the papers' experiments, one command each with a table (and a picture)", runStudy},
+      {"soak", "long simulator and navigation runs, resident memory start/peak/end", runSoak},
   };
 }
 

@@ -26,5 +26,6 @@ int runEval(int argc, char** argv);
 int runTd3Bench(int argc, char** argv);
 int runTrainPredictor(int argc, char** argv);
 int runStudy(int argc, char** argv);
+int runSoak(int argc, char** argv);
 
 }  // namespace hybridnav::cli

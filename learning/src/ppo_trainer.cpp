@@ -12,6 +12,7 @@
 #include "hybridnav/learning/policy.hpp"
 #include "hybridnav/learning/safetensors.hpp"
 #include "hybridnav/learning/train_config.hpp"
+#include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
 #include "network_io.hpp"
 #include "trainer_support.hpp"
@@ -226,6 +227,7 @@ TrainerStatus PpoTrainer::status(std::optional<Evaluation> evaluation, double in
 TrainerResult PpoTrainer::run(const ProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   const TrainerConfig& tc = config_.trainer;
+  if (!tc.checkpoint.empty()) world::removeStaleTemporaries(tc.checkpoint);
   detail::CsvLog log(tc.log, kCsvHeader, step_);
   auto interval_start = start;
   std::int64_t interval_first = step_;

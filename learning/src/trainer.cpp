@@ -231,6 +231,7 @@ TrainerStatus Trainer::status(std::optional<Evaluation> evaluation, double inter
 TrainerResult Trainer::run(const ProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   const TrainerConfig& tc = config_.trainer;
+  if (!tc.checkpoint.empty()) world::removeStaleTemporaries(tc.checkpoint);
   detail::CsvLog log(tc.log, kCsvHeader, step_);
   auto interval_start = start;
   std::int64_t interval_first = step_;

@@ -21,14 +21,19 @@ std::string csvCell(std::optional<double> v) {
 
 CsvLog::CsvLog(const std::filesystem::path& path, std::string header, std::int64_t resumed_step) {
   if (path.empty()) return;
+  world::removeStaleTemporaries(path);
   std::string kept = header + "\n";
   if (resumed_step > 0 && std::filesystem::exists(path)) {
-    std::istringstream in(world::readFile(path));
+    std::string text = world::readFile(path);
+    text.erase(text.find_last_of('\n') + 1);  // a row cut off by a kill has no newline
+    std::istringstream in(text);
     std::string line;
     if (std::getline(in, line) && line == header) {
       while (std::getline(in, line)) {
         const std::int64_t step = std::atoll(line.c_str());
-        if (step <= resumed_step && !line.empty()) kept += line + "\n";
+        if (step > resumed_step || line.empty()) continue;
+        kept += line + "\n";
+        last_step_ = step;
       }
     }
   }
@@ -38,7 +43,11 @@ CsvLog::CsvLog(const std::filesystem::path& path, std::string header, std::int64
 }
 
 void CsvLog::row(const std::vector<std::string>& cells) {
-  if (!out_.is_open()) return;
+  if (!out_.is_open() || cells.empty()) return;
+  // At most one row per step: resuming a finished run reports its last step again.
+  const std::int64_t step = std::atoll(cells.front().c_str());
+  if (step <= last_step_) return;
+  last_step_ = step;
   for (std::size_t i = 0; i < cells.size(); ++i) out_ << (i ? "," : "") << cells[i];
   out_ << '\n';
   out_.flush();

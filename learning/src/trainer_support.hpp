@@ -26,8 +26,9 @@ inline double secondsSince(std::chrono::steady_clock::time_point t) {
 /// A CSV cell: %.6g, or empty.
 std::string csvCell(std::optional<double> v);
 
-/// The CSV log: created with its header, or on resume cut back to the rows up to the resumed
-/// step; then one appended and flushed row per report. Nothing when the path is empty.
+/// The CSV log: created with its header, or on resume cut back to the complete rows up to the
+/// resumed step (stale temporaries of it removed first); then one appended and flushed row per
+/// report, at most one per step (the first cell). Nothing when the path is empty.
 class CsvLog {
  public:
   CsvLog(const std::filesystem::path& path, std::string header, std::int64_t resumed_step);
@@ -35,6 +36,7 @@ class CsvLog {
 
  private:
   std::ofstream out_;
+  std::int64_t last_step_ = -1;  // step of the last row in the file
 };
 
 /// mean_return and the outcome rates of `s` from the window (unset / 0 while it is empty).
