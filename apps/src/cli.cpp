@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <sstream>
 
+#include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
 #include "limits.hpp"
-#include "hybridnav/world/atomic_file.hpp"
 
 namespace hybridnav::cli {
 

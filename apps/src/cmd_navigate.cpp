@@ -220,6 +220,7 @@ int runNavigate(int argc, char** argv) {
                      .set("raw_scan", args.has("raw-scan"))
                      .set("robot", method.robot.empty() ? Json() : Json(method.robot))
                      .set("safety_filter", method.safety_filter)
+                     .set("tracking", method.track_obstacles)
                      .set("runs", list)
                      .set("summary", summaryJson(summary))
                      .dump()

@@ -157,12 +157,6 @@ LegSoak soakLegs(world::Scene scene, const std::string& corruption, long legs,
   return out;
 }
 
-long atLeast(const Args& args, const std::string& name, long lo) {
-  const long v = args.getInt(name);
-  if (v < lo) throw UsageError("--" + name + " must be >= " + std::to_string(lo));
-  return v;
-}
-
 /// The figures of a whole soak, for printing.
 struct SoakReport {
   std::string scene;
@@ -228,8 +222,10 @@ int runSoak(int argc, char** argv) {
       .option("legs", "navigation legs (goal after goal, 25 per episode)", "10000")
       .option("corruption", "sensor corruption in both parts",
               "sectors:fraction=25%,k=2+dropout:p=0.05+noise:sigma=0.02")
-      .option("controller", "local controller of the legs: " + joinedControllerNames(), "pure-pursuit")
-      .option("policy", "policy file for the learned controllers", std::string(bench::kShippedPolicy))
+      .option("controller", "local controller of the legs: " + joinedControllerNames(),
+              "pure-pursuit")
+      .option("policy", "policy file for the learned controllers",
+              std::string(bench::kShippedPolicy))
       .option("planner", "global planner of the legs", "thetastar")
       .option("bound-mib", "allowed growth of resident memory after the warm-up (MiB)", "16")
       .option("seed", "seed of commands, goals and episodes", "1")
@@ -246,9 +242,10 @@ int runSoak(int argc, char** argv) {
               << args.help();
     return 0;
   }
-  const long steps = atLeast(args, "sim-steps", 0), legs = atLeast(args, "legs", 0);
-  const double bound = args.getDouble("bound-mib");
-  const auto seed = static_cast<std::uint64_t>(atLeast(args, "seed", 0));
+  const long steps = args.getInt("sim-steps", 0, 100'000'000);
+  const long legs = args.getInt("legs", 0, 10'000'000);
+  const double bound = args.getPositive("bound-mib", 1e6);
+  const std::uint64_t seed = args.getSeed("seed");
   const std::string corruption = args.get("corruption");
   auto loaded = world::loadSceneOrMap(args.get("scene"));
   auto* scene = std::get_if<world::Scene>(&loaded);

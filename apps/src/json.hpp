@@ -25,10 +25,11 @@ class Json {
   Json(unsigned long long v) : value_(v) {}
   Json(double v) {
     if (!std::isfinite(v)) return;  // null
+    v = tenDigits(v);
     if (v == std::floor(v) && std::abs(v) < 1e15)
       value_ = static_cast<std::int64_t>(v);
     else
-      value_ = tenDigits(v);
+      value_ = v;
   }
   Json(const char* s) : value_(std::string(s)) {}
   Json(std::string s) : value_(std::move(s)) {}

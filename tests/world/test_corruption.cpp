@@ -185,14 +185,17 @@ TEST(CorruptionSectors, WiderThanFovIsRejected) {
 }
 
 TEST(CorruptionSectors, MoreSectorsThanBeamsAreRejectedBeforeAnyWork) {
-  // Found by fuzzing: k=270001437 kept apply() busy for minutes on a 90-beam scan.
-  Corruption c = Corruption::parse("sectors:fraction=12%,k=270001437");
+  // Found by fuzzing: k=270001437 kept apply() busy for minutes on a 90-beam scan. Such a k
+  // is now refused by the parser (the sector limit); below it, more sectors than beams is
+  // refused against the lidar.
+  EXPECT_THROW(Corruption::parse("sectors:fraction=12%,k=270001437"), InputError);
+  Corruption c = Corruption::parse("sectors:fraction=12%,k=5000");
   const LidarSpec spec = fullCircle(90);
   try {
     c.check(spec);
-    ADD_FAILURE() << "accepted 270001437 sectors on 90 beams";
+    ADD_FAILURE() << "accepted 5000 sectors on 90 beams";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("k=270001437 sectors exceed the lidar's 90 beams"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("k=5000 sectors exceed the lidar's 90 beams"));
   }
   auto scan = scanOf(spec, 5.0f);
   EXPECT_THROW(c.apply(scan, spec), InputError);

@@ -47,7 +47,8 @@ class SectorPredictor {
   /// \brief The predicted clean bins (in [0, 1]) of one input.
   Eigen::VectorXf predict(const Eigen::VectorXf& input);
   /// \brief Mean squared error over the damaged bins of the samples (columns); NaN when none
-  /// is damaged. With `baseline_block` = 0 (the live bins) or 2 (the memory bins) it scores that block as the guess instead.
+  /// is damaged. With `baseline_block` = 0 (the live bins) or 2 (the memory bins) it scores that
+  /// block as the guess instead.
   double loss(const Eigen::MatrixXf& inputs, const Eigen::MatrixXf& targets,
               std::optional<int> baseline_block = std::nullopt);
   /// \brief One epoch of Adam steps over shuffled minibatches; returns the mean batch loss.
