@@ -19,6 +19,8 @@ void SafetyFilterConfig::validate() const {
     throw InputError("safety filter: margin must be in [0, 1] m");
   if (!(step > 0.0 && step <= horizon))
     throw InputError("safety filter: step must be in (0, horizon] s");
+  if (!(track_horizon >= 0.0 && track_horizon <= 10.0))
+    throw InputError("safety filter: track_horizon must be in [0, 10] s");
   if (v_samples < 2 || v_samples > 100 || w_samples < 1 || w_samples > 200)
     throw InputError("safety filter: v_samples must be in [2, 100] and w_samples in [1, 200]");
 }
@@ -49,6 +51,20 @@ std::vector<world::Vec2> SafetyFilter::obstacles(const Observation& o, double re
   return points;
 }
 
+namespace {
+
+/// Whether the footprint at `pose`, grown by `m`, comes within `r` of the point `p`.
+bool touches(const world::Footprint& f, const world::Pose2D& pose, world::Vec2 p, double r,
+             double m) {
+  if (f.kind == world::Footprint::Kind::Circle)
+    return world::distance(p, pose.position()) < f.radius + m + r;
+  // The box grown by the disc's radius: conservative by at most r (1 - 1/sqrt 2) at corners.
+  const world::Vec2 local = pose.inverseTransform(p);
+  return std::abs(local.x) < 0.5 * f.length + m + r && std::abs(local.y) < 0.5 * f.width + m + r;
+}
+
+}  // namespace
+
 bool SafetyFilter::clear(const Observation& o, const world::Twist& command,
                          const std::vector<world::Vec2>& points) const {
   const world::DiffDrive drive(robot_.limits);
@@ -56,19 +72,18 @@ bool SafetyFilter::clear(const Observation& o, const world::Twist& command,
   const double m = config_.margin;
   const double stop = robot_.limits.a_max > 0.0 ? std::abs(command.v) / robot_.limits.a_max : 0.0;
   const double duration = std::max(config_.horizon, stop + config_.step);
+  const double track_end = o.tracks.empty() ? 0.0 : config_.track_horizon;
   world::Pose2D pose = o.pose;
   world::Twist twist = o.twist;
-  for (double t = 0.0; t <= duration + 1e-9; t += config_.step) {
-    for (const world::Vec2& p : points) {
-      if (f.kind == world::Footprint::Kind::Circle) {
-        if (world::distance(p, pose.position()) < f.radius + m) return false;
-      } else {
-        const world::Vec2 local = pose.inverseTransform(p);
-        if (std::abs(local.x) < 0.5 * f.length + m && std::abs(local.y) < 0.5 * f.width + m)
-          return false;
-      }
-    }
-    drive.step(pose, twist, t < config_.horizon ? command : world::Twist{0.0, 0.0}, config_.step);
+  for (double t = 0.0; t <= std::max(duration, track_end) + 1e-9; t += config_.step) {
+    if (t <= duration + 1e-9)
+      for (const world::Vec2& p : points)
+        if (touches(f, pose, p, 0.0, m)) return false;
+    if (t <= track_end + 1e-9)
+      for (const mapping::Track& k : o.tracks)
+        if (touches(f, pose, k.position + t * k.velocity, k.radius, m)) return false;
+    if (t < duration)
+      drive.step(pose, twist, t < config_.horizon ? command : world::Twist{0.0, 0.0}, config_.step);
   }
   return true;
 }

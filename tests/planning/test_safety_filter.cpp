@@ -115,3 +115,40 @@ TEST(SafetyFilter, TheRectangleIsCheckedAsARectangle) {
   EXPECT_FALSE(f.safe(o, {0.0, 0.0}));
   EXPECT_THROW(SafetyFilter(nullptr, p.robot), world::InputError);
 }
+
+// A person 1.5 m ahead and 1.5 m to the left walks across the path at 1.5 m/s. Driving on at
+// 1.5 m/s puts robot and person at (1.5, 0) together after 1 s; with the track horizon at 0.5 s
+// they are still 0.75 m apart then (no veto); at 1.2 s the filter sees the meeting.
+TEST(SafetyFilter, ATrackedPersonCrossingThePathVetoesTheCommand) {
+  const world::RobotProfile& p = world::robotProfile("disc");
+  world::RobotSpec robot = p.robot;
+  robot.limits.v_max = 2.0;
+  robot.limits.a_max = 10.0;
+  const std::vector<float> scan(p.lidar.beams, 0.0f);  // the scan shows nothing
+  mapping::Track person;
+  person.position = {1.5, 1.5};
+  person.velocity = {0.0, -1.5};
+  person.radius = 0.25;
+  person.confirmed = true;
+  const std::vector<mapping::Track> tracks{person};
+  Observation o;
+  o.pose = {0.0, 0.0, 0.0};
+  o.twist = {1.5, 0.0};
+  o.scan = scan;
+  o.lidar = p.lidar;
+  const world::Twist ahead{1.5, 0.0};
+  planning::SafetyFilterConfig cfg;
+  cfg.horizon = 1.2;
+  cfg.track_horizon = 1.2;
+  SafetyFilter filter(std::make_unique<Blind>(ahead), robot, cfg);
+  EXPECT_TRUE(filter.safe(o, ahead));  // no tracks: nothing in the way
+  o.tracks = tracks;
+  EXPECT_FALSE(filter.safe(o, ahead));
+  const world::Twist sent = filter.command(o);
+  EXPECT_EQ(filter.interventions(), 1);
+  EXPECT_TRUE(filter.safe(o, sent));
+  cfg.horizon = 0.5;
+  cfg.track_horizon = 0.5;
+  SafetyFilter short_sighted(std::make_unique<Blind>(ahead), robot, cfg);
+  EXPECT_TRUE(short_sighted.safe(o, ahead));
+}

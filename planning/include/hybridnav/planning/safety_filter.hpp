@@ -17,6 +17,9 @@ struct SafetyFilterConfig {
   double step = 0.05;    ///< time step of the forward check (s)
   int v_samples = 6;     ///< fallback speeds, from the commanded one down to 0
   int w_samples = 13;    ///< fallback yaw rates over [-w_max, w_max] (and the commanded one)
+  /// Tracked movers (Observation::tracks) are checked along the motion at their predicted
+  /// positions, and against the stopped robot until this long from now (s); 0: tracks ignored.
+  double track_horizon = 1.0;
   void validate() const;
 };
 
@@ -26,6 +29,9 @@ struct SafetyFilterConfig {
 /// for the robot's footprint (circle or rectangle) plus a margin. A safe command passes
 /// unchanged; otherwise the nearest safe one of a grid of slower and other-turning commands
 /// is sent (nearest in speed first, then yaw rate, each relative to its limit), or a stop.
+/// With tracks in the observation, each tracked mover's disc is checked at its predicted
+/// position at every step of the motion, then against the stopped robot up to the track
+/// horizon, so a person walking into the robot's path vetoes the command too.
 /// Dead beams (0) show nothing: without repair a damaged sector is not guarded.
 class SafetyFilter final : public LocalController {
  public:
