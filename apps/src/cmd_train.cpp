@@ -263,14 +263,16 @@ int runEval(int argc, char** argv) {
               "instead of the config's corruption block")
       .option("predictor", "with --fill predictor: the sector predictor file (train-predictor)")
       .option("fill",
-              "dead beams reach the policy as 0 (none) or filled from the episode's earlier "
-              "scans (memory); default: the config's env.corruption.fill")
+              "dead beams reach the policy as 0 (none), filled from the episode's earlier "
+              "scans (memory) or by a sector predictor (predictor); default: the config's "
+              "env.corruption.fill")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
   if (args.has("help")) {
     std::cout << "usage: hybridnav eval --policy P --config FILE [--episodes N] [--seed S] "
-                 "[--corruption SPEC] [--fill none|memory] [--json]\n\nRuns the policy's "
+                 "[--corruption SPEC] [--fill none|memory|predictor] [--predictor FILE] "
+                 "[--json]\n\nRuns the policy's "
                  "deterministic action on the evaluation environment of the config's env:\n"
                  "block; the policy's observation/action spec must match it.\n\n"
               << args.help();
@@ -334,9 +336,10 @@ int runTrainPredictor(int argc, char** argv) {
               << args.help();
     return 0;
   }
+  const std::string out = args.require("out");
+  args.requireOutputFolders({"out"});
   const learning::TrainingConfig config = learning::loadTrainingConfig(args.require("config"));
   learning::LoadedPolicy policy = learning::loadPolicy(args.require("policy"));
-  const std::string out = args.require("out");
   learning::SectorPredictorConfig pc;
   pc.epochs = static_cast<int>(args.getInt("epochs", 1, 10'000));
   learning::PredictorReport report;

@@ -132,6 +132,28 @@ fi
 expect_bad_input eval-bad-fill eval --policy "$src/data/policies/td3_local.safetensors" \
   --config "$src/data/configs/td3_local.yaml" --fill magic
 
+# --- a damaged-sector predictor trained on a few hundred scans, then used by eval
+if "$hn" train-predictor --policy "$src/data/policies/td3_local.safetensors" \
+    --config "$src/data/configs/td3_local.yaml" --steps 300 --epochs 2 \
+    --out "$tmp/predictor.safetensors" --json >"$tmp/pred.json" 2>"$tmp/err"; then
+  expect_contains train-predictor "$tmp/pred.json" '"train_samples":300'
+  if "$hn" eval --policy "$src/data/policies/td3_local.safetensors" \
+      --config "$src/data/configs/td3_local.yaml" --episodes 2 \
+      --corruption 'sectors:fraction=25%,k=2' --fill predictor \
+      --predictor "$tmp/predictor.safetensors" --json >"$tmp/evalpred.json" 2>"$tmp/err"; then
+    expect_contains eval-predictor "$tmp/evalpred.json" '"fill":"predictor"'
+  else
+    bad "eval-predictor: $(cat "$tmp/err")"
+  fi
+else
+  bad "train-predictor: $(cat "$tmp/err")"
+fi
+expect_bad_input eval-predictor-missing eval --policy "$src/data/policies/td3_local.safetensors" \
+  --config "$src/data/configs/td3_local.yaml" --fill predictor
+expect_bad_input train-predictor-out-folder train-predictor \
+  --policy "$src/data/policies/td3_local.safetensors" \
+  --config "$src/data/configs/td3_local.yaml" --out "$tmp/no/such/p.safetensors"
+
 # --- train, resume, eval and td3-bench on Pendulum with tiny networks
 cat >"$tmp/tiny.yaml" <<'YAML'
 td3: {actor_hidden: [16], critic_hidden: [16], batch_size: 16, buffer_size: 1000, warmup_steps: 100}
