@@ -11,6 +11,12 @@ const char* __asan_default_options() {
   return "fast_unwind_on_malloc=0";
 }
 
+// The table of suppressions used is not printed: a command's stderr stays the one line a bad
+// input gets (the CLI tests count the lines).
+const char* __lsan_default_options() {
+  return "print_suppressions=0";
+}
+
 const char* __ubsan_default_options() {
   return "print_stacktrace=1:halt_on_error=1";
 }
@@ -27,7 +33,18 @@ const char* __lsan_default_suppressions() {
       "leak:ompl::base::OrderedInfSampler::createBatch\n"
       // fontconfig (reached through cairo's text drawing) keeps its configuration and font
       // caches for the life of the process.
-      "leak:libfontconfig.so\n";
+      "leak:libfontconfig.so\n"
+      // OpenMPI 4.1 (train --workers mpi under mpirun): MPI_Init and MPI_Finalize leave the
+      // run-time's and its components' allocations (ORTE, OPAL, hwloc, libevent) behind.
+      "leak:ompi_mpi_init\n"
+      "leak:ompi_mpi_finalize\n"
+      "leak:orte_init\n"
+      "leak:orte_finalize\n"
+      "leak:event_base_loop\n"
+      "leak:libmpi.so\n"
+      "leak:libopen-rte.so\n"
+      "leak:libopen-pal.so\n"
+      "leak:libhwloc.so\n";
 }
 
 }  // extern "C"
