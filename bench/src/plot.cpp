@@ -50,6 +50,8 @@ std::pair<double, double> dataRange(const Panel& p, bool x_axis) {
 std::string tickText(double v, double step) {
   char buf[32];
   const int digits = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step)));
+  // What rounds to zero prints as 0, never "-0" (ceil of a slightly negative start).
+  if (std::abs(v) < 0.5 * std::pow(10.0, -digits)) v = 0.0;
   if (std::abs(v) >= 1e5)
     std::snprintf(buf, sizeof buf, "%.0fk", v / 1000.0);
   else
