@@ -125,7 +125,8 @@ int runNavigate(int argc, char** argv) {
       .option("controller", "local controller: " + joinedControllerNames(), "td3")
       .option("policy",
               std::string("trained policy (safetensors) for the td3 controllers (default ") +
-                  bench::kShippedPolicy + ")")
+                  bench::kShippedPolicy + "; with --robot jackal " + bench::kShippedJackalPolicy +
+                  ")")
       .option("robot",
               "robot profile: disc (0.25 m, 0.5 m/s) or jackal (the BARN kit's; its LiDAR "
               "too); default: the scene's own robot")

@@ -22,7 +22,8 @@ using world::InputError;
 /// A learned policy behind the controller contract; the policy file is read per call (cheap
 /// next to a run) so that factories stay stateless.
 ControllerChoice learned(const world::Scene& scene, const MethodSpec& spec, bool end_to_end) {
-  const std::filesystem::path path = spec.policy.empty() ? kShippedPolicy : spec.policy;
+  const std::filesystem::path path =
+      spec.policy.empty() ? std::filesystem::path(defaultPolicy(spec.robot)) : spec.policy;
   const learning::LoadedPolicy policy = learning::loadPolicy(path);
   const learning::NavSpec nav = learning::NavSpec::fromJson(policy.spec_json);
   nav.requireSensor(scene.lidar);

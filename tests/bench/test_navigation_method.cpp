@@ -87,3 +87,20 @@ TEST(ControllerRegistry, TheSafetyFilterAndTheRobotProfileComeFromTheSpec) {
   const std::vector<bench::RunRow> rows = bench::runNavigation({{room(), 3}}, m);
   EXPECT_TRUE(rows.at(0).score.success);
 }
+
+TEST(ControllerRegistry, TheJackalProfileDefaultsToTheJackalPolicy) {
+  // The shipped policies' paths are relative to the repository.
+  const std::filesystem::path here = std::filesystem::current_path();
+  std::filesystem::current_path(HYBRIDNAV_SOURCE_DIR);
+  MethodSpec m;
+  m.controller = "td3";
+  m.robot = "jackal";
+  const world::Scene jackal = bench::prepareScene(room(), m);
+  // ppo_jackal_conv reads the Jackal's 720-beam LiDAR and tracks waypoints 1 m apart.
+  EXPECT_EQ(bench::makeController(m, jackal).waypoints.spacing, 1.0);
+  EXPECT_TRUE(bench::runNavigation({{room(), 3}}, m).at(0).score.success);
+  // The disc's default (td3_clean, 360 beams) does not fit the Jackal's sensor.
+  m.policy = bench::kShippedPolicy;
+  EXPECT_THROW(bench::makeController(m, jackal), world::InputError);
+  std::filesystem::current_path(here);
+}

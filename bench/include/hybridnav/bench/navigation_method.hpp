@@ -19,13 +19,20 @@ namespace hybridnav::bench {
 /// one of the shipped pair (the navigator fills dead beams from its map, so damage reaches
 /// it only with fill_dead_beams off).
 inline constexpr const char* kShippedPolicy = "data/policies/td3_clean.safetensors";
+/// \brief The learned controllers' default with the Jackal profile (its LiDAR, its speed).
+inline constexpr const char* kShippedJackalPolicy = "data/policies/ppo_jackal_conv.safetensors";
+/// \brief The policy a learned controller loads when MethodSpec::policy is empty: the
+/// Jackal's for the jackal profile, kShippedPolicy otherwise.
+inline const char* defaultPolicy(const std::string& robot) {
+  return robot == "jackal" ? kShippedJackalPolicy : kShippedPolicy;
+}
 
 /// \brief A navigation method as a value: global planner, local controller (with its policy),
 /// sensor damage, map mode, dead-beam repair, waypoint rule, safety filter and robot.
 struct MethodSpec {
   std::string planner = "thetastar";  ///< a name of the planner registry
   std::string controller = "td3";     ///< a name of controllerNames()
-  std::filesystem::path policy;       ///< learned controllers; empty: kShippedPolicy
+  std::filesystem::path policy;       ///< learned controllers; empty: defaultPolicy(robot)
   std::string corruption;             ///< sensor damage spec; "" clean
   planning::MapMode map = planning::MapMode::Known;
   bool fill_dead_beams = true;  ///< dead beams filled from the map before control
