@@ -49,8 +49,12 @@ nlohmann::json lineJson(const bench::RobustnessLine& l) {
 
 int runRobustness(int argc, char** argv) {
   Args args;
-  args.option("clean", "policy trained without damage", "data/policies/td3_clean.safetensors")
-      .option("damaged", "policy trained with damage", "data/policies/td3_local.safetensors")
+  args.option("clean",
+              "policy trained without damage (default data/policies/td3_clean.safetensors; "
+              "with --robot jackal data/policies/ppo_jackal_clean.safetensors)")
+      .option("damaged",
+              "policy trained with damage (default data/policies/td3_local.safetensors; with "
+              "--robot jackal data/policies/ppo_jackal.safetensors)")
       .option("static", "Scene 1: static scene files, comma separated",
               "data/scenes/office_01.yaml,data/scenes/warehouse_01.yaml,data/scenes/maze_01.yaml")
       .option("dynamic", "Scene 2: scenes with pedestrians, comma separated",
@@ -75,8 +79,14 @@ int runRobustness(int argc, char** argv) {
   }
   args.requireOutputFolders({"png"});
   bench::RobustnessConfig c;
-  c.clean_policy = args.get("clean");
-  c.damaged_policy = args.get("damaged");
+  // The twins of one training setup: the disc's TD3 pair, or the Jackal's PPO pair.
+  const bool jackal = args.get("robot") == "jackal";
+  c.clean_policy = args.has("clean") ? args.get("clean")
+                   : jackal          ? "data/policies/ppo_jackal_clean.safetensors"
+                                     : "data/policies/td3_clean.safetensors";
+  c.damaged_policy = args.has("damaged") ? args.get("damaged")
+                     : jackal            ? "data/policies/ppo_jackal.safetensors"
+                                         : "data/policies/td3_local.safetensors";
   for (const auto& f : splitList(args.get("static"))) c.static_scenes.push_back(f);
   for (const auto& f : splitList(args.get("dynamic"))) c.dynamic_scenes.push_back(f);
   c.dead_percent = percentList(args.get("fractions"));
