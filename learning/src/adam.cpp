@@ -72,6 +72,24 @@ void adamUpdate(float* p, const float* g, float* m, float* v, Eigen::Index size,
   adamEigen(p, g, m, v, size, k);
 }
 
+/// Calls fn(lo, len) over `size` elements: one call without a pool (or for small vectors),
+/// else one range per thread, every range but the last a whole number of 8-float blocks, so
+/// each element takes the same code path (vector body or scalar tail) as in one call.
+template <class Fn>
+void splitElementwise(WorkerPool* pool, Eigen::Index size, const Fn& fn) {
+  constexpr Eigen::Index kMinPerThread = 8192;  // below this a hand-off costs more than it saves
+  const int parts = pool ? static_cast<int>(std::min<Eigen::Index>(
+                               pool->threads(), std::max<Eigen::Index>(1, size / kMinPerThread)))
+                         : 1;
+  if (parts <= 1) return fn(Eigen::Index(0), size);
+  const Eigen::Index block = ((size / parts) / 8 + 1) * 8;
+  parallelFor(pool, parts, [&](int c) {
+    const Eigen::Index lo = std::min<Eigen::Index>(size, c * block);
+    const Eigen::Index hi = c == parts - 1 ? size : std::min<Eigen::Index>(size, lo + block);
+    if (hi > lo) fn(lo, hi - lo);
+  });
+}
+
 }  // namespace
 
 void AdamConfig::validate() const {
@@ -92,8 +110,8 @@ Adam::Adam(Eigen::Index num_params, const AdamConfig& config)
   config_.validate();
 }
 
-void Adam::step(Eigen::Ref<Eigen::VectorXf> params,
-                const Eigen::Ref<const Eigen::VectorXf>& grads) {
+void Adam::step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grads,
+                WorkerPool* pool) {
   if (params.size() != m_.size() || grads.size() != m_.size())
     throw InputError("adam: state has " + std::to_string(m_.size()) + " parameters, got " +
                      std::to_string(params.size()) + " parameters and " +
@@ -110,7 +128,13 @@ void Adam::step(Eigen::Ref<Eigen::VectorXf> params,
   k.b2 = static_cast<float>(config_.beta2);
   k.w2 = static_cast<float>(1.0 - config_.beta2);
   k.eps = static_cast<float>(config_.eps);
-  adamUpdate(params.data(), grads.data(), m_.data(), v_.data(), m_.size(), k);
+  float* p = params.data();
+  const float* g = grads.data();
+  float* m = m_.data();
+  float* v = v_.data();
+  splitElementwise(pool, m_.size(), [&](Eigen::Index lo, Eigen::Index len) {
+    adamUpdate(p + lo, g + lo, m + lo, v + lo, len, k);
+  });
 }
 
 void Adam::setState(Eigen::VectorXf first_moment, Eigen::VectorXf second_moment,
@@ -125,15 +149,18 @@ void Adam::setState(Eigen::VectorXf first_moment, Eigen::VectorXf second_moment,
 }
 
 void polyak(Eigen::Ref<Eigen::VectorXf> target, const Eigen::Ref<const Eigen::VectorXf>& source,
-            float tau) {
+            float tau, WorkerPool* pool) {
   if (target.size() != source.size())
     throw InputError("polyak: target has " + std::to_string(target.size()) +
                      " parameters, source " + std::to_string(source.size()));
-  target = tau * source + (1.0f - tau) * target;
+  splitElementwise(pool, target.size(), [&](Eigen::Index lo, Eigen::Index len) {
+    target.segment(lo, len) =
+        tau * source.segment(lo, len) + (1.0f - tau) * target.segment(lo, len);
+  });
 }
 
-void polyak(Mlp& target, const Mlp& source, float tau) {
-  polyak(target.params(), source.params(), tau);
+void polyak(Mlp& target, const Mlp& source, float tau, WorkerPool* pool) {
+  polyak(target.params(), source.params(), tau, pool);
 }
 
 }  // namespace hybridnav::learning

@@ -252,7 +252,7 @@ Td3UpdateInfo Td3Agent::update(const Batch& b, WorkerPool* pool) {
     for (const Lane& lane : lanes_) squared_error += lane.squared_error[k];
     info.critic_loss += squared_error / nf / static_cast<float>(critics_.size());
     for (int c = 1; c < parts; ++c) lanes_[0].critic_grads[k] += lanes_[c].critic_grads[k];
-    critic_optimizers_[k].step(critics_[k].params(), lanes_[0].critic_grads[k]);
+    critic_optimizers_[k].step(critics_[k].params(), lanes_[0].critic_grads[k], pool);
   }
 
   // Delayed policy update: ascend Q1(s, pi(s)) through dQ1/da, then move the targets.
@@ -262,10 +262,10 @@ Td3UpdateInfo Td3Agent::update(const Batch& b, WorkerPool* pool) {
     for (const Lane& lane : lanes_) actor_q += lane.q_sum;
     info.actor_loss = -(actor_q / nf);
     for (int c = 1; c < parts; ++c) lanes_[0].actor_grads += lanes_[c].actor_grads;
-    actor_optimizer_.step(actor_.params(), lanes_[0].actor_grads);
-    polyak(actor_target_, actor_, config_.tau);
+    actor_optimizer_.step(actor_.params(), lanes_[0].actor_grads, pool);
+    polyak(actor_target_, actor_, config_.tau, pool);
     for (std::size_t k = 0; k < critics_.size(); ++k)
-      polyak(critic_targets_[k], critics_[k], config_.tau);
+      polyak(critic_targets_[k], critics_[k], config_.tau, pool);
   }
   return info;
 }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "hybridnav/learning/adam.hpp"
@@ -96,4 +97,28 @@ TEST(Adam, EveryElementFollowsTheScalarFormula) {
     }
   }
   for (int i = 0; i < n; ++i) EXPECT_FLOAT_EQ(p[i], ref[i]) << i;
+}
+
+// Split over a pool, the elementwise updates give the same bits as in one call, for sizes
+// around the split's block edges and a tail that is not a whole 8-float block.
+TEST(Adam, APoolGivesTheSameBitsAsOneCall) {
+  WorkerPool pool(3);
+  for (const Eigen::Index n :
+       {Eigen::Index(100), Eigen::Index(8192 * 3 + 5), Eigen::Index(70001)}) {
+    Eigen::VectorXf p0 = Eigen::VectorXf::LinSpaced(n, -1.0f, 1.0f);
+    Eigen::VectorXf p1 = p0;
+    Eigen::VectorXf g = Eigen::VectorXf::LinSpaced(n, 0.5f, -0.25f).array().sin().matrix();
+    Adam a(n), b(n);
+    for (int s = 0; s < 3; ++s) {
+      a.step(p0, g);
+      b.step(p1, g, &pool);
+    }
+    ASSERT_EQ(0, std::memcmp(p0.data(), p1.data(), sizeof(float) * n)) << n;
+    ASSERT_EQ(0, std::memcmp(a.secondMoment().data(), b.secondMoment().data(), sizeof(float) * n));
+    Eigen::VectorXf t0 = g, t1 = g;
+    polyak(t0, p0, 0.005f);
+    polyak(t1, p0, 0.005f, &pool);
+    ASSERT_EQ(0, std::memcmp(t0.data(), t1.data(), sizeof(float) * n)) << n;
+    EXPECT_NE(t0, g);  // the averaging moved the target
+  }
 }

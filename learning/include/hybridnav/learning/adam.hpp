@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "hybridnav/learning/network.hpp"
+#include "hybridnav/learning/worker_pool.hpp"
 
 namespace hybridnav::learning {
 
@@ -30,8 +31,11 @@ class Adam {
   /// \brief State for `num_params` parameters; throws InputError on a bad config.
   explicit Adam(Eigen::Index num_params, const AdamConfig& config = {});
 
-  /// \brief One update of `params` with gradient `grads` (same size as the state).
-  void step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grads);
+  /// \brief One update of `params` with gradient `grads` (same size as the state). With a
+  /// pool of several threads the elementwise update is split into ranges of whole 8-float
+  /// blocks, each computed exactly as without the pool: the result is the same bits.
+  void step(Eigen::Ref<Eigen::VectorXf> params, const Eigen::Ref<const Eigen::VectorXf>& grads,
+            WorkerPool* pool = nullptr);
   /// \brief One update of a network from its last backward().
   void step(Mlp& net) { step(net.params(), net.grads()); }
 
@@ -51,10 +55,11 @@ class Adam {
   std::int64_t steps_ = 0;
 };
 
-/// \brief Polyak averaging target <- tau * source + (1 - tau) * target, tau in [0, 1].
+/// \brief Polyak averaging target <- tau * source + (1 - tau) * target, tau in [0, 1]; split
+/// over the pool's threads like Adam::step (elementwise, so the same bits).
 void polyak(Eigen::Ref<Eigen::VectorXf> target, const Eigen::Ref<const Eigen::VectorXf>& source,
-            float tau);
+            float tau, WorkerPool* pool = nullptr);
 /// \brief Polyak averaging of two networks of the same shape.
-void polyak(Mlp& target, const Mlp& source, float tau);
+void polyak(Mlp& target, const Mlp& source, float tau, WorkerPool* pool = nullptr);
 
 }  // namespace hybridnav::learning
