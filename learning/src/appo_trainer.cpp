@@ -14,6 +14,7 @@
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
 #include "network_io.hpp"
+#include "ppo_checkpoint.hpp"
 #include "trainer_support.hpp"
 
 namespace hybridnav::learning {
@@ -418,16 +419,7 @@ void AppoTrainer::savePolicy(const std::filesystem::path& path) const {
 
 void AppoTrainer::saveCheckpoint(const std::filesystem::path& path) const {
   SafeTensors st;
-  detail::addNetwork(st, "actor", agent_.actor());
-  detail::addNetwork(st, "critic", agent_.critic());
-  st.add<float>("log_std", {agent_.logStd().size()},
-                std::span<const float>(agent_.logStd().data(),
-                                       static_cast<std::size_t>(agent_.logStd().size())));
-  detail::addAdam(st, "adam.actor", agent_.actorOptimizer());
-  detail::addAdam(st, "adam.log_std", agent_.logStdOptimizer());
-  detail::addAdam(st, "adam.critic", agent_.criticOptimizer());
-  detail::addScalar<std::int64_t>(st, "agent.updates", agent_.updates());
-  detail::addRng(st, "rng.agent", agent_.rng());
+  detail::addPpoAgent(st, agent_);
   detail::addRng(st, "rng.workers", worker_seeds_);
   detail::addScalar<std::int64_t>(st, "trainer.step", step_);
   detail::addScalar<std::int64_t>(st, "trainer.episodes", episodes_);
@@ -451,16 +443,7 @@ void AppoTrainer::resume(const std::filesystem::path& path) {
                           "checkpoint", "environment");
   detail::requireSameJson(st.requireMetadata("ppo"), ppoConfigJson(config_.ppo), where,
                           "ppo configuration", "ppo", "checkpoint", "config");
-  detail::readNetwork(st, "actor", agent_.actor());
-  detail::readNetwork(st, "critic", agent_.critic());
-  const auto act = static_cast<std::int64_t>(agent_.actionDim());
-  const std::vector<float> log_std = st.read<float>("log_std", {act});
-  agent_.logStd() = Eigen::Map<const Eigen::VectorXf>(log_std.data(), act);
-  detail::readAdam(st, "adam.actor", agent_.actorOptimizer());
-  detail::readAdam(st, "adam.log_std", agent_.logStdOptimizer());
-  detail::readAdam(st, "adam.critic", agent_.criticOptimizer());
-  agent_.setUpdates(detail::readScalar<std::int64_t>(st, "agent.updates"));
-  detail::readRng(st, "rng.agent", agent_.rng());
+  detail::readPpoAgent(st, agent_);
   detail::readRng(st, "rng.workers", worker_seeds_);
   step_ = detail::readScalar<std::int64_t>(st, "trainer.step");
   episodes_ = detail::readScalar<std::int64_t>(st, "trainer.episodes");
