@@ -39,6 +39,27 @@ if(HYBRIDNAV_DNNL_LIBRARY AND HYBRIDNAV_DNNL_INCLUDE_DIR AND OpenMP_CXX_FOUND
     INTERFACE_LINK_LIBRARIES "${HYBRIDNAV_DNNL_LIBRARY};OpenMP::OpenMP_CXX")
 endif()
 
+# BLIS (libblis-dev) as a further float GEMM kernel when its header is present. The library
+# is opened at run time (it exports cblas_sgemm too, which must not shadow OpenBLAS's), so
+# only its header and the real file behind Debian's libblis.so.4 alternative are needed here.
+find_path(HYBRIDNAV_BLIS_INCLUDE_DIR NAMES blis.h PATH_SUFFIXES blis)
+find_library(HYBRIDNAV_BLIS_LIBRARY NAMES libblis.so.4 blis)
+
+# libxsmm (libxsmm-dev) as a further float GEMM kernel when present: JIT kernels for the CPU
+# it runs on, tiled for large products by libxsmmext (OpenMP). Its fallback BLAS is OpenBLAS.
+pkg_check_modules(LIBXSMM QUIET libxsmm)
+find_library(HYBRIDNAV_LIBXSMM_LIBRARY NAMES libxsmm.a xsmm)
+find_library(HYBRIDNAV_LIBXSMMEXT_LIBRARY NAMES libxsmmext.a xsmmext)
+find_path(HYBRIDNAV_LIBXSMM_INCLUDE_DIR NAMES libxsmm.h)
+if(HYBRIDNAV_LIBXSMM_LIBRARY AND HYBRIDNAV_LIBXSMMEXT_LIBRARY AND HYBRIDNAV_LIBXSMM_INCLUDE_DIR
+   AND OpenMP_CXX_FOUND AND NOT TARGET hybridnav_libxsmm)
+  add_library(hybridnav_libxsmm INTERFACE IMPORTED)
+  set_target_properties(hybridnav_libxsmm PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${HYBRIDNAV_LIBXSMM_INCLUDE_DIR}"
+    INTERFACE_LINK_LIBRARIES
+      "${HYBRIDNAV_LIBXSMMEXT_LIBRARY};${HYBRIDNAV_LIBXSMM_LIBRARY};PkgConfig::OPENBLAS;OpenMP::OpenMP_CXX;${CMAKE_DL_LIBS};pthread;rt;m")
+endif()
+
 # OpenMPI (libopenmpi-dev) for rollout workers on other ranks (train --workers mpi) when present.
 find_package(MPI COMPONENTS CXX QUIET)
 

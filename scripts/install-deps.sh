@@ -15,7 +15,7 @@ packages=(
   libyaml-cpp-dev
   libcairo2-dev
   libsqlite3-dev
-  libopenblas-dev libdnnl-dev
+  libopenblas-dev libdnnl-dev libblis-dev libxsmm-dev
   libopenmpi-dev openmpi-bin
   nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -15,20 +15,31 @@ struct Kernel {
   const char* name;
   detail::SgemmFn sgemm;
   std::string (*describe)();
+  bool (*available)();  ///< false when its library cannot be loaded on this machine
 };
+
+bool always() {
+  return true;
+}
 
 // Fastest first (README, "Training speed"): the first entry is the build's "auto".
 constexpr Kernel kKernels[] = {
 #ifdef HYBRIDNAV_HAVE_ONEDNN
-    {"onednn", detail::onednnSgemm, detail::onednnDescription},
+    {"onednn", detail::onednnSgemm, detail::onednnDescription, always},
 #endif
-    {"openblas", detail::openblasSgemm, detail::openblasDescription},
+    {"openblas", detail::openblasSgemm, detail::openblasDescription, always},
+#ifdef HYBRIDNAV_HAVE_LIBXSMM
+    {"libxsmm", detail::libxsmmSgemm, detail::libxsmmDescription, always},
+#endif
+#ifdef HYBRIDNAV_HAVE_BLIS
+    {"blis", detail::blisSgemm, detail::blisDescription, detail::blisAvailable},
+#endif
 };
 
 const Kernel* find(const std::string& name) {
-  if (name == "auto") return &kKernels[0];
+  if (name == "auto") return &kKernels[0];  // OpenBLAS or oneDNN, both always present
   for (const Kernel& k : kKernels)
-    if (name == k.name) return &k;
+    if (name == k.name && k.available()) return &k;
   return nullptr;
 }
 
@@ -51,7 +62,8 @@ const Kernel& current() {
 
 std::vector<std::string> gemmKernels() {
   std::vector<std::string> names;
-  for (const Kernel& k : kKernels) names.emplace_back(k.name);
+  for (const Kernel& k : kKernels)
+    if (k.available()) names.emplace_back(k.name);
   return names;
 }
 
@@ -63,7 +75,7 @@ void setGemmKernel(const std::string& name) {
   const Kernel* k = find(name);
   if (!k) {
     std::string list = "auto";
-    for (const Kernel& known : kKernels) list += std::string(", ") + known.name;
+    for (const std::string& known : gemmKernels()) list += ", " + known;
     throw world::InputError("gemm kernel: unknown or not built '" + name + "' (available: " + list +
                             ")");
   }
@@ -79,6 +91,12 @@ void setBlasThreads(int threads) {
   detail::openblasSetThreads(threads);
 #ifdef HYBRIDNAV_HAVE_ONEDNN
   detail::onednnSetThreads(threads);
+#endif
+#ifdef HYBRIDNAV_HAVE_BLIS
+  detail::blisSetThreads(threads);
+#endif
+#ifdef HYBRIDNAV_HAVE_LIBXSMM
+  detail::libxsmmSetThreads(threads);
 #endif
 }
 

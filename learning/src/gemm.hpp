@@ -1,5 +1,5 @@
 // Private: the column-major GEMM entry points of the networks and the kernels behind them.
-// Keeps cblas.h and dnnl.h out of the public headers.
+// Keeps cblas.h, dnnl.h, blis.h and libxsmm.h out of the public headers.
 #pragma once
 
 #include <string>
@@ -33,6 +33,23 @@ void onednnSgemm(bool trans_a, bool trans_b, int m, int n, int k, float alpha, c
                  int lda, const float* b, int ldb, float beta, float* c, int ldc);
 void onednnSetThreads(int threads);
 std::string onednnDescription();
+#endif
+
+#ifdef HYBRIDNAV_HAVE_BLIS
+// BLIS, opened at run time (gemm_blis.cpp); blisAvailable() is false when it cannot be opened.
+bool blisAvailable();
+void blisSgemm(bool trans_a, bool trans_b, int m, int n, int k, float alpha, const float* a,
+               int lda, const float* b, int ldb, float beta, float* c, int ldc);
+void blisSetThreads(int threads);
+std::string blisDescription();
+#endif
+
+#ifdef HYBRIDNAV_HAVE_LIBXSMM
+// libxsmm's tiled JIT sgemm (gemm_libxsmm.cpp).
+void libxsmmSgemm(bool trans_a, bool trans_b, int m, int n, int k, float alpha, const float* a,
+                  int lda, const float* b, int ldb, float beta, float* c, int ldc);
+void libxsmmSetThreads(int threads);
+std::string libxsmmDescription();
 #endif
 
 }  // namespace hybridnav::learning::detail

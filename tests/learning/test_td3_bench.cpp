@@ -49,3 +49,28 @@ TEST(Blas, EveryKernelComputesTheSameProductsAsDoublePrecision) {
   EXPECT_EQ(gemmKernel(), gemmKernels().front());
   EXPECT_THROW(setGemmKernel("reference-blas"), hybridnav::world::InputError);
 }
+
+TEST(Blas, EveryKernelAgreesOnProductsTooLargeForSmallMatrixCode) {
+  // An 800 -> 600 layer at batch 40: the update's largest products (libxsmm tiles them, the
+  // others block them), forward and both gradients, against the double network.
+  hybridnav::world::Rng rng(5);
+  Mlp net(800, mlpLayers({}, 600), rng);
+  BasicMlp<double> ref = net.cast<double>();
+  Eigen::MatrixXf x(800, 40);
+  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = static_cast<float>(rng.normal());
+  const Eigen::MatrixXd want = ref.forward(x.cast<double>());
+  Eigen::MatrixXd dy(600, 40);
+  for (Eigen::Index i = 0; i < dy.size(); ++i) dy.data()[i] = rng.normal();
+  ref.backward(dy);
+  const Eigen::MatrixXd want_dx = ref.inputGradient(dy);
+  for (const std::string& name : gemmKernels()) {
+    setGemmKernel(name);
+    const Eigen::MatrixXf got = net.forward(x);
+    EXPECT_LT((got.cast<double>() - want).cwiseAbs().maxCoeff(), 1e-3) << name;
+    net.backward(dy.cast<float>());
+    EXPECT_LT((net.grads().cast<double>() - ref.grads()).cwiseAbs().maxCoeff(), 1e-3) << name;
+    const Eigen::MatrixXf dx = net.inputGradient(dy.cast<float>());
+    EXPECT_LT((dx.cast<double>() - want_dx).cwiseAbs().maxCoeff(), 1e-3) << name;
+  }
+  setGemmKernel("auto");
+}
