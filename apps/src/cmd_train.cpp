@@ -19,7 +19,6 @@
 #include "hybridnav/learning/policy.hpp"
 #include "hybridnav/learning/ppo_trainer.hpp"
 #include "hybridnav/learning/sector_predictor.hpp"
-#include "hybridnav/learning/td3_bench.hpp"
 #include "hybridnav/learning/train_config.hpp"
 #include "hybridnav/learning/trainer.hpp"
 #include "hybridnav/world/error.hpp"
@@ -82,27 +81,6 @@ class TrainProgress {
   bool tty_;
   std::string last_eval_;
 };
-
-std::vector<int> parseWidths(const std::string& spec) {
-  std::vector<int> out;
-  std::stringstream s(spec);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || item.empty() || v < 1 || v > learning::kMaxLayerWidth)
-      throw UsageError("--hidden: " + world::quote(item) + " is not a layer width in [1, " +
-                       std::to_string(learning::kMaxLayerWidth) + "]");
-    out.push_back(v);
-  }
-  if (out.empty()) throw UsageError("--hidden needs at least one width, e.g. 400,300");
-  return out;
-}
 
 /// Output paths of the config file (trainer.checkpoint, trainer.log) are checked like the
 /// options before the run, so no training is lost to an unwritable path at its end.
@@ -367,71 +345,6 @@ int runTrainPredictor(int argc, char** argv) {
   t.add({"predictor", fmt("%.4f", report.predictor_mse)});
   t.print();
   std::cout << "predictor: " << out << '\n';
-  return 0;
-}
-
-int runTd3Bench(int argc, char** argv) {
-  Args args;
-  args.option("hidden", "hidden widths of actor and critics", "400,300")
-      .option("batch", "minibatch size", "256")
-      .option("obs", "observation size", "24")
-      .option("action", "action size", "2")
-      .option("seconds", "minimum timed duration (s)", "2")
-      .option("kernel",
-              "float GEMM kernel: auto (the build's fastest), onednn or openblas "
-              "(default: $HYBRIDNAV_GEMM, else auto)")
-      .flag("json", "print one JSON object")
-      .flag("help", "show this help");
-  args.parse(argc, argv, 1);
-  if (args.has("help")) {
-    std::cout << "usage: hybridnav td3-bench [--hidden 400,300] [--batch 256] [--obs 24] "
-                 "[--json]\n\nTimes full TD3 gradient updates (sample a minibatch, twin critic "
-                 "steps, delayed actor\nstep and Polyak averaging) with actor obs-hidden-action "
-                 "and critics (obs+action)-hidden-1.\nOne BLAS thread unless "
-                 "OPENBLAS_NUM_THREADS says otherwise.\n\n"
-              << args.help();
-    return 0;
-  }
-  if (args.has("kernel")) learning::setGemmKernel(args.get("kernel"));
-  const std::vector<int> hidden = parseWidths(args.get("hidden"));
-  const long batch = args.getInt("batch", 1, learning::kMaxBatchSize);
-  const long obs = args.getInt("obs", 1, learning::kMaxObservationDim);
-  const long action = args.getInt("action", 1, learning::kMaxActionDim);
-  const double seconds = args.getPositive("seconds", kMaxBenchSeconds);
-  const learning::Td3BenchResult r = learning::td3Bench(
-      static_cast<int>(obs), hidden, static_cast<int>(batch), seconds, static_cast<int>(action));
-  std::string arch = std::to_string(obs);
-  for (int h : hidden) {
-    arch += '-';
-    arch += std::to_string(h);
-  }
-  arch += '-';
-  arch += std::to_string(action);
-  if (args.has("json")) {
-    Json widths = Json::array();
-    for (int h : hidden) widths.push(h);
-    std::cout << Json::object()
-                     .set("obs", obs)
-                     .set("hidden", widths)
-                     .set("action", action)
-                     .set("batch", batch)
-                     .set("updates_per_s", r.updates_per_second)
-                     .set("updates", static_cast<long>(r.updates))
-                     .set("seconds", r.seconds)
-                     .set("gflops", r.gflops)
-                     .set("blas_core", r.blas_core)
-                     .set("gemm_kernel", r.gemm_kernel)
-                     .set("blas_threads", r.blas_threads)
-                     .dump()
-              << '\n';
-    return 0;
-  }
-  std::cout << "TD3 updates, actor " << arch << ", twin critics, batch " << batch << ", "
-            << r.blas_threads << " thread(s), float products on " << r.gemm_kernel << '\n';
-  Table t({"what", "value", "unit"});
-  t.add({"updates", fmt("%.0f", r.updates_per_second), "updates/s"});
-  t.add({"matrix products", fmt("%.1f", r.gflops), "GFLOP/s"});
-  t.print();
   return 0;
 }
 
