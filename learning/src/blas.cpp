@@ -27,17 +27,17 @@ constexpr Kernel kKernels[] = {
 #ifdef HYBRIDNAV_HAVE_ONEDNN
     {"onednn", detail::onednnSgemm, detail::onednnDescription, always},
 #endif
-    {"openblas", detail::openblasSgemm, detail::openblasDescription, always},
 #ifdef HYBRIDNAV_HAVE_LIBXSMM
     {"libxsmm", detail::libxsmmSgemm, detail::libxsmmDescription, always},
 #endif
+    {"openblas", detail::openblasSgemm, detail::openblasDescription, always},
 #ifdef HYBRIDNAV_HAVE_BLIS
     {"blis", detail::blisSgemm, detail::blisDescription, detail::blisAvailable},
 #endif
 };
 
 const Kernel* find(const std::string& name) {
-  if (name == "auto") return &kKernels[0];  // OpenBLAS or oneDNN, both always present
+  if (name == "auto") return &kKernels[0];  // never BLIS, the one that may fail to load
   for (const Kernel& k : kKernels)
     if (name == k.name && k.available()) return &k;
   return nullptr;
