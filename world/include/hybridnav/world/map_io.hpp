@@ -44,6 +44,21 @@ std::vector<MovingAiScenario> loadMovingAiScen(const std::filesystem::path& path
 OccupancyGrid parseMovingAiMap(std::string_view text, const std::string& source);
 std::vector<MovingAiScenario> parseMovingAiScen(std::string_view text, const std::string& source);
 
+/// \brief The two files of a map_server map.
+struct MapServerFiles {
+  std::filesystem::path yaml;
+  std::filesystem::path pgm;
+};
+
+/// \brief Writes `grid` as a map_server map, `prefix`.pgm and `prefix`.yaml, the way ROS's
+/// map_saver writes them: trinary (free 254, occupied 0, unknown 205), the YAML naming the
+/// image by file name, negate 0, occupied_thresh 0.65, free_thresh 0.196; each file written
+/// atomically, the image first. loadMapServer() reads every cell back in its class.
+MapServerFiles saveMapServer(const OccupancyGrid& grid, const std::filesystem::path& prefix);
+/// \brief The PGM (P5, maxval 255, top row first) and YAML texts saveMapServer() writes.
+std::string mapServerPgm(const OccupancyGrid& grid);
+std::string mapServerYaml(const OccupancyGrid& grid, const std::string& image);
+
 /// \brief Any supported bare map by extension: `.yaml`/`.yml` (map_server), `.map`
 /// (MovingAI), `.npy` (BARN grid).
 OccupancyGrid loadMap(const std::filesystem::path& path);
