@@ -1,12 +1,15 @@
 // `hybridnav explore`: frontier exploration of a scene whose map the robot does not know.
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
 #include "hybridnav/bench/navigation_method.hpp"
 #include "hybridnav/bench/navigation_runs.hpp"
 #include "hybridnav/planning/explorer.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
+#include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/map_io.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "json.hpp"
 #include "limits.hpp"
@@ -26,20 +29,26 @@ int runExplore(int argc, char** argv) {
       .option("time-limit", "simulated seconds (default: the scene's time_limit)")
       .option("seed", "seed of the run", "1")
       .option("out", "write the OctoMap belief here (.bt)")
+      .option("map-out",
+              "write the belief as a map_server map too: PREFIX.yaml and PREFIX.pgm (trinary, "
+              "as map_saver writes it)")
       .option("png", "picture of the belief, trajectory and frontier goals")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
   if (args.has("help")) {
-    std::cout << "usage: hybridnav explore --scene FILE [--out MAP.bt] [--png OUT] [options]\n\n"
-                 "Maps the scene while driving: the robot knows nothing at the start, goes to "
-                 "the nearest\nfrontier of the OctoMap it builds from its LiDAR, and stops when "
-                 "no reachable frontier is\nleft. Prints each frontier leg and the explored "
-                 "fraction of the true free space.\n\n"
-              << args.help();
+    std::cout
+        << "usage: hybridnav explore --scene FILE [--out MAP.bt] [--map-out PREFIX] [--png OUT] "
+           "[options]\n\n"
+           "Maps the scene while driving: the robot knows nothing at the start, goes to "
+           "the nearest\nfrontier of the OctoMap it builds from its LiDAR, and stops when "
+           "no reachable frontier is\nleft. Prints each frontier leg and the explored "
+           "fraction of the true free space. Both map files read back wherever a map is\n"
+           "read (scene, plan --map, navigate --map).\n\n"
+        << args.help();
     return 0;
   }
-  args.requireOutputFolders({"out", "png"});
+  args.requireOutputFolders({"out", "png", "map-out"});
   const bool has_time_limit = args.has("time-limit");
   const double time_limit =
       has_time_limit ? args.getPositive("time-limit", world::kMaxSceneTimeLimit) : 0.0;
@@ -56,6 +65,12 @@ int runExplore(int argc, char** argv) {
     throw UsageError("--controller " + world::quote(args.get("controller")) +
                      " ignores the global plan; exploration needs one");
   removeStaleTemporaries(args, {"out", "png"});
+  std::optional<world::MapServerFiles> map_files;
+  if (args.has("map-out")) {
+    map_files = world::MapServerFiles{args.get("map-out") + ".yaml", args.get("map-out") + ".pgm"};
+    world::removeStaleTemporaries(map_files->yaml);
+    world::removeStaleTemporaries(map_files->pgm);
+  }
   world::SimulatorConfig sim_config;
   sim_config.collision_mode = world::CollisionMode::StopAndCount;
   sim_config.corruption = args.get("corruption");
@@ -70,6 +85,7 @@ int runExplore(int argc, char** argv) {
       planning::explore(*planner, *choice.controller, sim, config, seed);
   const world::TrajectoryScore score = world::scoreTrajectory(scene, r.navigation.trajectory);
   if (args.has("out")) r.map->save(args.get("out"));
+  if (map_files) world::saveMapServer(r.map->grid(), args.get("map-out"));
   if (args.has("png")) {
     bench::SceneCanvas canvas(scene);
     bench::drawExploration(canvas, scene, r, score.contacts);
@@ -101,6 +117,7 @@ int runExplore(int argc, char** argv) {
                      .set("time", score.time)
                      .set("collisions", score.collisions)
                      .set("wall_time_s", r.navigation.wall_time_s)
+                     .set("map_yaml", map_files ? Json(map_files->yaml.string()) : Json())
                      .dump()
               << '\n';
     return 0;
@@ -120,6 +137,9 @@ int runExplore(int argc, char** argv) {
       r.complete ? "no reachable frontier left" : "stopped early", score.distance, score.collisions,
       r.navigation.wall_time_s);
   if (args.has("out")) std::cout << "map: " << args.get("out") << '\n';
+  if (map_files)
+    std::cout << "map_server map: " << map_files->yaml.string() << ", " << map_files->pgm.string()
+              << '\n';
   if (args.has("png")) std::cout << "picture: " << args.get("png") << '\n';
   return 0;
 }

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "hybridnav/bench/navigation_method.hpp"
 #include "hybridnav/bench/navigation_runs.hpp"
+#include "hybridnav/mapping/map_files.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/world/barn.hpp"
 #include "hybridnav/world/error.hpp"
@@ -133,7 +134,10 @@ int runNavigate(int argc, char** argv) {
       .flag("safety-filter",
             "check each command's arc against the scan and send the nearest safe one instead")
       .option("planner", "global planner (hybridnav plan-bench --help lists them)", "thetastar")
-      .option("map", "known (the scene's map) or unknown (built from the LiDAR while driving)",
+      .option("map",
+              "known (the scene's map), unknown (built from the LiDAR while driving), or a map "
+              "file (.bt, map_server .yaml, .map, .npy) the belief starts from and the LiDAR "
+              "keeps updating",
               "known")
       .option("corruption", "sensor corruption spec, e.g. sectors:fraction=25%,k=2")
       .flag("raw-scan",
@@ -165,8 +169,13 @@ int runNavigate(int argc, char** argv) {
   args.requireOutputFolders({"png", "trajectory"});
   const long runs = args.getInt("runs", 1, kMaxNavigationRuns);
   const std::string map_mode = args.get("map");
-  if (map_mode != "known" && map_mode != "unknown")
-    throw UsageError("--map must be known or unknown, got " + world::quote(map_mode));
+  std::shared_ptr<const world::OccupancyGrid> prior_map;
+  if (map_mode != "known" && map_mode != "unknown") {
+    if (!std::filesystem::is_regular_file(map_mode))
+      throw UsageError("--map must be known, unknown or a map file, got " + world::quote(map_mode) +
+                       " (no such file)");
+    prior_map = std::make_shared<const world::OccupancyGrid>(mapping::loadMapFile(map_mode));
+  }
   const std::uint64_t seed = args.getSeed("seed");
   const double margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
   std::optional<double> spacing, switch_radius;
@@ -181,6 +190,7 @@ int runNavigate(int argc, char** argv) {
   method.policy = args.get("policy");
   method.corruption = args.get("corruption");
   method.map = map_mode == "known" ? planning::MapMode::Known : planning::MapMode::Unknown;
+  method.prior_map = prior_map;
   method.fill_dead_beams = !args.has("raw-scan");
   method.margin = margin;
   method.safety_filter = args.has("safety-filter");

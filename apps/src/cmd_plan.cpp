@@ -15,6 +15,7 @@
 #include "hybridnav/bench/canvas.hpp"
 #include "hybridnav/bench/ompl_results.hpp"
 #include "hybridnav/bench/plan_benchmark.hpp"
+#include "hybridnav/mapping/map_files.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/world/barn.hpp"
 #include "hybridnav/world/collision.hpp"
@@ -269,7 +270,7 @@ int runPlanBench(int argc, char** argv) {
 int runPlan(int argc, char** argv) {
   Args args;
   args.option("scene", "scene YAML (start and goal from it unless given)")
-      .option("map", "bare map: map_server yaml, MovingAI .map or BARN .npy")
+      .option("map", "bare map: map_server yaml, MovingAI .map, BARN .npy or OctoMap .bt")
       .option("barn", "BARN data folder: plan on world --world with its start, goal and L")
       .option("world", "BARN world index (with --barn)", "0")
       .option("start", "start x,y[,yaw] (m, rad)")
@@ -317,7 +318,7 @@ int runPlan(int argc, char** argv) {
     scene = world::loadBarnScene(file, static_cast<int>(index));
     from_scene = true;
   } else if (args.has("scene")) {
-    auto loaded = world::loadSceneOrMap(file);
+    auto loaded = mapping::loadSceneOrMapFile(file);
     if (auto* s = std::get_if<world::Scene>(&loaded)) {
       scene = std::move(*s);
       from_scene = true;
@@ -325,7 +326,7 @@ int runPlan(int argc, char** argv) {
       scene.grid = std::make_shared<world::OccupancyGrid>(std::get<world::OccupancyGrid>(loaded));
     }
   } else {
-    scene.grid = std::make_shared<world::OccupancyGrid>(world::loadMap(file));
+    scene.grid = std::make_shared<world::OccupancyGrid>(mapping::loadMapFile(file));
   }
   if (!from_scene) {
     scene.name = std::filesystem::path(file).filename().string();

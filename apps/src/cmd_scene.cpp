@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "hybridnav/bench/canvas.hpp"
+#include "hybridnav/mapping/map_files.hpp"
 #include "hybridnav/world/collision.hpp"
 #include "hybridnav/world/corruption.hpp"
 #include "hybridnav/world/error.hpp"
@@ -108,7 +109,8 @@ int describeScene(const Scene& s, bool json) {
 
 int runScene(int argc, char** argv) {
   Args args;
-  args.option("scene", "scene YAML, or a bare map: map_server yaml, MovingAI .map, BARN .npy")
+  args.option("scene",
+              "scene YAML, or a bare map: map_server yaml, MovingAI .map, BARN .npy, OctoMap .bt")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
@@ -119,7 +121,7 @@ int runScene(int argc, char** argv) {
               << args.help();
     return 0;
   }
-  const auto loaded = world::loadSceneOrMap(args.require("scene"));
+  const auto loaded = mapping::loadSceneOrMapFile(args.require("scene"));
   if (const auto* scene = std::get_if<Scene>(&loaded))
     return describeScene(*scene, args.has("json"));
   const auto& grid = std::get<OccupancyGrid>(loaded);
@@ -155,7 +157,7 @@ int runRender(int argc, char** argv) {
   if (!args.has("png") && !args.has("svg")) throw UsageError("give --png OUT and/or --svg OUT");
   const double scale = args.getPositive("scale", kMaxScale);
   const std::uint64_t seed = args.getSeed("seed");
-  const auto loaded = world::loadSceneOrMap(args.require("scene"));
+  const auto loaded = mapping::loadSceneOrMapFile(args.require("scene"));
   Scene scene;
   if (const auto* s = std::get_if<Scene>(&loaded)) {
     scene = *s;

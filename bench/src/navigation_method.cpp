@@ -108,6 +108,8 @@ void MethodSpec::validate() const {
     throw InputError("margin must be in [0, " + std::to_string(planning::kMaxClearanceMargin) +
                      "] m, got " + std::to_string(margin));
   if (waypoints) waypoints->validate();
+  if (prior_map && map != planning::MapMode::Unknown)
+    throw InputError("prior map: a starting belief needs the unknown-map mode");
 }
 
 ControllerChoice makeController(const MethodSpec& spec, const world::Scene& scene) {
@@ -142,6 +144,7 @@ std::vector<RunRow> runNavigation(const std::vector<NavigationScene>& scenes,
     ControllerChoice choice = makeController(spec, scene);
     planning::NavigatorConfig nav;
     nav.map_mode = spec.map;
+    nav.prior_map = spec.prior_map;
     nav.use_global_plan = choice.uses_global_plan;
     nav.waypoints = choice.waypoints;
     nav.clearance_margin = spec.margin;

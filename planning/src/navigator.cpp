@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hybridnav/mapping/distance_map.hpp"
+#include "hybridnav/mapping/map_files.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
 #include "hybridnav/mapping/scan_repair.hpp"
 #include "hybridnav/mapping/tracking.hpp"
@@ -331,7 +332,11 @@ NavigationSession::NavigationSession(GlobalPlanner& planner, LocalController& co
   m.online = config.map_mode == MapMode::Unknown;
   controller.reset();
   m.state = &sim.reset(seed);
-  if (m.online) m.belief.emplace(*scene.grid);
+  if (m.online && config.prior_map)
+    m.belief.emplace(
+        mapping::OccupancyMap::fromGrid(mapping::resampleOnto(*config.prior_map, *scene.grid)));
+  else if (m.online)
+    m.belief.emplace(*scene.grid);
   if (config.track_obstacles) {
     m.perception.emplace(m.online ? m.belief->grid() : *scene.grid, config.perception);
     m.perceive();

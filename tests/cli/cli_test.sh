@@ -104,16 +104,31 @@ expect_bad_input unknown-controller navigate --scene "$scene" --controller telep
 expect_bad_input unknown-planner navigate --scene "$scene" --planner warp
 # --- explore an unknown office floor for a minute of simulated time
 if "$hn" explore --scene "$src/data/scenes/explore_01.yaml" --controller pure-pursuit \
-    --time-limit 60 --out "$tmp/explored.bt" --png "$tmp/explored.png" --json \
-    >"$tmp/explore.json" 2>"$tmp/err"; then
+    --time-limit 60 --out "$tmp/explored.bt" --map-out "$tmp/explored" --png "$tmp/explored.png" \
+    --json >"$tmp/explore.json" 2>"$tmp/err"; then
   expect_contains explore "$tmp/explore.json" '"explored_fraction":0\.[1-9]'
   expect_contains explore "$tmp/explore.json" '"outcome":"stopped"'
   expect_contains explore-bt "$tmp/explored.bt" '# Octomap OcTree binary file'
   [ -s "$tmp/explored.png" ] && ok || bad "explore: no picture"
+  # Both saved maps read back as maps with the belief's cell counts (.bt: over its box).
+  expect_contains explore-yaml "$tmp/explored.yaml" 'free_thresh: 0.196'
+  free=$(grep -o '"free_cells":[0-9]*' "$tmp/explore.json" | cut -d: -f2)
+  occupied=$(grep -o '"occupied_cells":[0-9]*' "$tmp/explore.json" | cut -d: -f2)
+  for m in explored.yaml explored.bt; do
+    "$hn" scene --scene "$tmp/$m" --json >"$tmp/map.json" 2>"$tmp/err" || bad "scene $m: $(cat "$tmp/err")"
+    expect_contains "map-back-$m" "$tmp/map.json" "\"free\":$free,\"occupied\":$occupied,"
+  done
+  # The explored map as the starting belief of a run on the same floor.
+  "$hn" navigate --scene "$src/data/scenes/explore_01.yaml" \
+    --map "$tmp/explored.yaml" --json >"$tmp/prior.json" 2>"$tmp/err" \
+    || bad "navigate --map FILE: $(cat "$tmp/err")"
+  expect_contains navigate-prior "$tmp/prior.json" '"success_rate":1'
 else
   bad "explore: $(cat "$tmp/err")"
 fi
 expect_bad_input explore-out-folder explore --scene "$scene" --out "$tmp/no/such/map.bt"
+expect_bad_input explore-map-out-folder explore --scene "$scene" --map-out "$tmp/no/such/map"
+expect_bad_input navigate-map-file navigate --scene "$scene" --map "$tmp/no-such-map.yaml"
 expect_bad_input navigate-png-folder navigate --scene "$scene" --png "$tmp/no/such/run.png"
 expect_bad_input explore-e2e explore --scene "$scene" --controller e2e-td3
 expect_bad_input explore-time-limit explore --scene "$scene" --time-limit -5

@@ -35,6 +35,8 @@ struct MethodSpec {
   std::filesystem::path policy;       ///< learned controllers; empty: defaultPolicy(robot)
   std::string corruption;             ///< sensor damage spec; "" clean
   planning::MapMode map = planning::MapMode::Known;
+  /// \brief With map Unknown: the starting belief (planning::NavigatorConfig::prior_map).
+  std::shared_ptr<const world::OccupancyGrid> prior_map;
   bool fill_dead_beams = true;  ///< dead beams filled from the map before control
   bool track_obstacles = true;  ///< track what the map lacks (planning::NavigatorConfig)
   std::optional<planning::WaypointConfig> waypoints;  ///< default: the controller's own

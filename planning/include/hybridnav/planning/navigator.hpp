@@ -28,6 +28,10 @@ enum class MapMode {
 /// \brief Settings of a Navigator.
 struct NavigatorConfig {
   MapMode map_mode = MapMode::Known;
+  /// \brief Unknown-map mode only: the belief starts from this map (resampled onto the
+  /// scene's window; e.g. one that `explore` saved) instead of all unknown, and the LiDAR
+  /// keeps updating it. Null: start from nothing.
+  std::shared_ptr<const world::OccupancyGrid> prior_map;
   bool use_global_plan = true;         ///< false: the controller drives straight at the goal
   WaypointConfig waypoints{0.5, 0.4};  ///< handoff spacing and switch radius (m)
   double plan_time_limit = 1.0;        ///< budget of each plan (s, wall clock)
