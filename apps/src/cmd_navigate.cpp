@@ -1,5 +1,6 @@
 // `hybridnav navigate` and `hybridnav score`: drive scenes with planner + controller and score
 // what the robot actually drove.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -151,6 +152,8 @@ int runNavigate(int argc, char** argv) {
       .option("margin", "planned paths keep the robot radius plus this free, m", "0.15")
       .option("runs", "runs per scene (generated scenes: a new layout per run)", "1")
       .option("seed", "seed of the first run", "1")
+      .flag("require-success",
+            "exit code 1 when any run fails (default: only a single run that fails)")
       .option("png", "picture of the first run")
       .option("trajectory", "CSV of the first run's trajectory")
       .flag("json", "print one JSON object")
@@ -160,7 +163,8 @@ int runNavigate(int argc, char** argv) {
     std::cout << "usage: hybridnav navigate (--scene FILE | --barn DIR [--worlds test]) "
                  "[options]\n\nPlans on the robot's map, tracks the path's waypoints with the "
                  "local controller in the\nsimulator, and scores the executed trajectory with "
-                 "FCL against the true world.\n\n"
+                 "FCL against the true world. Exit code 1 when a single run does not reach the "
+                 "goal\ncollision-free (any run with --require-success), 2 on bad input.\n\n"
               << args.help();
     return 0;
   }
@@ -240,7 +244,10 @@ int runNavigate(int argc, char** argv) {
     printRows(rows, summary);
     if (args.has("png")) std::cout << "picture: " << args.get("png") << '\n';
   }
-  return 0;
+  // Exit code 1: the runs happened but the task failed (README, "Exit codes").
+  const bool any_failed = std::any_of(rows.begin(), rows.end(),
+                                      [](const bench::RunRow& r) { return !r.score.success; });
+  return any_failed && (rows.size() == 1 || args.has("require-success")) ? 1 : 0;
 }
 
 int runScore(int argc, char** argv) {

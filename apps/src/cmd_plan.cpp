@@ -292,7 +292,8 @@ int runPlan(int argc, char** argv) {
                  "                      [--planner NAME] [--radius R] [--margin M] "
                  "[--time-limit S] [--png OUT] [--json]\n\n"
                  "One planning query: status, length, time and waypoints, the path checked\n"
-                 "against the scene (grid and shapes) for the radius, and a picture.\n\n"
+                 "against the scene (grid and shapes) for the radius, and a picture. Exit code "
+                 "1 when no\npath is found or the path collides, 2 on bad input.\n\n"
               << args.help();
     return 0;
   }
@@ -374,6 +375,8 @@ int runPlan(int argc, char** argv) {
     canvas.writePng(args.get("png"));
   }
 
+  // Exit code 1: the planner ran but found no path, or none the robot fits through.
+  const int exit_code = result.solved() && valid ? 0 : 1;
   if (args.has("json")) {
     Json path = Json::array();
     for (const auto& p : result.path) path.push(Json::array().push(p.x).push(p.y).push(p.theta));
@@ -397,7 +400,7 @@ int runPlan(int argc, char** argv) {
     if (args.has("png")) out.set("png", args.get("png"));
     out.set("path", path);
     std::cout << out.dump() << '\n';
-    return 0;
+    return exit_code;
   }
   std::cout << "scene      " << scene.name << '\n'
             << "planner    " << planner->name() << '\n'
@@ -417,7 +420,7 @@ int runPlan(int argc, char** argv) {
                                     : fmt("NO: collides for radius %g m", radius))
             << '\n';
   if (args.has("png")) std::cout << "wrote      " << args.get("png") << '\n';
-  return 0;
+  return exit_code;
 }
 
 }  // namespace hybridnav::cli

@@ -126,6 +126,25 @@ if "$hn" explore --scene "$src/data/scenes/explore_01.yaml" --controller pure-pu
 else
   bad "explore: $(cat "$tmp/err")"
 fi
+# --- exit codes: 1 when the task ran but failed, 0 when it succeeded
+printf 'type octile\nheight 5\nwidth 7\nmap\n...@...\n...@...\n...@...\n...@...\n...@...\n' \
+  >"$tmp/walled.map"
+expect_exit() {  # NAME CODE ARGS...
+  local name=$1 want=$2
+  shift 2
+  "$hn" "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  [ "$rc" -eq "$want" ] && ok || bad "$name: exit code $rc, want $want: $(head -c 300 "$tmp/err")"
+}
+expect_exit plan-no-path 1 plan --map "$tmp/walled.map" --start 1.5,1.5 --goal 5.5,1.5 --json
+expect_contains plan-no-path-json "$tmp/out" '"solved":false'
+expect_exit plan-found 0 plan --map "$tmp/walled.map" --start 1.5,1.5 --goal 2.5,3.5
+sed 's/^time_limit: 120/time_limit: 2/' "$scene" >"$tmp/office_2s.yaml"
+expect_exit navigate-single-fails 1 navigate --scene "$tmp/office_2s.yaml" --json
+expect_contains navigate-single-fails-json "$tmp/out" '"success":false'
+expect_exit navigate-many-fail 0 navigate --scene "$tmp/office_2s.yaml" --runs 2
+expect_exit navigate-require-success 1 navigate --scene "$tmp/office_2s.yaml" --runs 2 \
+  --require-success
 expect_bad_input explore-out-folder explore --scene "$scene" --out "$tmp/no/such/map.bt"
 expect_bad_input explore-map-out-folder explore --scene "$scene" --map-out "$tmp/no/such/map"
 expect_bad_input navigate-map-file navigate --scene "$scene" --map "$tmp/no-such-map.yaml"
