@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <variant>
 
@@ -308,6 +309,137 @@ void SceneCanvas::drawCaption(const std::string& text) {
   cairo_move_to(m.cr, 8.0, 19.0);
   cairo_set_source_rgb(m.cr, 0.0, 0.0, 0.0);
   cairo_show_text(m.cr, text.c_str());
+}
+
+double SceneCanvas::scaleBarLength(double max_length) {
+  if (!(max_length > 0.0)) return 0.0;
+  const double decade = std::pow(10.0, std::floor(std::log10(max_length)));
+  for (const double f : {5.0, 2.0, 1.0})
+    if (f * decade <= max_length) return f * decade;
+  return decade;
+}
+
+namespace {
+
+/// A white, framed box behind a key (pixel coordinates).
+void keyBox(cairo_t* cr, double x, double y, double w, double h) {
+  cairo_rectangle(cr, x, y, w, h);
+  cairo_set_source_rgba(cr, 1.0, 1.0, 1.0, 0.88);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+  cairo_set_line_width(cr, 1.0);
+  cairo_stroke(cr);
+}
+
+void keyText(cairo_t* cr, double x, double y, const std::string& s, double align_x) {
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_move_to(cr, x - align_x * e.x_advance, y);
+  cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
+  cairo_show_text(cr, s.c_str());
+}
+
+std::string metres(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g m", v);
+  return buf;
+}
+
+}  // namespace
+
+double SceneCanvas::drawScaleBar() {
+  Impl& m = *impl_;
+  const double length = scaleBarLength(0.2 * m.width / m.scale);
+  if (length <= 0.0) return 0.0;
+  const double px = length * m.scale;
+  cairo_t* cr = m.cr;
+  cairo_identity_matrix(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 11.0);
+  const double x1 = m.width - 14.0, x0 = x1 - px, y = m.height - 12.0;
+  keyBox(cr, x0 - 8.0, y - 24.0, px + 16.0, 30.0);
+  cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
+  cairo_rectangle(cr, x0, y - 4.0, px, 4.0);
+  cairo_fill(cr);
+  keyText(cr, 0.5 * (x0 + x1), y - 9.0, metres(length), 0.5);
+  return length;
+}
+
+void SceneCanvas::drawSpeedColourBar(double v_max) {
+  Impl& m = *impl_;
+  cairo_t* cr = m.cr;
+  cairo_identity_matrix(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 11.0);
+  const double w = std::min(140.0, 0.3 * m.width), x1 = m.width - 14.0, x0 = x1 - w, y = 46.0;
+  keyBox(cr, x0 - 8.0, y - 14.0, w + 16.0, 44.0);
+  cairo_pattern_t* ramp = cairo_pattern_create_linear(x0, 0.0, x1, 0.0);
+  for (const double t : {0.0, 0.5, 1.0}) {  // speedColour is linear between these stops
+    const Colour c = speedColour(t);
+    cairo_pattern_add_color_stop_rgb(ramp, t, c.r, c.g, c.b);
+  }
+  cairo_rectangle(cr, x0, y, w, 10.0);
+  cairo_set_source(cr, ramp);
+  cairo_fill(cr);
+  cairo_pattern_destroy(ramp);
+  keyText(cr, x0 + 0.5 * w, y - 3.0, "speed", 0.5);
+  char top[32];
+  std::snprintf(top, sizeof top, "%.2g m/s", v_max);
+  keyText(cr, x0, y + 24.0, "0", 0.0);
+  keyText(cr, x1, y + 24.0, top, 1.0);
+}
+
+void SceneCanvas::drawLegend(std::span<const LegendEntry> entries) {
+  if (entries.empty()) return;
+  Impl& m = *impl_;
+  cairo_t* cr = m.cr;
+  cairo_identity_matrix(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 11.0);
+  double text_w = 0.0;
+  for (const LegendEntry& e : entries) {
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, e.label.c_str(), &ext);
+    text_w = std::max(text_w, ext.x_advance);
+  }
+  constexpr double kRow = 16.0;
+  const double x0 = 10.0, h = kRow * entries.size() + 8.0, y0 = m.height - 10.0 - h;
+  keyBox(cr, x0, y0, text_w + 44.0, h);
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const LegendEntry& e = entries[k];
+    const double cy = y0 + 4.0 + kRow * (k + 0.5), mx = x0 + 18.0;
+    cairo_set_source_rgba(cr, e.colour.r, e.colour.g, e.colour.b, std::max(0.6, e.colour.a));
+    cairo_set_line_width(cr, 2.5);
+    switch (e.mark) {
+      case LegendEntry::Mark::Line:
+        cairo_move_to(cr, mx - 10.0, cy);
+        cairo_line_to(cr, mx + 10.0, cy);
+        cairo_stroke(cr);
+        break;
+      case LegendEntry::Mark::Dot:
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, mx, cy, 3.5, 0.0, 2.0 * world::kPi);
+        cairo_fill(cr);
+        break;
+      case LegendEntry::Mark::Cross:
+        cairo_move_to(cr, mx - 5.0, cy - 5.0);
+        cairo_line_to(cr, mx + 5.0, cy + 5.0);
+        cairo_move_to(cr, mx - 5.0, cy + 5.0);
+        cairo_line_to(cr, mx + 5.0, cy - 5.0);
+        cairo_stroke(cr);
+        break;
+      case LegendEntry::Mark::Patch:
+        cairo_rectangle(cr, mx - 8.0, cy - 5.0, 16.0, 10.0);
+        cairo_fill(cr);
+        break;
+      case LegendEntry::Mark::Ring:
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, mx, cy, 5.0, 0.0, 2.0 * world::kPi);
+        cairo_stroke(cr);
+        break;
+    }
+    keyText(cr, x0 + 34.0, cy + 4.0, e.label, 0.0);
+  }
 }
 
 void SceneCanvas::writePng(const std::filesystem::path& path) const {

@@ -69,6 +69,28 @@ void drawDriven(SceneCanvas& canvas, const world::Scene& scene,
   canvas.drawTrajectory(poses, speeds, scene.robot.limits.v_max);
 }
 
+/// Whether any kept scan has a damaged (zero) beam.
+bool anyDeadBeam(const planning::NavigationResult& result) {
+  for (const auto& snap : result.scans)
+    for (float r : snap.ranges)
+      if (r == 0.0f) return true;
+  return false;
+}
+
+/// The keys every run picture carries: what each mark means, a scale bar and the speed bar.
+void drawKeys(SceneCanvas& canvas, const world::Scene& scene,
+              const planning::NavigationResult& result, std::vector<LegendEntry> entries,
+              bool contacts) {
+  using Mark = LegendEntry::Mark;
+  if (!result.scans.empty()) entries.push_back({"LiDAR hits", {0.9, 0.4, 0.0}, Mark::Dot});
+  if (anyDeadBeam(result)) entries.push_back({"dead beams", {0.85, 0.0, 0.85}, Mark::Line});
+  if (contacts) entries.push_back({"collision", {0.9, 0.0, 0.0}, Mark::Cross});
+  entries.push_back({"driven, coloured by speed", {0.0, 1.0, 0.0}, Mark::Line});
+  canvas.drawLegend(entries);
+  canvas.drawScaleBar();
+  canvas.drawSpeedColourBar(scene.robot.limits.v_max);
+}
+
 }  // namespace
 
 void drawRun(SceneCanvas& canvas, const world::Scene& scene,
@@ -97,6 +119,13 @@ void drawRun(SceneCanvas& canvas, const world::Scene& scene,
   if (!result.trajectory.empty())
     canvas.drawRobot(result.trajectory.back().pose, scene.robot.footprint, {0.2, 0.2, 0.2});
   canvas.drawMarkers(row.score.contacts, {0.9, 0.0, 0.0});
+  std::vector<LegendEntry> entries{{"start", {0.1, 0.65, 0.2}, LegendEntry::Mark::Patch},
+                                   {"goal (tolerance)", {0.85, 0.1, 0.1}, LegendEntry::Mark::Ring},
+                                   {"global path", {0.1, 0.3, 0.9}, LegendEntry::Mark::Line},
+                                   {"waypoints", {0.1, 0.3, 0.9}, LegendEntry::Mark::Dot}};
+  if (!result.agent_tracks.empty() && !result.agent_tracks.front().empty())
+    entries.push_back({"people / agents", {0.2, 0.4, 0.9, 0.8}, LegendEntry::Mark::Patch});
+  drawKeys(canvas, scene, result, entries, !row.score.contacts.empty());
   char caption[200];
   std::snprintf(caption, sizeof caption,
                 "%s  run %d  %s  %.1f m  %.1f s  %d collisions  score %.0f", scene.name.c_str(),
@@ -120,6 +149,11 @@ void drawExploration(SceneCanvas& canvas, const world::Scene& scene,
     canvas.drawRobot(nav.trajectory.back().pose, scene.robot.footprint, {0.2, 0.2, 0.2});
   }
   canvas.drawMarkers(contacts, {0.9, 0.0, 0.0});
+  drawKeys(canvas, scene, nav,
+           {{"start", {0.1, 0.65, 0.2}, LegendEntry::Mark::Patch},
+            {"frontier goals", {0.1, 0.3, 0.9}, LegendEntry::Mark::Dot},
+            {"unknown", {0.71, 0.71, 0.71}, LegendEntry::Mark::Patch}},
+           !contacts.empty());
   char caption[200];
   std::snprintf(caption, sizeof caption, "%s  explored %.1f %%  %zu goals  %.1f s  %s",
                 scene.name.c_str(), 100.0 * result.explored_fraction, result.legs.size(),

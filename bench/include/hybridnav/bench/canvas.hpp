@@ -22,6 +22,14 @@ struct Colour {
 ///
 /// Drawing is recorded once and replayed onto each output, so the PNG and the SVG show the
 /// same thing. World x is right and y is up; the picture is flipped accordingly.
+/// \brief One row of a picture's legend: a mark in a colour and what it stands for.
+struct LegendEntry {
+  enum class Mark { Line, Dot, Cross, Patch, Ring };
+  std::string label;
+  Colour colour;
+  Mark mark = Mark::Line;
+};
+
 class SceneCanvas {
  public:
   /// \brief A canvas covering the scene's grid at `pixels_per_metre` (capped so the longer
@@ -57,6 +65,16 @@ class SceneCanvas {
   void drawMarkers(std::span<const world::Vec2> points, Colour colour, double size_px = 8.0);
   /// \brief A line of text at the top-left corner.
   void drawCaption(const std::string& text);
+  /// \brief The legend, a framed box at the bottom-left corner, one entry per row.
+  void drawLegend(std::span<const LegendEntry> entries);
+  /// \brief A scale bar at the bottom-right corner: a round length (1, 2 or 5 x 10^k m) of
+  /// at most a fifth of the picture's width, labelled in metres. Returns that length.
+  double drawScaleBar();
+  /// \brief The speed colour bar of drawTrajectory() at the top-right corner: its gradient
+  /// from 0 to `v_max` m/s, labelled at both ends.
+  void drawSpeedColourBar(double v_max);
+  /// \brief The round length drawScaleBar() picks for a width of `max_length` metres.
+  static double scaleBarLength(double max_length);
 
   int widthPx() const;
   int heightPx() const;
