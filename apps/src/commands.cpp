@@ -30,6 +30,7 @@ std::vector<Command> allCommands() {
       {"td3-bench", "TD3 gradient updates per second at given network sizes", runTd3Bench},
       {"gemm-bench", "the float GEMM kernels on the TD3 update's products, GFLOP/s", runGemmBench},
       {"study", "the papers' experiments, one command each with a table (and a picture)", runStudy},
+      {"plot", "a training curve from a training log, or navigation summaries as bars", runPlot},
       {"soak", "long simulator and navigation runs, resident memory start/peak/end", runSoak},
   };
 }

@@ -28,5 +28,6 @@ int runGemmBench(int argc, char** argv);
 int runTrainPredictor(int argc, char** argv);
 int runStudy(int argc, char** argv);
 int runSoak(int argc, char** argv);
+int runPlot(int argc, char** argv);
 
 }  // namespace hybridnav::cli

@@ -67,8 +67,34 @@ void text(cairo_t* cr, double x, double y, const std::string& s, double align_x,
   cairo_show_text(cr, s.c_str());
 }
 
+/// The panel's bar series, grouped side by side around each x, from `base` up.
+template <typename Px, typename Py>
+void drawBars(cairo_t* cr, const Panel& p, const Px& px, const Py& py, double base) {
+  std::size_t groups = 0;
+  for (const Series& s : p.series) groups += s.bars;
+  if (groups == 0) return;
+  const double slot = 0.8 / static_cast<double>(groups);
+  std::size_t g = 0;
+  for (const Series& s : p.series) {
+    if (!s.bars) continue;
+    const double offset = (static_cast<double>(g) - 0.5 * (groups - 1)) * slot;
+    cairo_set_source_rgba(cr, s.colour.r, s.colour.g, s.colour.b, s.colour.a);
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      const double x_left = px(s.x[i] + offset - 0.45 * slot);
+      const double x_right = px(s.x[i] + offset + 0.45 * slot);
+      const double y_top = py(std::max(s.y[i], base)), y_base = py(base);
+      cairo_rectangle(cr, x_left, y_top, x_right - x_left, y_base - y_top);
+      cairo_fill(cr);
+    }
+    ++g;
+  }
+}
+
 void drawPanel(cairo_t* cr, const Panel& p, double x0, double w, double h) {
-  const auto [xl, xh] = p.x_range ? *p.x_range : dataRange(p, true);
+  const bool categorical = !p.categories.empty();
+  const auto [xl, xh] = categorical ? std::pair<double, double>{-0.5, p.categories.size() - 0.5}
+                        : p.x_range ? *p.x_range
+                                    : dataRange(p, true);
   const auto [yl, yh] = p.y_range ? *p.y_range : dataRange(p, false);
   const double left = x0 + kLeft, right = x0 + w - kRight, top = kTop, bottom = h - kBottom;
   const auto px = [&](double v) { return left + (v - xl) / (xh - xl) * (right - left); };
@@ -76,7 +102,12 @@ void drawPanel(cairo_t* cr, const Panel& p, double x0, double w, double h) {
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   // Grid and ticks.
   cairo_set_line_width(cr, 1.0);
-  for (int axis = 0; axis < 2; ++axis) {
+  if (categorical) {
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    for (std::size_t k = 0; k < p.categories.size(); ++k)
+      text(cr, px(static_cast<double>(k)), bottom + 15.0, p.categories[k], 0.5, 10.0);
+  }
+  for (int axis = categorical ? 1 : 0; axis < 2; ++axis) {
     const double lo = axis == 0 ? xl : yl, hi = axis == 0 ? xh : yh;
     const double step = tickStep(hi - lo);
     for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9 * step; t += step) {
@@ -102,7 +133,7 @@ void drawPanel(cairo_t* cr, const Panel& p, double x0, double w, double h) {
   text(cr, 0.5 * (left + right), 20.0, p.title, 0.5, 13.0);
   text(cr, 0.5 * (left + right), h - 12.0, p.x_label, 0.5, 11.0);
   cairo_save(cr);
-  cairo_move_to(cr, x0 + 16.0, 0.5 * (top + bottom));
+  cairo_translate(cr, x0 + 16.0, 0.5 * (top + bottom));  // the label's centre, then upright
   cairo_rotate(cr, -M_PI / 2.0);
   text(cr, 0.0, 0.0, p.y_label, 0.5, 11.0);
   cairo_restore(cr);
@@ -110,7 +141,9 @@ void drawPanel(cairo_t* cr, const Panel& p, double x0, double w, double h) {
   cairo_save(cr);
   cairo_rectangle(cr, left, top, right - left, bottom - top);
   cairo_clip(cr);
+  drawBars(cr, p, px, py, std::max(yl, 0.0));
   for (const Series& s : p.series) {
+    if (s.bars) continue;
     cairo_set_source_rgba(cr, s.colour.r, s.colour.g, s.colour.b, s.colour.a);
     cairo_set_line_width(cr, 2.0);
     const double dash[] = {6.0, 4.0};
@@ -142,12 +175,17 @@ void drawPanel(cairo_t* cr, const Panel& p, double x0, double w, double h) {
     cairo_rectangle(cr, lx - 4.0, ly - 10.0, e.x_advance + 36.0, 14.0);
     cairo_fill(cr);
     cairo_set_source_rgba(cr, s.colour.r, s.colour.g, s.colour.b, s.colour.a);
-    const double dash[] = {4.0, 3.0};
-    cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0.0);
-    cairo_set_line_width(cr, 2.0);
-    cairo_move_to(cr, lx, ly - 3.5);
-    cairo_line_to(cr, lx + 22.0, ly - 3.5);
-    cairo_stroke(cr);
+    if (s.bars) {
+      cairo_rectangle(cr, lx + 5.0, ly - 9.0, 12.0, 11.0);
+      cairo_fill(cr);
+    } else {
+      const double dash[] = {4.0, 3.0};
+      cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0.0);
+      cairo_set_line_width(cr, 2.0);
+      cairo_move_to(cr, lx, ly - 3.5);
+      cairo_line_to(cr, lx + 22.0, ly - 3.5);
+      cairo_stroke(cr);
+    }
     cairo_set_dash(cr, nullptr, 0, 0.0);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
     text(cr, lx + 27.0, ly, s.label, 0.0, 10.0);

@@ -145,6 +145,25 @@ expect_contains navigate-single-fails-json "$tmp/out" '"success":false'
 expect_exit navigate-many-fail 0 navigate --scene "$tmp/office_2s.yaml" --runs 2
 expect_exit navigate-require-success 1 navigate --scene "$tmp/office_2s.yaml" --runs 2 \
   --require-success
+# --- plot: a training curve and a navigation summary, PNGs of the expected size
+png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{print $3*256+$4 "x" $7*256+$8}'; }
+if "$hn" plot --log "$src/data/policies/td3_clean.csv" --png "$tmp/curve.png" >/dev/null 2>"$tmp/err"; then
+  [ "$(png_size "$tmp/curve.png")" = "1440x360" ] && ok || bad "plot --log: size $(png_size "$tmp/curve.png")"
+else
+  bad "plot --log: $(cat "$tmp/err")"
+fi
+printf '{"controller":"td3","summary":{"success_rate":0.75,"collision_rate":0.25,"timeout_rate":0}}' \
+  >"$tmp/nav_a.json"
+if "$hn" plot --navigation "$tmp/nav_a.json,$tmp/nav_a.json" --labels a,b --png "$tmp/bars.png" \
+    >/dev/null 2>"$tmp/err"; then
+  [ "$(png_size "$tmp/bars.png")" = "480x360" ] && ok || bad "plot --navigation: size $(png_size "$tmp/bars.png")"
+else
+  bad "plot --navigation: $(cat "$tmp/err")"
+fi
+expect_bad_input plot-both plot --log a.csv --navigation b.json --png "$tmp/x.png"
+expect_bad_input plot-no-summary plot --navigation "$tmp/walled.map" --png "$tmp/x.png"
+expect_bad_input plot-labels plot --navigation "$tmp/nav_a.json" --labels a,b --png "$tmp/x.png"
+expect_bad_input plot-not-csv plot --log "$tmp/nav_a.json" --png "$tmp/x.png"
 expect_bad_input explore-out-folder explore --scene "$scene" --out "$tmp/no/such/map.bt"
 expect_bad_input explore-map-out-folder explore --scene "$scene" --map-out "$tmp/no/such/map"
 expect_bad_input navigate-map-file navigate --scene "$scene" --map "$tmp/no-such-map.yaml"
