@@ -50,6 +50,9 @@ endif()
 # Package: find_package(hybridnav) from an outside project.
 include(CMakePackageConfigHelpers)
 set(HYBRIDNAV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hybridnav)
+# The shipped policies, training configs and scenes, found by the CLI from any folder.
+install(DIRECTORY data/policies data/configs data/scenes
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/hybridnav)
 install(EXPORT hybridnavTargets NAMESPACE hybridnav:: DESTINATION ${HYBRIDNAV_CMAKE_DIR})
 configure_package_config_file(cmake/hybridnavConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/hybridnavConfig.cmake INSTALL_DESTINATION ${HYBRIDNAV_CMAKE_DIR})

@@ -30,6 +30,13 @@ add_test(NAME install.find_package_consumer
           -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(install.find_package_consumer PROPERTIES LABELS install TIMEOUT 300)
+# The installed command line from an empty folder, its data from <prefix>/share/hybridnav.
+string(MD5 HYBRIDNAV_BUILD_HASH "${PROJECT_BINARY_DIR}")
+add_test(NAME install.cli_from_anywhere
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DWORK_DIR=/tmp/hybridnav_installed_cli_${HYBRIDNAV_BUILD_HASH}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/installed_cli_test.cmake)
+set_tests_properties(install.cli_from_anywhere PROPERTIES LABELS install TIMEOUT 300)
 hybridnav_add_test_suite(mapping LIBS hybridnav::mapping)
 hybridnav_add_test_suite(planning LIBS hybridnav::planning)
 hybridnav_add_test_suite(bench LIBS hybridnav::bench SQLite::SQLite3 PkgConfig::CAIRO)

@@ -3,3 +3,9 @@ hybridnav_add_module(world
   SOURCES ${HYBRIDNAV_WORLD_SOURCES}
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS fcl yaml-cpp)
+# Where findDataFile() looks for the shipped data besides $HYBRIDNAV_DATA_DIR and the running
+# executable's ../share/hybridnav (README, "Installed data").
+set_property(SOURCE src/data_files.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  HYBRIDNAV_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/hybridnav"
+  HYBRIDNAV_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  HYBRIDNAV_SOURCE_DATADIR="${PROJECT_SOURCE_DIR}/data")

@@ -176,6 +176,12 @@ int runTrain(int argc, char** argv) {
   if (args.has("checkpoint-every"))
     config.trainer.checkpoint_every = args.getInt("checkpoint-every", 0, 1'000'000'000);
   removeStaleTemporaries(args, {"out"});  // the trainer cleans up its checkpoint and log
+  if (config.algorithm == learning::Algorithm::Td3 &&
+      config.trainer.steps <= config.td3.warmup_steps)
+    std::cerr << "hybridnav train: warning: " << config.trainer.steps
+              << " steps do not pass the TD3 warm-up of " << config.td3.warmup_steps
+              << " random-action steps (td3.warmup_steps): no gradient update will run, and the "
+                 "policy written is the untrained actor\n";
 
   std::optional<learning::MpiSession> session;
   std::unique_ptr<learning::Rollouts> rollouts;

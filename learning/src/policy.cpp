@@ -3,6 +3,7 @@
 
 #include "hybridnav/learning/json.hpp"
 #include "hybridnav/learning/safetensors.hpp"
+#include "hybridnav/world/data_files.hpp"
 #include "hybridnav/world/error.hpp"
 #include "network_io.hpp"
 
@@ -60,7 +61,8 @@ void savePolicy(const std::filesystem::path& path, const Td3Agent& agent,
   savePolicy(path, agent.actor(), spec_json, config_json);
 }
 
-LoadedPolicy loadPolicy(const std::filesystem::path& path) {
+LoadedPolicy loadPolicy(const std::filesystem::path& given) {
+  const std::filesystem::path path = world::findDataFile(given);
   const SafeTensors st = SafeTensors::load(path);
   const std::string where = path.string();
   const auto kind = st.metadataValue("kind");

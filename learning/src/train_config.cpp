@@ -15,6 +15,7 @@
 #include "hybridnav/learning/limits.hpp"
 #include "hybridnav/learning/pendulum.hpp"
 #include "hybridnav/world/atomic_file.hpp"
+#include "hybridnav/world/data_files.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/yaml_keys.hpp"
 
@@ -437,7 +438,8 @@ void requireTrainingBudget(const TrainingConfig& config) {
     requirePpoBudget(config.ppo, config.trainer.envs, dims.observation, dims.action);
 }
 
-TrainingConfig loadTrainingConfig(const std::filesystem::path& path) {
+TrainingConfig loadTrainingConfig(const std::filesystem::path& given) {
+  const std::filesystem::path path = world::findDataFile(given);
   return parseTrainingConfig(
       world::readFile(path), path.string(),
       path.has_parent_path() ? path.parent_path() : std::filesystem::path("."));

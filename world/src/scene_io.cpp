@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "hybridnav/world/atomic_file.hpp"
+#include "hybridnav/world/data_files.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
@@ -573,14 +574,16 @@ LoadedScene parseScene(std::string_view yaml_text, const fs::path& origin) {
 }
 
 LoadedScene loadSceneFile(const fs::path& yaml) {
-  return parseScene(readFile(yaml), yaml);
+  const fs::path found = findDataFile(yaml);
+  return parseScene(readFile(found), found);
 }
 
 Scene loadScene(const fs::path& yaml) {
   return loadSceneFile(yaml).scene;
 }
 
-std::variant<Scene, OccupancyGrid> loadSceneOrMap(const fs::path& path) {
+std::variant<Scene, OccupancyGrid> loadSceneOrMap(const fs::path& given) {
+  const fs::path path = findDataFile(given);
   const std::string ext = path.extension().string();
   if (ext != ".yaml" && ext != ".yml") return loadMap(path);
   const std::string text = readFile(path);
