@@ -21,13 +21,9 @@ int main(int argc, char** argv) try {
   }
   const std::filesystem::path dir = argc > 2 ? argv[2] : HYBRIDNAV_SHARED_DATA_DIR "/barn";
   const world::Scene scene = world::loadBarnScene(dir, index);
-  learning::Td3Controller td3 = examples::shippedController(scene);
-  world::SimulatorConfig sim;
-  sim.collision_mode = world::CollisionMode::StopAndCount;
-  planning::NavigatorConfig nav;
-  nav.waypoints = {1.5, 0.6};
-  nav.clearance_margin = 0.05;  // BARN's gaps are narrow
-  return examples::driveAndReport(scene, td3, sim, nav,
+  bench::MethodSpec method = examples::shippedMethod();
+  method.margin = 0.05;  // BARN's gaps are narrow
+  return examples::driveAndReport(scene, method,
                                   argc > 3 ? argv[3] : "barn_" + std::to_string(index) + ".png");
 } catch (const std::exception& e) {
   std::cerr << "barn: " << e.what() << '\n';

@@ -9,12 +9,8 @@
 int main(int argc, char** argv) try {
   using namespace hybridnav;
   const world::Scene scene = world::loadScene(examples::dataDir() / "scenes" / "crowd_01.yaml");
-  learning::Td3Controller td3 = examples::shippedController(scene);
-  world::SimulatorConfig sim;
-  sim.collision_mode = world::CollisionMode::StopAndCount;
-  planning::NavigatorConfig nav;
-  nav.waypoints = {1.5, 0.6};
-  return examples::driveAndReport(scene, td3, sim, nav, argc > 1 ? argv[1] : "crowd.png");
+  return examples::driveAndReport(scene, examples::shippedMethod(),
+                                  argc > 1 ? argv[1] : "crowd.png");
 } catch (const std::exception& e) {
   std::cerr << "crowd: " << e.what() << '\n';
   return 2;

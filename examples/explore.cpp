@@ -15,16 +15,9 @@ int main(int argc, char** argv) try {
   const std::string out = argc > 1 ? argv[1] : "explore";
   const hn::world::Scene scene =
       hn::world::loadScene(hn::examples::dataDir() / "scenes" / "explore_01.yaml");
-  hn::learning::Td3Controller td3 = hn::examples::shippedController(scene);
-  hn::world::SimulatorConfig sim_config;
-  sim_config.collision_mode = hn::world::CollisionMode::StopAndCount;
-  hn::world::Simulator sim(scene, sim_config);
-  hn::planning::GridPlanner planner(
-      scene.grid, {.algorithm = hn::planning::GridAlgorithm::ThetaStar, .unknown_is_free = true});
-  hn::planning::ExplorationConfig config;
-  config.navigator.waypoints = {1.5, 0.6};
-  const hn::planning::ExplorationResult result =
-      hn::planning::explore(planner, td3, sim, config, 1);
+  const hn::bench::ExplorationRun run =
+      hn::bench::runExploration(scene, hn::examples::shippedMethod(), 1);
+  const hn::planning::ExplorationResult& result = run.result;
 
   std::printf("%-4s %-16s %-9s %-9s %-13s %-8s\n", "leg", "frontier goal", "cells", "route m",
               "outcome", "time s");
@@ -34,8 +27,7 @@ int main(int argc, char** argv) try {
                 leg.frontier_cells, leg.path_distance, hn::planning::legOutcomeName(leg.outcome),
                 leg.end_time);
   }
-  const hn::world::TrajectoryScore score =
-      hn::world::scoreTrajectory(scene, result.navigation.trajectory);
+  const hn::world::TrajectoryScore& score = run.score;
   std::printf(
       "explored %.1f %% of the free space in %.1f s (%zu goals, %s), %.1f m driven, "
       "%d collisions\n",

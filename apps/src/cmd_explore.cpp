@@ -60,10 +60,6 @@ int runExplore(int argc, char** argv) {
   method.policy = args.get("policy");
   method.corruption = args.get("corruption");
   method.planner = args.get("planner");
-  bench::ControllerChoice choice = bench::makeController(method, scene);
-  if (!choice.uses_global_plan)
-    throw UsageError("--controller " + world::quote(args.get("controller")) +
-                     " ignores the global plan; exploration needs one");
   removeStaleTemporaries(args, {"out", "png"});
   std::optional<world::MapServerFiles> map_files;
   if (args.has("map-out")) {
@@ -71,19 +67,10 @@ int runExplore(int argc, char** argv) {
     world::removeStaleTemporaries(map_files->yaml);
     world::removeStaleTemporaries(map_files->pgm);
   }
-  world::SimulatorConfig sim_config;
-  sim_config.collision_mode = world::CollisionMode::StopAndCount;
-  sim_config.corruption = args.get("corruption");
-  world::Simulator sim(scene, sim_config);
-  planning::PlannerOptions options;
-  options.unknown_is_free = true;
-  options.seed = static_cast<std::uint32_t>(seed);
-  auto planner = planning::makePlanner(args.get("planner"), scene.grid, options);
-  planning::ExplorationConfig config;
-  config.navigator.waypoints = choice.waypoints;
-  const planning::ExplorationResult r =
-      planning::explore(*planner, *choice.controller, sim, config, seed);
-  const world::TrajectoryScore score = world::scoreTrajectory(scene, r.navigation.trajectory);
+  method.validate();
+  const bench::ExplorationRun run = bench::runExploration(scene, method, seed);
+  const planning::ExplorationResult& r = run.result;
+  const world::TrajectoryScore& score = run.score;
   if (args.has("out")) r.map->save(args.get("out"));
   if (map_files) world::saveMapServer(r.map->grid(), args.get("map-out"));
   if (args.has("png")) {

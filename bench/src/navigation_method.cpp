@@ -158,4 +158,29 @@ std::vector<RunRow> runNavigation(const std::vector<NavigationScene>& scenes,
   return rows;
 }
 
+ExplorationRun runExploration(const world::Scene& scene, const MethodSpec& spec,
+                              std::uint64_t seed) {
+  spec.validate();
+  ControllerChoice choice = makeController(spec, scene);
+  if (!choice.uses_global_plan)
+    throw InputError("controller " + world::quote(spec.controller) +
+                     " ignores the global plan; exploration needs one");
+  world::SimulatorConfig sim_config;
+  sim_config.collision_mode = world::CollisionMode::StopAndCount;
+  sim_config.corruption = spec.corruption;
+  world::Simulator sim(scene, sim_config);
+  planning::PlannerOptions options;
+  options.unknown_is_free = true;
+  options.seed = static_cast<std::uint32_t>(seed);
+  auto planner = planning::makePlanner(spec.planner, scene.grid, options);
+  planning::ExplorationConfig config;
+  config.navigator.waypoints = choice.waypoints;
+  config.navigator.clearance_margin = spec.margin;
+  config.navigator.fill_dead_beams = spec.fill_dead_beams;
+  config.navigator.track_obstacles = spec.track_obstacles;
+  ExplorationRun run{planning::explore(*planner, *choice.controller, sim, config, seed), {}};
+  run.score = world::scoreTrajectory(scene, run.result.navigation.trajectory);
+  return run;
+}
+
 }  // namespace hybridnav::bench

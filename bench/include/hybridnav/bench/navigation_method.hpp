@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hybridnav/bench/navigation_runs.hpp"
+#include "hybridnav/planning/explorer.hpp"
 #include "hybridnav/planning/local_controller.hpp"
 #include "hybridnav/planning/navigator.hpp"
 #include "hybridnav/world/scene.hpp"
@@ -87,5 +88,18 @@ world::Scene prepareScene(world::Scene scene, const MethodSpec& spec);
 /// each run as it ends.
 std::vector<RunRow> runNavigation(const std::vector<NavigationScene>& scenes,
                                   const MethodSpec& spec, const RunObserver& observer = {});
+
+/// \brief One frontier exploration of a scene whose map the robot does not know, and the
+/// score of what it drove.
+struct ExplorationRun {
+  planning::ExplorationResult result;
+  world::TrajectoryScore score;
+};
+
+/// \brief Explores `scene` with spec's planner (on the belief, unknown space free),
+/// controller, policy and sensor damage (map mode is always unknown); InputError when the
+/// controller ignores global plans (exploration needs one) or spec is invalid.
+ExplorationRun runExploration(const world::Scene& scene, const MethodSpec& spec,
+                              std::uint64_t seed);
 
 }  // namespace hybridnav::bench
