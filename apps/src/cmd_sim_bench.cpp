@@ -6,13 +6,13 @@
 #include <variant>
 
 #include "commands.hpp"
+#include "hybridnav/mapping/lidar_bench.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/random.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "hybridnav/world/simulator.hpp"
 #include "json.hpp"
 #include "limits.hpp"
-#include "sim_bench_lidar.hpp"
 #include "table.hpp"
 
 namespace hybridnav::cli {
@@ -75,7 +75,7 @@ int runSimBench(int argc, char** argv) {
     }
   } else {
     scene.name = "bench-map";
-    scene.grid = std::make_shared<world::OccupancyGrid>(makeBenchMap(seed));
+    scene.grid = std::make_shared<world::OccupancyGrid>(mapping::makeBenchMap(seed));
     scene.start = {10.0, 10.0, 0.0};
     scene.goal = {1.0, 1.0, 0.0};
   }
@@ -83,8 +83,8 @@ int runSimBench(int argc, char** argv) {
   scene.lidar.max_range = range;
   scene.validate();
 
-  const LidarBenchResult lidar =
-      benchLidar(*scene.grid, scene.lidar, static_cast<int>(scans), seed, !args.has("no-octomap"));
+  const mapping::LidarBenchResult lidar = mapping::benchLidar(
+      *scene.grid, scene.lidar, static_cast<int>(scans), seed, !args.has("no-octomap"));
   const double sim_rate = benchSimulator(scene, args.get("corruption"), steps, seed);
 
   if (args.has("json")) {

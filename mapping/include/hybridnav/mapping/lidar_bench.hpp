@@ -1,11 +1,13 @@
 #pragma once
 
+// The `hybridnav sim-bench` measurement: the simulated LiDAR against OctoMap's raycaster.
+
 #include <cstdint>
 
 #include "hybridnav/world/lidar_spec.hpp"
 #include "hybridnav/world/occupancy_grid.hpp"
 
-namespace hybridnav::cli {
+namespace hybridnav::mapping {
 
 /// \brief Throughput of the simulated lidar, optionally against OctoMap's raycaster.
 struct LidarBenchResult {
@@ -26,4 +28,4 @@ LidarBenchResult benchLidar(const world::OccupancyGrid& grid, const world::Lidar
 /// random rectangles and discs rasterised by cell centre; the same seed gives the same map.
 world::OccupancyGrid makeBenchMap(std::uint64_t seed);
 
-}  // namespace hybridnav::cli
+}  // namespace hybridnav::mapping

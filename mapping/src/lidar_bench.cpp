@@ -1,4 +1,5 @@
-#include "sim_bench_lidar.hpp"
+// The simulated LiDAR timed against octomap::OcTree::castRay (`hybridnav sim-bench`).
+#include "hybridnav/mapping/lidar_bench.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -13,7 +14,7 @@
 #include "hybridnav/world/lidar.hpp"
 #include "hybridnav/world/random.hpp"
 
-namespace hybridnav::cli {
+namespace hybridnav::mapping {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -136,4 +137,4 @@ world::OccupancyGrid makeBenchMap(std::uint64_t seed) {
   return grid;
 }
 
-}  // namespace hybridnav::cli
+}  // namespace hybridnav::mapping
