@@ -63,5 +63,9 @@ endif()
 # OpenMPI (libopenmpi-dev) for rollout workers on other ranks (train --workers mpi) when present.
 find_package(MPI COMPONENTS CXX QUIET)
 
+# CLI11 (libcli11-dev) parses the command line's options; fmt (libfmt-dev) formats its text.
+find_package(CLI11 CONFIG QUIET)
+find_package(fmt QUIET)
+
 # nlohmann-json for the command line's JSON output.
 find_package(nlohmann_json 3 QUIET)

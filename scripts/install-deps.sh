@@ -17,7 +17,7 @@ packages=(
   libsqlite3-dev
   libopenblas-dev libdnnl-dev libblis-dev libxsmm-dev
   libopenmpi-dev openmpi-bin
-  nlohmann-json3-dev
+  nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -1,5 +1,8 @@
 #include "cli.hpp"
 
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -25,26 +28,60 @@ Args& Args::flag(const std::string& name, const std::string& help) {
 }
 
 void Args::parse(int argc, char** argv, int first) {
-  for (int k = first; k < argc; ++k) {
-    std::string a = argv[k];
-    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument " + world::quote(a));
-    std::string name = a.substr(2), value;
-    const auto eq = name.find('=');
-    const bool inline_value = eq != std::string::npos;
-    if (inline_value) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-    }
-    const auto it = specs_.find(name);
-    if (it == specs_.end()) throw UsageError("unknown option --" + world::escaped(name));
-    if (it->second.takes_value && !inline_value) {
-      if (k + 1 >= argc) throw UsageError("option --" + name + " needs a value");
-      value = argv[++k];
-    } else if (!it->second.takes_value && inline_value) {
-      throw UsageError("option --" + name + " takes no value");
-    }
-    values_[name] = value;
+  // CLI11 parses; the declared names are the only options, --help is declared like any flag.
+  CLI::App app;
+  app.set_help_flag();
+  app.allow_extras(true);
+  std::map<std::string, std::string> text;
+  std::map<std::string, CLI::Option*> opts;
+  for (const std::string& name : order_) {
+    const Spec& spec = specs_.at(name);
+    CLI::Option* opt = spec.takes_value ? app.add_option("--" + name, text[name])
+                                        : app.add_flag("--" + name)->disable_flag_override();
+    if (spec.takes_value) opt->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    opts[name] = opt;
   }
+  for (const auto& [a, b] : exclusive_) opts.at(a)->excludes(opts.at(b));
+  std::vector<std::string> args(argv + first, argv + argc);
+  for (const std::string& a : args)  // a value given to a switch, named as such
+    if (const auto eq = a.find('='); a.rfind("--", 0) == 0 && eq != std::string::npos) {
+      const auto spec = specs_.find(a.substr(2, eq - 2));
+      if (spec != specs_.end() && !spec->second.takes_value)
+        throw UsageError("option --" + spec->first + " takes no value");
+    }
+  std::reverse(args.begin(), args.end());  // CLI11 consumes a reversed vector
+  try {
+    app.parse(args);
+  } catch (const CLI::ExcludesError&) {
+    for (const auto& [a, b] : exclusive_)
+      if (opts.at(a)->count() && opts.at(b)->count())
+        throw UsageError("--" + a + " and --" + b + " exclude each other");
+    throw;
+  } catch (const CLI::ArgumentMismatch& e) {  // "--name: 1 required TEXT missing"
+    const std::string what = e.what();
+    throw UsageError("option " + world::escaped(what.substr(0, what.find(':'))) + " needs a value");
+  } catch (const CLI::ParseError& e) {
+    throw UsageError(world::escaped(e.what()));
+  }
+  const std::vector<std::string> extras = app.remaining();
+  if (!extras.empty()) {
+    const std::string& x = extras.front();
+    if (x.rfind("--", 0) == 0) {
+      const std::string name =
+          x.substr(2, x.find('=') == std::string::npos ? std::string::npos : x.find('=') - 2);
+      throw UsageError("unknown option --" + world::escaped(name));
+    }
+    throw UsageError("unexpected argument " + world::quote(x));
+  }
+  for (const std::string& name : order_)
+    if (opts.at(name)->count() > 0) values_[name] = specs_.at(name).takes_value ? text[name] : "";
+}
+
+Args& Args::exclusive(const std::string& a, const std::string& b) {
+  if (!specs_.count(a) || !specs_.count(b))
+    throw std::logic_error("Args::exclusive: declare --" + a + " and --" + b + " first");
+  exclusive_.emplace_back(a, b);
+  return *this;
 }
 
 bool Args::has(const std::string& name) const {

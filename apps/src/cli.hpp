@@ -27,7 +27,11 @@ class Args {
   Args& option(const std::string& name, const std::string& help, std::string fallback = "");
   /// \brief Declares a boolean switch.
   Args& flag(const std::string& name, const std::string& help);
-  /// \brief Parses argv[first..argc); throws UsageError on anything undeclared.
+  /// \brief Declares that options `a` and `b` (declared before) cannot be given together.
+  Args& exclusive(const std::string& a, const std::string& b);
+  /// \brief Parses argv[first..argc) with CLI11 (`--name value` or `--name=value`; the last
+  /// of a repeated option wins); throws UsageError on anything undeclared, a missing value, a
+  /// value given to a switch, or two exclusive options together.
   void parse(int argc, char** argv, int first);
 
   bool has(const std::string& name) const;
@@ -60,6 +64,7 @@ class Args {
   std::map<std::string, Spec> specs_;
   std::vector<std::string> order_;
   std::map<std::string, std::string> values_;
+  std::vector<std::pair<std::string, std::string>> exclusive_;
 };
 
 /// \brief Why `file` cannot be written as a file (its folder is missing, or it is a folder

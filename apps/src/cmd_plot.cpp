@@ -68,6 +68,7 @@ int runPlot(int argc, char** argv) {
       .option("title", "chart title (default: the file name)")
       .option("png", "output picture (.png, or .svg)")
       .flag("help", "show this help");
+  args.exclusive("log", "navigation");
   args.parse(argc, argv, 1);
   if (args.has("help")) {
     std::cout << "usage: hybridnav plot (--log FILE.csv | --navigation A.json[,B.json...]) "
@@ -78,8 +79,8 @@ int runPlot(int argc, char** argv) {
               << args.help();
     return 0;
   }
-  if (args.has("log") == args.has("navigation"))
-    throw UsageError("give exactly one of --log and --navigation");
+  if (!args.has("log") && !args.has("navigation"))
+    throw UsageError("give one of --log and --navigation");
   const std::string out = args.require("png");
   args.requireOutputFolders({"png"});
   if (args.has("log")) {

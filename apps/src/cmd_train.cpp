@@ -118,6 +118,7 @@ int runTrain(int argc, char** argv) {
               "mpirun -n K, the learner on rank 0 (the same result as threads)")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
+  args.exclusive("resume", "init");
   args.parse(argc, argv, 1);
   args.requireOutputFolders({"out", "checkpoint", "log"});
   if (args.has("help")) {
@@ -135,8 +136,6 @@ int runTrain(int argc, char** argv) {
   }
   if (args.has("config") == args.has("env"))
     throw UsageError("give exactly one of --config or --env");
-  if (args.has("resume") && args.has("init"))
-    throw UsageError("--resume and --init exclude each other");
   learning::TrainingConfig config;
   std::optional<learning::Algorithm> algo;
   if (args.has("algo")) {

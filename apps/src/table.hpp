@@ -1,5 +1,7 @@
 #pragma once
 
+#include <fmt/printf.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -39,12 +41,11 @@ class Table {
   std::vector<std::vector<std::string>> rows_;
 };
 
-/// \brief printf-style formatting into a std::string.
+/// \brief printf-style formatting into a std::string of any length (fmt's sprintf: the
+/// format is checked against the arguments' types, nothing is truncated).
 template <typename... T>
-std::string fmt(const char* format, T... args) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, format, args...);
-  return buf;
+std::string fmt(const char* format, const T&... args) {
+  return ::fmt::sprintf(format, args...);
 }
 
 }  // namespace hybridnav::cli

@@ -38,6 +38,12 @@ expect_contains() {  # NAME FILE TEXT
 expect_contains help "$tmp/help" "sim-bench"
 expect_bad_input unknown-command frobnicate
 expect_bad_input unknown-option scene --scnee x
+expect_bad_input switch-with-value scene --json=1 --scene "$src/data/scenes/office_01.yaml"
+expect_bad_input option-without-value navigate --seed
+expect_bad_input positional-argument scene stray
+expect_bad_input exclusive-options train --env pendulum --out "$tmp/p.safetensors" --resume a --init b
+"$hn" scene --scene=/no/such.yaml --scene="$src/data/scenes/office_01.yaml" --json >"$tmp/out" 2>&1 \
+  && ok || bad "--name=value, last of a repeated option wins: $(cat "$tmp/out")"
 
 # --- scene summaries of the shipped scenes
 for f in "$src"/data/scenes/*.yaml; do
