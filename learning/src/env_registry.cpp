@@ -352,6 +352,19 @@ NavEnvConfig parseNavEnvConfig(const std::string& env_yaml, const std::filesyste
   return parseNav(node, base_dir);
 }
 
+std::string environmentType(const std::string& env_yaml) {
+  const YAML::Node node = loadEnvYaml(env_yaml);
+  return node["type"] ? node["type"].as<std::string>() : "";
+}
+
+NavEnvConfig evaluationConfig(NavEnvConfig config) {
+  config.scene_seed += kEvalSceneSeedOffset;
+  config.start_stage = static_cast<int>(config.stages.size()) - 1;  // the full task, held
+  config.advance = false;
+  config.path_goal_fraction = 0.0;  // held out: local goals
+  return config;
+}
+
 EnvironmentHandle makeEnvironment(const std::string& env_yaml,
                                   const std::filesystem::path& base_dir) {
   YAML::Node node = loadEnvYaml(env_yaml);
@@ -367,11 +380,7 @@ EnvironmentHandle makeEnvironment(const std::string& env_yaml,
   if (type == "navigation") {
     NavEnvConfig config = parseNav(node, base_dir);
     h.spec_json = config.spec.toJson();
-    NavEnvConfig eval = config;
-    eval.scene_seed += kEvalSceneSeedOffset;
-    eval.start_stage = static_cast<int>(eval.stages.size()) - 1;  // the full task, held
-    eval.advance = false;
-    eval.path_goal_fraction = 0.0;  // held out: local goals
+    NavEnvConfig eval = evaluationConfig(config);
     h.make_train = [config] { return std::make_unique<NavEnv>(config); };
     const bool paths =
         config.goal_mode == GoalMode::PathWaypoints ||

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hybridnav/learning/environment.hpp"
+#include "hybridnav/learning/nav_env.hpp"
 
 namespace hybridnav::learning {
 
@@ -33,6 +34,15 @@ struct EnvironmentHandle {
 /// naming the field on bad input.
 EnvironmentHandle makeEnvironment(const std::string& env_yaml,
                                   const std::filesystem::path& base_dir);
+
+/// \brief The `type:` of an `env:` block ("pendulum", "navigation"; "" when it has none).
+/// InputError on malformed YAML.
+std::string environmentType(const std::string& env_yaml);
+
+/// \brief The held-out evaluation settings of a NavEnv training config, as makeEnvironment's
+/// `eval` environment uses them: other generated layouts (another scene seed), the last
+/// curriculum stage held, local goals only.
+NavEnvConfig evaluationConfig(NavEnvConfig config);
 
 /// \brief Observation and action sizes of the environment of an `env:` block.
 struct EnvironmentDims {
