@@ -2,7 +2,7 @@ add_executable(hybridnav
   src/main.cpp src/cli.cpp src/commands.cpp
   src/cmd_scene.cpp src/cmd_sim_bench.cpp src/sim_bench_lidar.cpp src/cmd_plan.cpp
   src/cmd_navigate.cpp src/cmd_explore.cpp src/cmd_train.cpp src/cmd_study.cpp
-  src/cmd_soak.cpp)
+  src/cmd_soak.cpp src/cmd_env_bench.cpp)
 target_link_libraries(hybridnav PRIVATE hybridnav::world hybridnav::planning hybridnav::learning
                                         hybridnav::bench SQLite::SQLite3 octomap octomath
                                         nlohmann_json::nlohmann_json)

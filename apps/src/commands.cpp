@@ -28,6 +28,7 @@ std::vector<Command> allCommands() {
       {"train-predictor", "train a damaged-sector predictor by supervision in NavEnv",
        runTrainPredictor},
       {"td3-bench", "TD3 gradient updates per second at given network sizes", runTd3Bench},
+      {"env-bench", "navigation environment steps per second on one core", runEnvBench},
       {"study", "the papers' experiments, one command each with a table (and a picture)", runStudy},
       {"soak", "long simulator and navigation runs, resident memory start/peak/end", runSoak},
   };

@@ -24,6 +24,7 @@ int runExplore(int argc, char** argv);
 int runTrain(int argc, char** argv);
 int runEval(int argc, char** argv);
 int runTd3Bench(int argc, char** argv);
+int runEnvBench(int argc, char** argv);
 int runTrainPredictor(int argc, char** argv);
 int runStudy(int argc, char** argv);
 int runSoak(int argc, char** argv);

@@ -81,6 +81,12 @@ fi
 "$hn" sim-bench --scene "$scene" --steps 200 --scans 200 --json >"$tmp/bench.json" 2>&1 || bad sim-bench
 expect_contains sim-bench "$tmp/bench.json" '"lidar_scans_per_s"'
 
+# --- env-bench --json
+"$hn" env-bench --config "$src/data/configs/td3_clean.yaml" --steps 300 --json \
+  >"$tmp/env_bench.json" 2>&1 || bad env-bench
+expect_contains env-bench "$tmp/env_bench.json" '"steps_per_s"'
+expect_bad_input env-bench-steps env-bench --config "$src/data/configs/td3_clean.yaml" --steps 0
+
 # --- navigate with a classical controller, then score its trajectory independently
 if "$hn" navigate --scene "$scene" --controller pure-pursuit --json --trajectory "$tmp/run.csv" \
     --png "$tmp/run.png" >"$tmp/nav.json" 2>"$tmp/err"; then
