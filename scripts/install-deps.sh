@@ -19,6 +19,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy
 )
 
 missing=()

@@ -53,3 +53,37 @@ if(TARGET hybridnav)
   add_dependencies(test_cli hybridnav)
 endif()
 hybridnav_add_test_suite(learning LIBS hybridnav::learning)
+
+# The Python module (python/): python3 -m unittest, one ctest per tests/python/test_*.py, run
+# from the source folder. Without the module (no pybind11, a sanitizer build) they skip.
+if(HYBRIDNAV_PYTHON_EXECUTABLE)
+  set(python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+      "HYBRIDNAV_SHARED_DATA=${HYBRIDNAV_SHARED_DATA}" "OPENBLAS_NUM_THREADS=1")
+  if(TARGET hybridnav_python)
+    # The C++ side the Python results are checked against (the library's own env and policy).
+    add_executable(nav_env_reference python/nav_env_reference.cpp)
+    target_link_libraries(nav_env_reference PRIVATE hybridnav::learning)
+    hybridnav_warnings(nav_env_reference)
+    list(APPEND python_env "HYBRIDNAV_REFERENCE=$<TARGET_FILE:nav_env_reference>")
+    add_test(NAME python.install
+      COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+              -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/python_install_test
+              -DPYTHON=${HYBRIDNAV_PYTHON_EXECUTABLE}
+              -DPACKAGE_DIR=${HYBRIDNAV_PYTHON_INSTALL_DIR}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/python/install_test.cmake)
+    set_tests_properties(python.install PROPERTIES LABELS python TIMEOUT 120)
+  endif()
+  if(TARGET hybridnav)
+    list(APPEND python_env "HYBRIDNAV_CLI=$<TARGET_FILE:hybridnav>")
+  endif()
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test ${python_tests})
+    get_filename_component(name ${test} NAME)
+    get_filename_component(stem ${test} NAME_WE)
+    add_test(NAME python.${stem}
+      COMMAND ${HYBRIDNAV_PYTHON_EXECUTABLE} -m unittest discover -v -s tests/python -p ${name}
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python.${stem} PROPERTIES LABELS python TIMEOUT 300
+                         ENVIRONMENT "${python_env}")
+  endforeach()
+endif()
