@@ -1,6 +1,7 @@
 // `hybridnav env-bench`: NavEnv steps per second on one core, the rate the Python bindings'
 // VecNavEnv is measured against.
 #include <chrono>
+#include <ctime>
 #include <iostream>
 
 #include "commands.hpp"
@@ -65,7 +66,11 @@ int runEnvBench(int argc, char** argv) {
   run(warmup);
   episodes = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   run(steps);
+  // Processor time of this (single-threaded) process: what other programs on a shared machine
+  // take away from the wall-clock rate does not count.
+  const double cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (args.has("json")) {
@@ -74,6 +79,8 @@ int runEnvBench(int argc, char** argv) {
                      .set("episodes", episodes)
                      .set("seconds", seconds)
                      .set("steps_per_s", steps / seconds)
+                     .set("cpu_seconds", cpu_seconds)
+                     .set("steps_per_cpu_s", steps / cpu_seconds)
                      .dump()
               << '\n';
     return 0;
@@ -82,6 +89,7 @@ int runEnvBench(int argc, char** argv) {
             << " episodes ended\n";
   Table t({"what", "value", "unit"});
   t.add({"environment step", fmt("%.0f", steps / seconds), "steps/s"});
+  t.add({"environment step, processor time", fmt("%.0f", steps / cpu_seconds), "steps/s"});
   t.print();
   return 0;
 }
