@@ -15,6 +15,8 @@ using world::InputError;
 
 namespace {
 
+constexpr int kMaxVecEnvs = 256;
+
 EnvSource fromTrainingConfig(const learning::TrainingConfig& config) {
   return {config.env_yaml, config.base_dir, config.source};
 }
@@ -87,8 +89,10 @@ EpisodeStep EnvCore::step(const Eigen::Ref<const Eigen::VectorXf>& action) {
 }
 
 VecCore::VecCore(const learning::NavEnvConfig& config, int n, std::uint64_t seed, int threads) {
-  if (n < 1 || n > 4096)
-    throw InputError("VecNavEnv: n must be in [1, 4096], got " + std::to_string(n));
+  // Each environment holds its own scene pool (about 31 MiB for td3_clean.yaml's 24 layouts).
+  if (n < 1 || n > kMaxVecEnvs)
+    throw InputError("VecNavEnv: n must be in [1, " + std::to_string(kMaxVecEnvs) + "], got " +
+                     std::to_string(n));
   if (threads < 1 || threads > 256)
     throw InputError("VecNavEnv: threads must be in [1, 256], got " + std::to_string(threads));
   if (threads > 1) pool_ = std::make_unique<learning::WorkerPool>(std::min(threads, n));

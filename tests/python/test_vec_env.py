@@ -110,7 +110,7 @@ class VecNavEnvTest(unittest.TestCase):
         bad[2, 0] = np.inf
         with self.assertRaisesRegex(hybridnav.InputError, "action 4 is not finite"):
             self.vec.step(bad)
-        with self.assertRaisesRegex(ValueError, r"n must be in \[1, 4096\], got 0"):
+        with self.assertRaisesRegex(ValueError, r"n must be in \[1, 256\], got 0"):
             hybridnav.VecNavEnv(0, CONFIG)
         with self.assertRaisesRegex(RuntimeError, "call reset"):
             hybridnav.VecNavEnv(1, CONFIG).step(np.zeros((1, 2), dtype=np.float32))
