@@ -25,6 +25,7 @@ int runTrain(int argc, char** argv);
 int runEval(int argc, char** argv);
 int runTd3Bench(int argc, char** argv);
 int runGemmBench(int argc, char** argv);
+int runEnvBench(int argc, char** argv);
 int runTrainPredictor(int argc, char** argv);
 int runStudy(int argc, char** argv);
 int runSoak(int argc, char** argv);
