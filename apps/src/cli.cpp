@@ -6,12 +6,14 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
 #include "limits.hpp"
+#include "table.hpp"
 
 namespace hybridnav::cli {
 
@@ -211,27 +213,56 @@ double nowSeconds() {
 
 }  // namespace
 
+bool Progress::enabled() {
+  const char* forced = std::getenv("HYBRIDNAV_PROGRESS");
+  return isatty(2) != 0 || (forced && std::string(forced) == "1");
+}
+
 Progress::Progress(std::string what, long total, std::string unit)
     : what_(std::move(what)),
       unit_(std::move(unit)),
       total_(total),
       tty_(isatty(2) != 0),
-      start_(nowSeconds()) {}
+      on_(enabled()) {}
 
-void Progress::update(long done) {
-  const double elapsed = nowSeconds() - start_;
-  const double rate = elapsed > 0.0 ? done / elapsed : 0.0;
-  const double eta = rate > 0.0 ? (total_ - done) / rate : 0.0;
+void Progress::update(long done, const std::string& detail) {
+  if (!on_) return;
+  const double now = nowSeconds();
+  const bool warming = done < warmup_;
+  if (!started_ || (!warming && !warm_done_)) {  // the pace counts from here
+    base_done_ = done;
+    base_time_ = now;
+    started_ = true;
+  }
+  warm_done_ = warm_done_ || !warming;
   const long decile = total_ > 0 ? done * 10 / total_ : 10;
-  if (!tty_ && decile == last_decile_) return;
+  const bool last = done >= total_;
+  if (tty_ ? (!last && now - last_print_ < 0.5) : (decile == last_decile_ && !last)) return;
   last_decile_ = decile;
-  std::fprintf(stderr, "%s%s: %ld/%ld %s, %.1f %s/s, ETA %.0f s%s", tty_ ? "\r" : "", what_.c_str(),
-               done, total_, unit_.c_str(), rate, unit_.c_str(), eta, tty_ ? "   " : "\n");
+  last_print_ = now;
+  const double elapsed = now - base_time_;
+  const double rate = elapsed > 0.0 ? (done - base_done_) / elapsed : 0.0;
+  std::string eta;
+  if (last)
+    eta = "done";
+  else if (warming)
+    eta = fmt("ETA after the warm-up (%ld %s)", warmup_, unit_.c_str());
+  else if (rate > 0.0)
+    eta = fmt("ETA %.0f s", (total_ - done) / rate);
+  else
+    eta = "ETA unknown";
+  const std::string line = fmt("%s: %ld/%ld %s, %.1f %s/s, %s", what_.c_str(), done, total_,
+                               unit_.c_str(), rate, unit_.c_str(), eta.c_str()) +
+                           detail;
+  if (tty_)
+    std::fprintf(stderr, "\r%s\033[K", line.c_str());
+  else
+    std::fprintf(stderr, "%s\n", line.c_str());
   std::fflush(stderr);
 }
 
 void Progress::finish() {
-  if (tty_) std::fprintf(stderr, "\n");
+  if (on_ && tty_) std::fprintf(stderr, "\n");
 }
 
 }  // namespace hybridnav::cli

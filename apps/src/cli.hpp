@@ -89,21 +89,38 @@ namespace hybridnav::cli {
 /// line on a terminal; elsewhere prints a line at every tenth of the work.
 class Progress {
  public:
+  /// \brief Reports `what: done/total unit, rate, ETA` on stderr: rewritten in place at most
+  /// twice a second on a terminal; silent when stderr is not a terminal, unless
+  /// HYBRIDNAV_PROGRESS=1 asks for it (then one line per tenth of the work).
   Progress(std::string what, long total, std::string unit);
-  void update(long done);
+  /// \brief `done` units of `total` are done; `detail` is appended to the line.
+  void update(long done, const std::string& detail = {});
   /// \brief The same when the total is known only once the work has started.
   void update(long done, long total) {
     total_ = total;
     update(done);
   }
+  /// \brief The first `units` run at another pace (TD3's warm-up steps, no updates): until
+  /// they are done the line says so instead of an ETA, afterwards the ETA counts only the
+  /// pace since.
+  void setWarmup(long units) { warmup_ = units; }
+  /// \brief Ends the line on a terminal.
   void finish();
+  /// \brief Whether anything is printed: stderr is a terminal or HYBRIDNAV_PROGRESS=1.
+  static bool enabled();
 
  private:
   std::string what_, unit_;
   long total_ = 0;
+  long warmup_ = 0;
   long last_decile_ = -1;
   bool tty_ = false;
-  double start_ = 0.0;
+  bool on_ = false;
+  bool started_ = false;
+  bool warm_done_ = false;
+  long base_done_ = 0;  // where the pace is measured from (first report, or warm-up end)
+  double base_time_ = 0.0;
+  double last_print_ = -1.0;
 };
 
 }  // namespace hybridnav::cli

@@ -50,35 +50,29 @@ void printEvaluation(const Evaluation& e) {
   t.print();
 }
 
-/// One progress line per report on stderr; rewritten in place on a terminal.
+/// The training run's progress (steps, ETA from the pace after the warm-up) with the last
+/// episode statistics and evaluation appended.
 class TrainProgress {
  public:
-  TrainProgress() : tty_(isatty(2) != 0) {}
+  TrainProgress(long total, long warmup) : progress_("train", total, "steps") {
+    progress_.setWarmup(warmup);
+  }
 
   void operator()(const learning::TrainerStatus& s) {
-    std::string line =
-        fmt("train: %lld/%lld steps, %.0f steps/s, ETA %.0f s", static_cast<long long>(s.step),
-            static_cast<long long>(s.total_steps), s.steps_per_s, s.eta_s);
+    std::string detail;
     if (s.mean_return)
-      line += fmt(" | %lld episodes, return %.1f, success %.0f %%, collision %.0f %%",
-                  static_cast<long long>(s.episodes), *s.mean_return, 100 * s.success_rate,
-                  100 * s.collision_rate);
-    if (s.evaluation) {
+      detail = fmt(" | %lld episodes, return %.1f, success %.0f %%, collision %.0f %%",
+                   static_cast<long long>(s.episodes), *s.mean_return, 100 * s.success_rate,
+                   100 * s.collision_rate);
+    if (s.evaluation)
       last_eval_ = fmt(" | eval return %.1f, success %.0f %%", s.evaluation->mean_return,
                        100 * s.evaluation->success_rate);
-    }
-    line += last_eval_;
-    if (tty_) {
-      std::fprintf(stderr, "\r%s\033[K", line.c_str());
-      if (s.step == s.total_steps) std::fprintf(stderr, "\n");
-    } else {
-      std::fprintf(stderr, "%s\n", line.c_str());
-    }
-    std::fflush(stderr);
+    progress_.update(static_cast<long>(s.step), detail + last_eval_);
+    if (s.step >= s.total_steps) progress_.finish();
   }
 
  private:
-  bool tty_;
+  Progress progress_;
   std::string last_eval_;
 };
 
@@ -203,7 +197,10 @@ int runTrain(int argc, char** argv) {
       learning::makeTrainingRun(config, std::move(rollouts));
   if (args.has("init")) trainer->init(args.get("init"));
   if (args.has("resume")) trainer->resume(args.get("resume"));
-  TrainProgress progress;
+  TrainProgress progress(static_cast<long>(config.trainer.steps),
+                         config.algorithm == learning::Algorithm::Td3
+                             ? static_cast<long>(config.td3.warmup_steps)
+                             : 0);
   const learning::TrainerResult result = trainer->run(std::ref(progress));
   if (args.has("out")) trainer->savePolicy(args.get("out"));
 

@@ -225,8 +225,16 @@ td3: {actor_hidden: [16], critic_hidden: [16], batch_size: 16, buffer_size: 1000
 trainer: {steps: 300, eval_every: 0, eval_episodes: 2, log_every: 100, log: tiny.csv}
 env: {type: pendulum}
 YAML
-if "$hn" train --config "$tmp/tiny.yaml" --out "$tmp/tiny.safetensors" --checkpoint "$tmp/tiny.ckpt" \
-    --json >"$tmp/train.json" 2>"$tmp/train.err"; then
+# The progress line names the warm-up instead of guessing an ETA from its faster steps.
+sed 's/warmup_steps: 100/warmup_steps: 250/' "$tmp/tiny.yaml" >"$tmp/tiny_warm.yaml"
+HYBRIDNAV_PROGRESS=1 "$hn" train --config "$tmp/tiny_warm.yaml" --out "$tmp/tiny_warm.safetensors" \
+  >/dev/null 2>"$tmp/warm.err" || bad "train warm-up: $(cat "$tmp/warm.err")"
+expect_contains train-warmup-eta "$tmp/warm.err" 'ETA after the warm-up (250 steps)'
+"$hn" train --config "$tmp/tiny_warm.yaml" --out "$tmp/tiny_warm.safetensors" >/dev/null \
+  2>"$tmp/quiet.err" || bad "train quiet: $(cat "$tmp/quiet.err")"
+[ -s "$tmp/quiet.err" ] && bad "train: progress on a stderr that is not a terminal" || ok
+if HYBRIDNAV_PROGRESS=1 "$hn" train --config "$tmp/tiny.yaml" --out "$tmp/tiny.safetensors" \
+    --checkpoint "$tmp/tiny.ckpt" --json >"$tmp/train.json" 2>"$tmp/train.err"; then
   expect_contains train "$tmp/train.json" '"steps":300'
   expect_contains train "$tmp/train.json" '"eval_episodes":2'
   expect_contains train-progress "$tmp/train.err" 'train: 300/300 steps'
