@@ -1,52 +1,18 @@
-// Every OMPL include of hybridnav is in this file (each costs seconds of compile time).
+// OmplPlanner: space, problem, planner and post-processing of one query. The OMPL pieces are in
+// ompl_components.*, the heuristic-search guidance in ompl_guidance.*.
 #include "hybridnav/planning/ompl_planner.hpp"
 
-#include <ompl/base/MotionValidator.h>
-#include <ompl/base/ProblemDefinition.h>
-#include <ompl/base/ProjectionEvaluator.h>
-#include <ompl/base/SpaceInformation.h>
-#include <ompl/base/StateValidityChecker.h>
-#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/base/samplers/InformedStateSampler.h>
-#include <ompl/base/samplers/informed/RejectionInfSampler.h>
 #include <ompl/base/spaces/DubinsStateSpace.h>
-#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
-#include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
-#include <ompl/geometric/planners/est/BiEST.h>
-#include <ompl/geometric/planners/est/EST.h>
-#include <ompl/geometric/planners/fmt/BFMT.h>
-#include <ompl/geometric/planners/fmt/FMT.h>
-#include <ompl/geometric/planners/informedtrees/ABITstar.h>
-#include <ompl/geometric/planners/informedtrees/AITstar.h>
-#include <ompl/geometric/planners/informedtrees/BITstar.h>
-#include <ompl/geometric/planners/kpiece/BKPIECE1.h>
-#include <ompl/geometric/planners/kpiece/KPIECE1.h>
-#include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
-#include <ompl/geometric/planners/prm/LazyPRM.h>
-#include <ompl/geometric/planners/prm/LazyPRMstar.h>
-#include <ompl/geometric/planners/prm/PRM.h>
-#include <ompl/geometric/planners/prm/PRMstar.h>
-#include <ompl/geometric/planners/rrt/BiTRRT.h>
-#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
-#include <ompl/geometric/planners/rrt/LBTRRT.h>
-#include <ompl/geometric/planners/rrt/RRT.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
-#include <ompl/geometric/planners/rrt/RRTXstatic.h>
-#include <ompl/geometric/planners/rrt/RRTsharp.h>
-#include <ompl/geometric/planners/rrt/RRTstar.h>
-#include <ompl/geometric/planners/rrt/SORRTstar.h>
-#include <ompl/geometric/planners/rrt/TRRT.h>
 #include <ompl/geometric/planners/sst/SST.h>
-#include <ompl/util/Console.h>
-#include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -55,6 +21,8 @@
 #include "clearance_field.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
 #include "hybridnav/world/error.hpp"
+#include "ompl_components.hpp"
+#include "ompl_guidance.hpp"
 #include "path_smoothing.hpp"
 
 namespace hybridnav::planning {
@@ -62,336 +30,73 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 using Clock = std::chrono::steady_clock;
 using detail::ClearanceField;
+using detail::ClearanceMotionValidator;
+using detail::ClearanceValidityChecker;
+using detail::findPlanner;
+using detail::LengthClearanceObjective;
+using detail::LengthObjective;
+using detail::omplYaw;
+using detail::polylineLength;
+using detail::positionOf;
+using detail::XyProjection;
 using world::Vec2;
 
 namespace {
 
-constexpr double kAutoRangeCells = 15.0;  // automatic extension range (cells)
+constexpr double kAutoRangeCells = 15.0;             // automatic extension range (cells)
+constexpr std::size_t kMaxGuideVertices = 1u << 22;  // bound on a guide handed to planAlong
 
-// ---------------------------------------------------------------------------------------------
-// Planners by name.
-
-using PlannerFactory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)>;
-
-template <typename P>
-PlannerFactory make() {
-  return [](const ob::SpaceInformationPtr& si) { return std::make_shared<P>(si); };
-}
-
-const std::vector<std::pair<std::string, PlannerFactory>>& plannerTable() {
-  static const std::vector<std::pair<std::string, PlannerFactory>> table = {
-      {"RRTConnect", make<og::RRTConnect>()},
-      {"RRT", make<og::RRT>()},
-      {"RRTstar", make<og::RRTstar>()},
-      {"InformedRRTstar", make<og::InformedRRTstar>()},
-      {"SORRTstar", make<og::SORRTstar>()},
-      {"RRTsharp", make<og::RRTsharp>()},
-      {"RRTXstatic", make<og::RRTXstatic>()},
-      {"LBTRRT", make<og::LBTRRT>()},
-      {"TRRT", make<og::TRRT>()},
-      {"BiTRRT", make<og::BiTRRT>()},
-      {"BITstar", make<og::BITstar>()},
-      {"ABITstar", make<og::ABITstar>()},
-      {"AITstar", make<og::AITstar>()},
-      {"PRM", make<og::PRM>()},
-      {"PRMstar", make<og::PRMstar>()},
-      {"LazyPRM", make<og::LazyPRM>()},
-      {"LazyPRMstar", make<og::LazyPRMstar>()},
-      {"FMT", make<og::FMT>()},
-      {"BFMT", make<og::BFMT>()},
-      {"KPIECE1", make<og::KPIECE1>()},
-      {"BKPIECE1", make<og::BKPIECE1>()},
-      {"LBKPIECE1", make<og::LBKPIECE1>()},
-      {"EST", make<og::EST>()},
-      {"BiEST", make<og::BiEST>()},
-      {"SST", make<og::SST>()},
-  };
-  return table;
-}
-
-const PlannerFactory& findPlanner(const std::string& name) {
-  for (const auto& [n, f] : plannerTable())
-    if (n == name) return f;
-  std::string names;
-  for (const auto& [n, f] : plannerTable()) names += (names.empty() ? "" : ", ") + n;
-  throw world::InputError("ompl planner: field 'planner' must be one of " + names + "; got " +
-                          world::quote(name));
-}
-
-// ---------------------------------------------------------------------------------------------
-// Determinism and console.
-
-void initOmplOnce() {
-  static std::once_flag once;
-  std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
-}
-
-/// Re-seeds OMPL's process-wide seed generator; RNGs created afterwards draw from it in order.
-void reseedOmpl(std::uint32_t seed) {
-  static std::mutex mutex;
-  const std::lock_guard lock(mutex);
-  const ompl::msg::LogLevel level = ompl::msg::getLogLevel();
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // OMPL reports re-seeding as an error
-  ompl::RNG::setSeed(seed);
-  ompl::msg::setLogLevel(level);
-}
-
-/// A non-zero 31-bit seed for the k-th query of a planner seeded with `seed` (splitmix64).
-std::uint32_t querySeed(std::uint32_t seed, std::uint64_t k) {
-  std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) ^ k;
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return static_cast<std::uint32_t>(z % 2147483646ull) + 1u;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Validity.
-
-Vec2 positionOf(const ob::State* s, bool is_r2) {
-  if (is_r2) {
-    const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-    return {v->values[0], v->values[1]};
-  }
-  const auto* v = s->as<ob::SE2StateSpace::StateType>();
-  return {v->getX(), v->getY()};
-}
-
-/// Projection onto (x, y) for the KPIECE family, cells of 1/20 of the map a side (OMPL's usual
-/// choice). Registered for every space: OMPL 1.5's R^n identity projection trips an Eigen
-/// assertion when the library is built with assertions on.
-class XyProjection final : public ob::ProjectionEvaluator {
- public:
-  XyProjection(const ob::StateSpacePtr& space, Vec2 cell, bool is_r2)
-      : ob::ProjectionEvaluator(space), cell_(cell), is_r2_(is_r2) {}
-  unsigned int getDimension() const override { return 2; }
-  void defaultCellSizes() override { cellSizes_ = {cell_.x, cell_.y}; }
-  void project(const ob::State* s, Eigen::Ref<Eigen::VectorXd> projection) const override {
-    const Vec2 p = positionOf(s, is_r2_);
-    projection[0] = p.x;
-    projection[1] = p.y;
-  }
-
- private:
-  Vec2 cell_;
-  bool is_r2_;
-};
-
-class ClearanceValidityChecker final : public ob::StateValidityChecker {
- public:
-  ClearanceValidityChecker(const ob::SpaceInformationPtr& si, const ClearanceField& field,
-                           double required, bool is_r2)
-      : ob::StateValidityChecker(si), field_(field), required_(required), is_r2_(is_r2) {}
-  bool isValid(const ob::State* s) const override {
-    return field_.valid(positionOf(s, is_r2_), required_);
-  }
-  double clearance(const ob::State* s) const override {
-    return field_.exact(positionOf(s, is_r2_), field_.maxDistance()) - required_;
-  }
-
- private:
-  const ClearanceField& field_;
-  double required_;
-  bool is_r2_;
-};
-
-/// Certifies a whole motion by stepping along it (arc length) by the clearance surplus, which is
-/// safe because clearance is 1-Lipschitz in position and position is 1-Lipschitz in arc length.
-class ClearanceMotionValidator final : public ob::MotionValidator {
- public:
-  ClearanceMotionValidator(const ob::SpaceInformationPtr& si, const ClearanceField& field,
-                           double required, double min_step, double max_step, bool is_r2,
-                           bool straight)
-      : ob::MotionValidator(si),
-        field_(field),
-        required_(required),
-        min_step_(min_step),
-        max_step_(max_step),
-        is_r2_(is_r2),
-        straight_(straight) {}
-
-  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    double last = 0.0;
-    const bool ok = trace(s1, s2, last);
-    ok ? ++valid_ : ++invalid_;
-    return ok;
-  }
-
-  bool checkMotion(const ob::State* s1, const ob::State* s2,
-                   std::pair<ob::State*, double>& last_valid) const override {
-    double last = 0.0;
-    const bool ok = trace(s1, s2, last);
-    if (!ok) {
-      if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, last, last_valid.first);
-      last_valid.second = last;
+/// The exact solution of least cost under the objective; null when there is none.
+ob::PathPtr bestExactSolution(const ob::ProblemDefinition& pdef,
+                              const ob::OptimizationObjectivePtr& objective) {
+  ob::PathPtr best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (const ob::PlannerSolution& solution : pdef.getSolutions()) {
+    if (solution.approximate_ || !solution.path_) continue;
+    const double c = solution.path_->cost(objective).value();
+    if (c < best_cost) {
+      best_cost = c;
+      best = solution.path_;
     }
-    ok ? ++valid_ : ++invalid_;
-    return ok;
   }
-
- private:
-  /// Walks from s1 to s2; on failure `last` is the fraction of the last certified point.
-  bool trace(const ob::State* s1, const ob::State* s2, double& last) const {
-    if (!si_->isValid(s2)) {
-      last = 0.0;
-      return false;
-    }
-    const Vec2 a = positionOf(s1, is_r2_), b = positionOf(s2, is_r2_);
-    const double length = straight_ ? world::distance(a, b) : si_->distance(s1, s2);
-    if (!(length > 0.0)) return true;
-    ob::State* work = straight_ ? nullptr : si_->allocState();
-    double s = 0.0;
-    bool ok = true;
-    last = 0.0;
-    while (true) {
-      const double t = s / length;
-      Vec2 p;
-      if (straight_) {
-        p = a + t * (b - a);
-      } else {
-        si_->getStateSpace()->interpolate(s1, s2, t, work);
-        p = positionOf(work, is_r2_);
-      }
-      const double step = field_.safeStep(p, required_, min_step_);
-      if (step < 0.0) {
-        ok = false;
-        break;
-      }
-      last = t;
-      if (s >= length) break;
-      s = std::min(length, s + std::min(step, max_step_));
-    }
-    if (work) si_->freeState(work);
-    return ok;
-  }
-
-  const ClearanceField& field_;
-  double required_, min_step_, max_step_;
-  bool is_r2_, straight_;
-};
-
-// ---------------------------------------------------------------------------------------------
-// Objectives.
-
-/// Path length. Outside R2 the informed sampler is OMPL's rejection sampler: BIT*'s batches of
-/// direct informed samples miss the centre of the ellipse in SE(2) in OMPL 1.5, and the direct
-/// sampler does not apply to Dubins / Reeds-Shepp lengths.
-class LengthObjective : public ob::PathLengthOptimizationObjective {
- public:
-  LengthObjective(const ob::SpaceInformationPtr& si, bool rejection_sampling)
-      : ob::PathLengthOptimizationObjective(si), rejection_(rejection_sampling) {}
-  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
-                                                   unsigned int max_calls) const override {
-    if (rejection_) return std::make_shared<ob::RejectionInfSampler>(pdef, max_calls);
-    return ob::PathLengthOptimizationObjective::allocInformedStateSampler(pdef, max_calls);
-  }
-
- private:
-  bool rejection_;
-};
-
-/// Uniform samples over the whole space behind the informed-sampler interface: every request
-/// succeeds. Used with the clearance objective, whose costs the path-length ellipse does not
-/// bound; OMPL 1.5's informed samplers retry without end when a cost slice holds no state.
-class UniformInfSampler final : public ob::InformedSampler {
- public:
-  UniformInfSampler(const ob::ProblemDefinitionPtr& pdef, unsigned int max_calls)
-      : ob::InformedSampler(pdef, max_calls), base_(space_->allocDefaultStateSampler()) {}
-  bool sampleUniform(ob::State* s, const ob::Cost&) override {
-    base_->sampleUniform(s);
-    return true;
-  }
-  bool sampleUniform(ob::State* s, const ob::Cost&, const ob::Cost&) override {
-    base_->sampleUniform(s);
-    return true;
-  }
-  bool hasInformedMeasure() const override { return false; }
-  double getInformedMeasure(const ob::Cost&) const override { return space_->getMeasure(); }
-
- private:
-  ob::StateSamplerPtr base_;
-};
-
-/// Length plus w * integral of ds / (clearance + cell) along each motion (trapezoid rule at about
-/// one cell, over the distance map's smooth estimate). Every extra term is positive, so the path
-/// length heuristics of the base class stay admissible.
-class LengthClearanceObjective final : public LengthObjective {
- public:
-  LengthClearanceObjective(const ob::SpaceInformationPtr& si, bool rejection_sampling,
-                           const ClearanceField& field, double weight, bool is_r2, bool straight)
-      : LengthObjective(si, rejection_sampling),
-        field_(field),
-        weight_(weight),
-        is_r2_(is_r2),
-        straight_(straight) {
-    description_ = "Path length + clearance";
-  }
-
-  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
-                                                   unsigned int max_calls) const override {
-    return std::make_shared<UniformInfSampler>(pdef, max_calls);
-  }
-
-  ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
-    const double length = si_->distance(s1, s2);
-    const double cell = field_.resolution();
-    const Vec2 a = positionOf(s1, is_r2_), b = positionOf(s2, is_r2_);
-    const double arc = straight_ ? world::distance(a, b) : length;
-    const int pieces = std::max(1, static_cast<int>(std::ceil(arc / cell)));
-    ob::State* work = straight_ ? nullptr : si_->allocState();
-    double integral = 0.0;
-    for (int k = 0; k <= pieces; ++k) {
-      const double t = static_cast<double>(k) / pieces;
-      Vec2 p;
-      if (straight_) {
-        p = a + t * (b - a);
-      } else {
-        si_->getStateSpace()->interpolate(s1, s2, t, work);
-        p = positionOf(work, is_r2_);
-      }
-      const double f = 1.0 / (field_.estimate(p) + cell);
-      integral += (k == 0 || k == pieces) ? 0.5 * f : f;
-    }
-    if (work) si_->freeState(work);
-    return ob::Cost(length + weight_ * integral * arc / pieces);
-  }
-
- private:
-  const ClearanceField& field_;
-  double weight_;
-  bool is_r2_, straight_;
-};
-
-// ---------------------------------------------------------------------------------------------
-
-std::vector<world::Pose2D> withHeadings(const std::vector<Vec2>& points, const world::Pose2D& start,
-                                        const world::Pose2D& goal) {
-  std::vector<world::Pose2D> out;
-  out.reserve(points.size());
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    double heading = goal.theta;
-    if (k == 0) {
-      heading = start.theta;
-    } else if (k + 1 < points.size()) {
-      const Vec2 d = points[k + 1] - points[k];
-      heading = std::atan2(d.y, d.x);
-    }
-    out.push_back({points[k].x, points[k].y, world::wrapAngle(heading)});
-  }
-  return out;
+  return best;
 }
 
-/// OMPL's SO(2) is [-pi, pi); hybridnav's angles are (-pi, pi].
-double omplYaw(double theta) {
-  const double w = world::wrapAngle(theta);
-  return w >= world::kPi ? -world::kPi : w;
-}
-
-double polylineLength(const std::vector<Vec2>& points) {
-  double l = 0.0;
-  for (std::size_t k = 1; k < points.size(); ++k) l += world::distance(points[k - 1], points[k]);
-  return l;
+/// The query's configuration space over the map's box.
+ob::StateSpacePtr makeSpace(const OmplPlannerConfig& config, const ClearanceField& field) {
+  ob::StateSpacePtr space;
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, field.origin().x);
+  bounds.setLow(1, field.origin().y);
+  bounds.setHigh(0, field.maxCorner().x);
+  bounds.setHigh(1, field.maxCorner().y);
+  switch (config.space) {
+    case StateSpaceKind::R2: {
+      auto s = std::make_shared<ob::RealVectorStateSpace>(2);
+      s->setBounds(bounds);
+      space = s;
+      break;
+    }
+    case StateSpaceKind::SE2: {
+      auto s = std::make_shared<ob::SE2StateSpace>();
+      s->setBounds(bounds);
+      space = s;
+      break;
+    }
+    case StateSpaceKind::ReedsShepp: {
+      auto s = std::make_shared<ob::ReedsSheppStateSpace>(config.turning_radius);
+      s->setBounds(bounds);
+      space = s;
+      break;
+    }
+    case StateSpaceKind::Dubins: {
+      auto s = std::make_shared<ob::DubinsStateSpace>(config.turning_radius);
+      s->setBounds(bounds);
+      space = s;
+      break;
+    }
+  }
+  return space;
 }
 
 }  // namespace
@@ -452,12 +157,13 @@ void OmplPlannerConfig::validate() const {
     fail("smooth_max_evaluations", "at least 1", smooth_max_evaluations);
   nonNegative(curve_spacing, "curve_spacing");
   positive(max_clearance, "max_clearance");
+  guidance.validate();
 }
 
 const std::vector<std::string>& OmplPlanner::plannerNames() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> out;
-    for (const auto& [n, f] : plannerTable()) out.push_back(n);
+    for (const auto& [n, f] : detail::plannerTable()) out.push_back(n);
     return out;
   }();
   return names;
@@ -466,11 +172,21 @@ const std::vector<std::string>& OmplPlanner::plannerNames() {
 struct OmplPlanner::Impl {
   OmplPlannerConfig config;
   ClearanceField field;
+  std::unique_ptr<GridPlanner> grid_search;  // the guidance's grid search, when enabled
   OmplPlanStats stats;
   std::uint64_t queries = 0;
 
   Impl(const world::OccupancyGrid& grid, OmplPlannerConfig c)
-      : config(std::move(c)), field(grid, config.unknown_is_free, config.max_clearance) {}
+      : config(std::move(c)), field(grid, config.unknown_is_free, config.max_clearance) {
+    resetGridSearch(grid);
+  }
+
+  void resetGridSearch(const world::OccupancyGrid& grid) {
+    if (!config.guidance.enabled) return;
+    grid_search = std::make_unique<GridPlanner>(
+        std::make_shared<const world::OccupancyGrid>(grid),
+        GridPlannerConfig{config.guidance.search, config.unknown_is_free});
+  }
 
   double checkStep() const {
     return config.collision_check_resolution > 0.0 ? config.collision_check_resolution
@@ -487,15 +203,22 @@ struct OmplPlanner::Impl {
     return true;
   }
 
-  PlanResult plan(const world::Pose2D& start, const world::Pose2D& goal,
-                  const PlanRequest& request);
+  /// A query; `guide` replaces the grid search when given.
+  PlanResult plan(const world::Pose2D& start, const world::Pose2D& goal, const PlanRequest& request,
+                  const std::vector<Vec2>* guide);
+  /// Installs the guidance on the query's space and objective: the tube samplers, and the taut
+  /// guide as a first solution when the map accepts it. Returns the seed's path, if any.
+  ob::PathPtr guide(const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
+                    const std::shared_ptr<LengthObjective>& objective, const world::Pose2D& start,
+                    const world::Pose2D& goal, double required, double time_limit,
+                    const std::function<bool()>& cancel, const std::vector<Vec2>* given);
 };
 
 OmplPlanner::OmplPlanner(const world::OccupancyGrid& belief, OmplPlannerConfig config) {
   config.validate();
   if (belief.width() <= 0 || belief.height() <= 0)
     throw world::InputError("ompl planner: the map is empty");
-  initOmplOnce();
+  detail::initOmplOnce();
   impl_ = std::make_unique<Impl>(belief, std::move(config));
 }
 
@@ -509,18 +232,22 @@ OmplPlanner& OmplPlanner::operator=(OmplPlanner&&) noexcept = default;
 
 std::string OmplPlanner::name() const {
   const auto& c = impl_->config;
-  if (c.space == StateSpaceKind::R2) return c.planner;
-  return c.planner + "-" + std::string(toString(c.space));
+  std::string n = c.planner;
+  if (c.guidance.enabled) n += c.guidance.seed_solution ? "+guided" : "+tube";
+  if (c.space == StateSpaceKind::R2) return n;
+  return n + "-" + std::string(toString(c.space));
 }
 
 bool OmplPlanner::updateMap(const world::OccupancyGrid& belief) {
   if (impl_->field.sameGeometry(belief)) {
     impl_->field.update(belief);
+    if (impl_->grid_search) impl_->grid_search->updateMap(belief);
   } else {
     if (belief.width() <= 0 || belief.height() <= 0)
       throw world::InputError("ompl planner: the map is empty");
     impl_->field =
         ClearanceField(belief, impl_->config.unknown_is_free, impl_->config.max_clearance);
+    impl_->resetGridSearch(belief);
   }
   return true;
 }
@@ -552,11 +279,26 @@ PlanResult OmplPlanner::plan(const world::Pose2D& start, const world::Pose2D& go
   request.validate();
   if (!world::isFinite(start) || !world::isFinite(goal))
     throw world::InputError("ompl planner: start and goal must be finite");
-  return impl_->plan(start, goal, request);
+  return impl_->plan(start, goal, request, nullptr);
+}
+
+PlanResult OmplPlanner::planAlong(const world::Pose2D& start, const world::Pose2D& goal,
+                                  const PlanRequest& request, const std::vector<Vec2>& guide) {
+  request.validate();
+  if (!world::isFinite(start) || !world::isFinite(goal))
+    throw world::InputError("ompl planner: start and goal must be finite");
+  if (guide.empty()) throw world::InputError("ompl planner: the guide path is empty");
+  if (guide.size() > kMaxGuideVertices)
+    throw world::InputError("ompl planner: the guide path has " + std::to_string(guide.size()) +
+                            " vertices, more than " + std::to_string(kMaxGuideVertices));
+  for (const Vec2& p : guide)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+      throw world::InputError("ompl planner: the guide path must be finite");
+  return impl_->plan(start, goal, request, &guide);
 }
 
 PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose2D& goal,
-                                   const PlanRequest& request) {
+                                   const PlanRequest& request, const std::vector<Vec2>* given) {
   const auto t0 = Clock::now();
   const std::uint64_t query = queries++;
   stats = {};
@@ -588,41 +330,10 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   if (cancelPolled()) return finish(PlanStatus::Cancelled);
 
   // Every OMPL object (and so every RNG) is created after re-seeding, in the same order.
-  reseedOmpl(querySeed(config.seed, query));
+  detail::reseedOmpl(detail::querySeed(config.seed, query));
   const bool is_r2 = config.space == StateSpaceKind::R2;
   const bool straight = is_r2 || config.space == StateSpaceKind::SE2;
-  ob::StateSpacePtr space;
-  ob::RealVectorBounds bounds(2);
-  bounds.setLow(0, field.origin().x);
-  bounds.setLow(1, field.origin().y);
-  bounds.setHigh(0, field.maxCorner().x);
-  bounds.setHigh(1, field.maxCorner().y);
-  switch (config.space) {
-    case StateSpaceKind::R2: {
-      auto s = std::make_shared<ob::RealVectorStateSpace>(2);
-      s->setBounds(bounds);
-      space = s;
-      break;
-    }
-    case StateSpaceKind::SE2: {
-      auto s = std::make_shared<ob::SE2StateSpace>();
-      s->setBounds(bounds);
-      space = s;
-      break;
-    }
-    case StateSpaceKind::ReedsShepp: {
-      auto s = std::make_shared<ob::ReedsSheppStateSpace>(config.turning_radius);
-      s->setBounds(bounds);
-      space = s;
-      break;
-    }
-    case StateSpaceKind::Dubins: {
-      auto s = std::make_shared<ob::DubinsStateSpace>(config.turning_radius);
-      s->setBounds(bounds);
-      space = s;
-      break;
-    }
-  }
+  const ob::StateSpacePtr space = makeSpace(config, field);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(
       std::make_shared<ClearanceValidityChecker>(si, field, required, is_r2));
@@ -653,7 +364,7 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   }
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(s_start, s_goal);
-  ob::OptimizationObjectivePtr objective;
+  std::shared_ptr<LengthObjective> objective;
   if (config.objective == ObjectiveKind::PathLength)
     objective = std::make_shared<LengthObjective>(si, !is_r2);
   else
@@ -676,6 +387,11 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
     sst->setSelectionRadius(selection);
     sst->setPruningRadius(0.5 * selection);
   }
+  ob::PathPtr seed;
+  if (given || config.guidance.enabled)
+    seed = guide(si, pdef, objective, start, goal, required,
+                 config.guidance.search_time_fraction * request.time_limit, cancelPolled, given);
+  if (cancelled) return finish(PlanStatus::Cancelled);
   planner->setProblemDefinition(pdef);
   planner->setup();
   // Some planners (LazyPRM) free their graph's states only in clear(), not when destroyed.
@@ -697,7 +413,11 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   stats.ompl_status = status.asString();
   if (cancelled) return finish(PlanStatus::Cancelled);
 
-  const bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
+  stats.planner_solved = status == ob::PlannerStatus::EXACT_SOLUTION;
+  // With a seed, the cheapest exact solution the problem definition holds, seed or planner's.
+  const ob::PathPtr best = seed ? bestExactSolution(*pdef, objective) : nullptr;
+  stats.seed_kept = seed && best == seed;
+  const bool exact = stats.planner_solved || best;
   const bool approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION;
   if (!exact && !(approximate && config.allow_approximate)) {
     const bool out_of_time = Clock::now() >= t0 + std::chrono::duration_cast<Clock::duration>(
@@ -706,7 +426,7 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
                       ? PlanStatus::Timeout
                       : PlanStatus::NoPath);
   }
-  auto* solution = pdef->getSolutionPath()->as<og::PathGeometric>();
+  auto* solution = (best ? best : pdef->getSolutionPath())->as<og::PathGeometric>();
   og::PathGeometric path(*solution);
   stats.raw_vertices = path.getStateCount();
   auto positions = [&](const og::PathGeometric& p) {
@@ -718,7 +438,10 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   stats.raw_length = straight ? polylineLength(positions(path)) : path.length();
 
   const auto t_post = Clock::now();
-  if (config.simplify) {
+  // Guided paths skip OMPL's simplifier: on the long paths guidance is for, its first round alone
+  // (which ignores the time limit) takes seconds over hundreds of vertices; they still get the
+  // shortcuts and the smoothing below.
+  if (config.simplify && !stats.guided) {
     og::PathSimplifier simplifier(si, pdef->getGoal(), objective);
     // At most 40 % of what is left, the rest for smoothing.
     const double left =
@@ -779,7 +502,7 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
         points = std::move(smoothed.points);
       }
     }
-    result.path = withHeadings(points, start, goal);
+    result.path = detail::withHeadings(points, start, goal);
   } else {
     stats.simplified_length = path.length();
     const double spacing = config.curve_spacing > 0.0 ? config.curve_spacing : field.resolution();
@@ -792,6 +515,71 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   stats.postprocess_time_s = seconds(Clock::now() - t_post);
   result.cost = pathLength(result.path);
   return finish(exact ? PlanStatus::Exact : PlanStatus::Approximate);
+}
+
+ob::PathPtr OmplPlanner::Impl::guide(const ob::SpaceInformationPtr& si,
+                                     const ob::ProblemDefinitionPtr& pdef,
+                                     const std::shared_ptr<LengthObjective>& objective,
+                                     const world::Pose2D& start, const world::Pose2D& goal,
+                                     double required, double time_limit,
+                                     const std::function<bool()>& cancel,
+                                     const std::vector<Vec2>* given) {
+  const GuidanceConfig& g = config.guidance;
+  std::optional<std::vector<Vec2>> poly;
+  if (given)
+    poly = *given;
+  else if (grid_search)
+    poly = detail::gridGuide(*grid_search, start.position(), goal.position(), required, time_limit,
+                             cancel);
+  if (!poly || poly->empty()) return nullptr;
+  stats.guided = true;
+  stats.guide_length = polylineLength(*poly);
+  const bool is_r2 = config.space == StateSpaceKind::R2;
+  auto tube = std::make_shared<const detail::Tube>(
+      *poly, required + g.tube_radius_cells * field.resolution(), field.origin(),
+      field.maxCorner());
+  si->getStateSpace()->setStateSamplerAllocator(
+      detail::guidedStateSamplerAllocator(tube, g.tube_fraction, is_r2));
+
+  ob::PathPtr seed;
+  double bound = std::numeric_limits<double>::infinity();
+  const bool straight = is_r2 || config.space == StateSpaceKind::SE2;
+  if (g.seed_solution && straight) {
+    std::vector<Vec2> points = *poly;
+    if (!(points.front() == start.position())) points.insert(points.begin(), start.position());
+    if (!(points.back() == goal.position())) points.push_back(goal.position());
+    points = detail::pullTaut(points, field.resolution(), [&](Vec2 a, Vec2 b) {
+      return field.segmentValid(a, b, required, minStep(), checkStep());
+    });
+    if (polylineValid(points, required)) {
+      const std::vector<world::Pose2D> poses = detail::withHeadings(points, start, goal);
+      auto path = std::make_shared<og::PathGeometric>(si);
+      ob::State* state = si->allocState();
+      for (const world::Pose2D& p : poses) {
+        if (is_r2) {
+          state->as<ob::RealVectorStateSpace::StateType>()->values[0] = p.x;
+          state->as<ob::RealVectorStateSpace::StateType>()->values[1] = p.y;
+        } else {
+          state->as<ob::SE2StateSpace::StateType>()->setXY(p.x, p.y);
+          state->as<ob::SE2StateSpace::StateType>()->setYaw(omplYaw(p.theta));
+        }
+        path->append(state);
+      }
+      si->freeState(state);
+      pdef->addSolutionPath(path, false, 0.0, "grid search");
+      // A valid path's cost bounds the optimum: informed samples beyond it are wasted.
+      bound = path->cost(objective).value() * (1.0 + 1e-9);
+      seed = path;
+      stats.seeded = true;
+    }
+  }
+  objective->setInformedSamplerWrap(
+      [tube, fraction = g.tube_fraction, is_r2, bound](
+          const ob::ProblemDefinitionPtr& p, unsigned int max_calls, ob::InformedSamplerPtr base) {
+        return detail::guidedInformedSampler(p, max_calls, std::move(base), tube, fraction, is_r2,
+                                             bound);
+      });
+  return seed;
 }
 
 }  // namespace hybridnav::planning

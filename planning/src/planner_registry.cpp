@@ -7,10 +7,38 @@
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
+namespace {
+
+constexpr std::string_view kGuided = "+guided";
+constexpr std::string_view kTube = "+tube";
+
+bool endsWith(const std::string& s, std::string_view tail) {
+  return s.size() > tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+bool isOmpl(const std::string& name) {
+  const auto& ompl = OmplPlanner::plannerNames();
+  return std::find(ompl.begin(), ompl.end(), name) != ompl.end();
+}
+
+bool isGuidable(const std::string& name) {
+  const auto& g = guidedPlannerBases();
+  return std::find(g.begin(), g.end(), name) != g.end();
+}
+
+}  // namespace
+
+const std::vector<std::string>& guidedPlannerBases() {
+  static const std::vector<std::string> names = {
+      "RRTConnect", "RRTstar", "InformedRRTstar", "BITstar", "ABITstar", "AITstar", "PRMstar"};
+  return names;
+}
 
 std::vector<std::string> plannerNames() {
   std::vector<std::string> names = {"astar", "thetastar"};
   for (const auto& n : OmplPlanner::plannerNames()) names.push_back(n);
+  for (const auto& n : guidedPlannerBases()) names.push_back(n + std::string(kGuided));
+  for (const auto& n : guidedPlannerBases()) names.push_back(n + std::string(kTube));
   return names;
 }
 
@@ -24,11 +52,18 @@ std::unique_ptr<GlobalPlanner> makePlanner(const std::string& name,
     grid_config.algorithm = name == "astar" ? GridAlgorithm::AStar : GridAlgorithm::ThetaStar;
     return std::make_unique<GridPlanner>(std::move(grid), grid_config);
   }
-  const auto& ompl = OmplPlanner::plannerNames();
-  if (std::find(ompl.begin(), ompl.end(), name) != ompl.end()) {
+  OmplPlannerConfig config;
+  config.planner = name;
+  for (const std::string_view tail : {kGuided, kTube}) {
+    if (!endsWith(name, tail)) continue;
+    const std::string base = name.substr(0, name.size() - tail.size());
+    if (!isGuidable(base)) break;
+    config.planner = base;
+    config.guidance.enabled = true;
+    config.guidance.seed_solution = tail == kGuided;
+  }
+  if (isOmpl(config.planner)) {
     if (!grid) throw world::InputError("planner " + world::quote(name) + ": no grid given");
-    OmplPlannerConfig config;
-    config.planner = name;
     config.unknown_is_free = options.unknown_is_free;
     config.seed = options.seed;
     return std::make_unique<OmplPlanner>(*grid, config);

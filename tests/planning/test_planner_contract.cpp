@@ -86,6 +86,15 @@ struct RrtConnectSe2 {
   static constexpr double kTimeLimit = 1.0;
 };
 
+struct BitStarGuidedR2 {
+  static OmplPlannerConfig config() {
+    OmplPlannerConfig c{.planner = "BITstar"};
+    c.guidance.enabled = true;
+    return c;
+  }
+  static constexpr double kTimeLimit = 0.5;
+};
+
 template <typename Factory>
 class PlannerContract : public ::testing::Test {
  protected:
@@ -135,7 +144,8 @@ class PlannerContract : public ::testing::Test {
 };
 
 using Factories = ::testing::Types<AStarFactory, ThetaStarFactory, OmplFactory<RrtConnectR2>,
-                                   OmplFactory<InformedRrtStarR2>, OmplFactory<RrtConnectSe2>>;
+                                   OmplFactory<InformedRrtStarR2>, OmplFactory<RrtConnectSe2>,
+                                   OmplFactory<BitStarGuidedR2>>;
 
 class FactoryNames {
  public:
@@ -146,6 +156,7 @@ class FactoryNames {
     if constexpr (std::is_same_v<T, OmplFactory<RrtConnectR2>>) return "RRTConnectR2";
     if constexpr (std::is_same_v<T, OmplFactory<InformedRrtStarR2>>) return "InformedRRTstarR2";
     if constexpr (std::is_same_v<T, OmplFactory<RrtConnectSe2>>) return "RRTConnectSE2";
+    if constexpr (std::is_same_v<T, OmplFactory<BitStarGuidedR2>>) return "BITstarGuidedR2";
     return "Unknown";
   }
 };

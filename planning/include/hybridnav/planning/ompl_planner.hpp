@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hybridnav/planning/global_planner.hpp"
+#include "hybridnav/planning/ompl_guidance.hpp"
 #include "hybridnav/world/geometry.hpp"
 #include "hybridnav/world/occupancy_grid.hpp"
 
@@ -65,6 +66,7 @@ struct OmplPlannerConfig {
   double curve_spacing =
       0.0;  ///< spacing of output poses along Dubins / Reeds-Shepp curves (m); 0 = one cell
   double max_clearance = 5.0;  ///< clearance is computed exactly up to here, then capped (m)
+  GuidanceConfig guidance{};   ///< heuristic-search guidance (off by default)
   void validate() const;
 };
 
@@ -80,6 +82,11 @@ struct OmplPlanStats {
   int smoothing_evaluations = 0;    ///< objective evaluations the optimiser used
   double planner_time_s = 0.0;      ///< wall-clock time inside the OMPL planner (s)
   double postprocess_time_s = 0.0;  ///< wall-clock time simplifying and smoothing (s)
+  bool guided = false;              ///< a guide path steered the samplers
+  double guide_length = 0.0;        ///< length of the guide path (m); 0 without one
+  bool seeded = false;              ///< the taut guide passed the motion check: a first solution
+  bool planner_solved = false;      ///< the OMPL planner found an exact solution itself
+  bool seed_kept = false;  ///< the post-processed solution was the seed, not the planner's own
 };
 
 /// \brief Sampling-based global planning with OMPL (Sucan, Moll & Kavraki, "The Open Motion
@@ -130,7 +137,13 @@ class OmplPlanner final : public GlobalPlanner {
 
   PlanResult plan(const world::Pose2D& start, const world::Pose2D& goal,
                   const PlanRequest& request) override;
-  /// \brief The planner's name, with the space when it is not R2 ("RRTConnect", "BITstar-se2").
+  /// \brief plan() guided by `guide` (a polyline from near the start to near the goal) instead
+  /// of the grid search, whatever config().guidance.enabled says; the guide may be stale (the
+  /// map changed since it was found).
+  PlanResult planAlong(const world::Pose2D& start, const world::Pose2D& goal,
+                       const PlanRequest& request, const std::vector<world::Vec2>& guide);
+  /// \brief The planner's name: "+guided" (tube and seed) or "+tube" (tube only) when guided,
+  /// then the space when it is not R2 ("RRTConnect", "BITstar+guided", "BITstar-se2").
   std::string name() const override;
 
   /// \brief Refreshes the belief after the online map changed. A grid of the same size and origin

@@ -17,13 +17,18 @@ struct PlannerOptions {
   void validate() const {}
 };
 
-/// \brief A planner by name: "astar", "thetastar", or an OMPL planner name.
-/// Throws InputError listing the valid names on an unknown one.
+/// \brief A planner by name: "astar", "thetastar", an OMPL planner name, or a guided OMPL
+/// configuration (GuidanceConfig): "<Planner>+guided" (grid search, tube sampling and the grid
+/// path as a first solution) or "<Planner>+tube" (tube sampling only), for the planners of
+/// guidedPlannerBases(). Throws InputError listing the valid names on an unknown one.
 std::unique_ptr<GlobalPlanner> makePlanner(const std::string& name,
                                            std::shared_ptr<const world::OccupancyGrid> grid,
                                            const PlannerOptions& options = {});
 
-/// \brief Every name makePlanner accepts, grid planners first.
+/// \brief Every name makePlanner accepts: grid planners, OMPL's, then the guided configurations.
 std::vector<std::string> plannerNames();
+
+/// \brief The OMPL planners with "+guided" and "+tube" configurations.
+const std::vector<std::string>& guidedPlannerBases();
 
 }  // namespace hybridnav::planning
