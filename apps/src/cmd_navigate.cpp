@@ -73,6 +73,7 @@ Json rowJson(const bench::RunRow& r) {
       .set("time", s.time)
       .set("reference_length", s.reference_length ? Json(*s.reference_length) : Json())
       .set("length_ratio", s.length_ratio)
+      .set("spl_reference_length", s.spl_reference_length ? Json(*s.spl_reference_length) : Json())
       .set("spl", s.spl)
       .set("navigation_score", s.navigation_score)
       .set("barn_score", s.barn_score_k2)
@@ -259,7 +260,8 @@ int runScore(int argc, char** argv) {
   }
   bench::RunRow row;
   row.scene = scene.name;
-  row.score = world::scoreTrajectory(scene, trajectory, reference);
+  row.score = world::scoreTrajectory(scene, trajectory, reference, {}, {},
+                                     bench::splReferenceLength(scene));
   if (args.has("json")) {
     std::cout << rowJson(row).dump() << '\n';
   } else {

@@ -71,6 +71,11 @@ double navigationScore(bool goal_reached, int collisions, double distance, doubl
   return 100.0 * std::max(0.0, 1.0 - config.collision_penalty * collisions) * f;
 }
 
+double splScore(bool success, double distance, double shortest) {
+  if (!success || !(shortest > 0.0)) return 0.0;
+  return shortest / std::max(shortest, distance);
+}
+
 double barnScore(bool success, double time, double reference, double k, double v_ref) {
   if (!success || !(reference > 0.0)) return 0.0;
   const double t_opt = reference / v_ref;
@@ -79,8 +84,11 @@ double barnScore(bool success, double time, double reference, double k, double v
 
 TrajectoryScore scoreTrajectory(const Scene& scene, std::span<const TimedPose> trajectory,
                                 std::optional<double> reference, const ScoreConfig& config,
-                                std::span<const std::vector<AgentState>> agents) {
+                                std::span<const std::vector<AgentState>> agents,
+                                std::optional<double> spl_reference) {
   config.validate();
+  if (spl_reference && !(std::isfinite(*spl_reference) && *spl_reference >= 0.0))
+    throw InputError("score: the SPL reference length must be finite and non-negative");
   if (trajectory.empty()) throw InputError("score: the trajectory has no samples");
   if (!agents.empty() && agents.size() != trajectory.size())
     throw InputError("score: " + std::to_string(agents.size()) + " agent samples for " +
@@ -132,10 +140,9 @@ TrajectoryScore scoreTrajectory(const Scene& scene, std::span<const TimedPose> t
   s.timed_out = !s.goal_reached && s.time >= scene.time_limit - 1e-9;
   s.success = s.goal_reached && s.collisions == 0;
   const double ref = s.reference_length.value_or(0.0);
-  if (ref > 0.0) {
-    s.length_ratio = s.distance / ref;
-    s.spl = s.success ? ref / std::max(ref, s.distance) : 0.0;
-  }
+  if (ref > 0.0) s.length_ratio = s.distance / ref;
+  s.spl_reference_length = spl_reference ? spl_reference : s.reference_length;
+  s.spl = splScore(s.success, s.distance, s.spl_reference_length.value_or(0.0));
   s.navigation_score = navigationScore(s.goal_reached, s.collisions, s.distance, ref, config);
   s.barn_score_k2 = barnScore(s.success, s.time, ref, 2.0, config.barn_speed);
   s.barn_score_k4 = barnScore(s.success, s.time, ref, 4.0, config.barn_speed);

@@ -38,11 +38,24 @@ struct RunSummary {
 };
 
 /// \brief The reference length of a scene: its own (e.g. BARN's L) when it has one,
-/// otherwise the Theta* path length on the true map for the robot's radius (m); nullopt
-/// when the true map has no path.
+/// otherwise shortestPathLength() (m); nullopt when the true map has no path.
 std::optional<double> referenceLength(const world::Scene& scene);
 
-/// \brief Scores a navigation result with FCL against the scene (agents as recorded).
+/// \brief The shortest collision-free path from start to goal for the robot's footprint on the
+/// true map (m): Theta* on the scene's grid with every cell blocked whose centre lies within the
+/// footprint's bounding radius of a blocked cell, then shortened against the exact world (FCL
+/// sweeps of the bounding disc against the grid and the shapes) until it wraps the obstacles'
+/// corners. Computed once per world (start, goal, radius and grid cells) and cached; nullopt when
+/// the map has no such path. SPL's reference.
+std::optional<double> shortestPathLength(const world::Scene& scene);
+
+/// \brief SPL's reference: the shortest way into the goal region, shortestPathLength() minus the
+/// goal tolerance (a run ends once within it). Exact when the shortest path's last segment is at
+/// least that long, else a lower bound; nullopt without a path.
+std::optional<double> splReferenceLength(const world::Scene& scene);
+
+/// \brief Scores a navigation result with FCL against the scene (agents as recorded); SPL
+/// against splReferenceLength(), the other scores against `reference`.
 RunRow scoreRun(int run, const world::Scene& scene, const planning::NavigationResult& result,
                 std::optional<double> reference, const world::ScoreConfig& config = {});
 

@@ -43,10 +43,13 @@ struct TrajectoryScore {
   bool timed_out = false;                  ///< not reached within the scene's time limit
   std::optional<double> reference_length;  ///< optimal length used (m)
   double length_ratio = 0.0;               ///< distance / reference (0 without a reference)
-  double spl = 0.0;               ///< success weighted by path length (Anderson et al. 2018)
-  double navigation_score = 0.0;  ///< percent, see navigationScore()
-  double barn_score_k2 = 0.0;     ///< BARN metric with lower clip 2 t_opt (max 0.5)
-  double barn_score_k4 = 0.0;     ///< BARN metric with lower clip 4 t_opt (max 0.25)
+  /// \brief SPL's reference: the shortest collision-free path for the footprint when the caller
+  /// gives one (bench::shortestPathLength), else the reference length (m).
+  std::optional<double> spl_reference_length;
+  double spl = 0.0;  ///< success weighted by path length (Anderson et al. 2018), splScore()
+  double navigation_score = 0.0;               ///< percent, see navigationScore()
+  double barn_score_k2 = 0.0;                  ///< BARN metric with lower clip 2 t_opt (max 0.5)
+  double barn_score_k4 = 0.0;                  ///< BARN metric with lower clip 4 t_opt (max 0.25)
   double mean_abs_angular_acceleration = 0.0;  ///< rad/s^2
   double mean_abs_jerk = 0.0;                  ///< m/s^3
 };
@@ -58,6 +61,10 @@ struct TrajectoryScore {
 double navigationScore(bool goal_reached, int collisions, double distance, double reference,
                        const ScoreConfig& config = {});
 
+/// \brief SPL of one run (Anderson et al. 2018): success * shortest / max(shortest, distance);
+/// 0 without a positive shortest length.
+double splScore(bool success, double distance, double shortest);
+
 /// \brief BARN challenge metric: success * t_opt / clip(t, k t_opt, 8 t_opt),
 /// t_opt = reference / v_ref (Perille et al. 2020; k = 4 until 2024-02, then 2).
 double barnScore(bool success, double time, double reference, double k, double v_ref = 2.0);
@@ -66,15 +73,17 @@ double barnScore(bool success, double time, double reference, double k, double v
 ///
 /// Contacts are found on the swept segment between consecutive samples (so a fast robot is
 /// not missed between samples) and counted as events: a run of contacting segments is one.
-/// The reference length is `reference` if given, else the scene's (e.g. BARN's L); without
-/// either, the ratio-based scores are 0 and the navigation score treats the distance as
+/// The reference length is `reference` if given, else the scene's (e.g. BARN's L); SPL uses
+/// `spl_reference` when given, else the same reference. Without a reference the ratio-based
+/// scores are 0 and the navigation score treats the distance as
 /// unpenalised. `agents`, when given, holds the moving agents' states at each sample (as the
 /// simulator recorded them); without it only the static world is checked.
 /// Throws InputError on an empty trajectory, non-finite poses or times that go backwards.
 TrajectoryScore scoreTrajectory(const Scene& scene, std::span<const TimedPose> trajectory,
                                 std::optional<double> reference = std::nullopt,
                                 const ScoreConfig& config = {},
-                                std::span<const std::vector<AgentState>> agents = {});
+                                std::span<const std::vector<AgentState>> agents = {},
+                                std::optional<double> spl_reference = std::nullopt);
 
 /// \brief Reads a trajectory CSV: a header naming columns `t`, `x`, `y` and optionally
 /// `theta` (or `yaw`), then one sample per line. Throws InputError naming the file and line.
