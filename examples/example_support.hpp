@@ -11,8 +11,8 @@
 #include "hybridnav/learning/observation.hpp"
 #include "hybridnav/learning/policy.hpp"
 #include "hybridnav/learning/td3_controller.hpp"
-#include "hybridnav/planning/grid_planner.hpp"
 #include "hybridnav/planning/navigator.hpp"
+#include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/world/scene.hpp"
 #include "hybridnav/world/scene_io.hpp"
 
@@ -33,16 +33,17 @@ inline learning::Td3Controller shippedController(const world::Scene& scene) {
   return learning::Td3Controller(policy.actor, spec);
 }
 
-/// \brief Plans with Theta*, tracks with the controller, scores with FCL, prints the run and
-/// writes the picture. Returns 0 when the goal was reached without a collision.
+/// \brief Plans with the default planner (planning::kDefaultPlanner, BIT* guided by A*), tracks
+/// with the controller, scores with FCL, prints the run and writes the picture. Returns 0 when
+/// the goal was reached without a collision.
 inline int driveAndReport(const world::Scene& scene, planning::LocalController& controller,
                           const world::SimulatorConfig& sim_config,
                           const planning::NavigatorConfig& nav_config, const std::string& png) {
   world::Simulator sim(scene, sim_config);
-  planning::GridPlanner planner(
-      scene.grid, {.algorithm = planning::GridAlgorithm::ThetaStar,
-                   .unknown_is_free = nav_config.map_mode == planning::MapMode::Unknown});
-  planning::Navigator navigator(planner, controller, nav_config);
+  const auto planner =
+      planning::makePlanner(planning::kDefaultPlanner, scene.grid,
+                            {.unknown_is_free = nav_config.map_mode == planning::MapMode::Unknown});
+  planning::Navigator navigator(*planner, controller, nav_config);
   const planning::NavigationResult result = navigator.run(sim, 1);
   const bench::RunRow row = bench::scoreRun(0, scene, result, bench::referenceLength(scene));
   const auto& s = row.score;

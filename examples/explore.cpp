@@ -1,7 +1,8 @@
 // Explore: map an unknown office floor while driving. The robot starts knowing nothing; it
 // picks the nearest frontier of the OctoMap it builds from its LiDAR, Theta* plans through
-// the belief (unknown space treated as free), the shipped TD3 policy tracks the waypoints,
-// and so on until no reachable frontier is left. Writes the map as .bt and a picture.
+// the belief (unknown space treated as free; not the default planner, whose 1 s per plan over
+// the many replanned legs costs a minute of wall time), the shipped TD3 policy tracks the
+// waypoints, and so on until no reachable frontier is left. Writes the map as .bt and a picture.
 #include <cstdio>
 #include <exception>
 #include <iostream>

@@ -1,5 +1,5 @@
 // Maze: thread a perfect maze of 1.2 m corridors with the shipped TD3 policy tracking a
-// Theta* path, the LiDAR missing a quarter of its field of view.
+// guided BIT* path (the default planner), the LiDAR missing a quarter of its field of view.
 #include <exception>
 #include <iostream>
 

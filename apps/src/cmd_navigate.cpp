@@ -133,7 +133,10 @@ int runNavigate(int argc, char** argv) {
               "too); default: the scene's own robot")
       .flag("safety-filter",
             "check each command's arc against the scan and send the nearest safe one instead")
-      .option("planner", "global planner (hybridnav plan-bench --help lists them)", "thetastar")
+      .option("planner",
+              "global planner (hybridnav plan-bench --help lists them; thetastar for grid "
+              "Theta*)",
+              planning::kDefaultPlanner)
       .option("map", "known (the scene's map) or unknown (built from the LiDAR while driving)",
               "known")
       .option("corruption", "sensor corruption spec, e.g. sectors:fraction=25%,k=2")

@@ -469,12 +469,16 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
     if (exact) points.back() = goal.position();
     if (config.simplify && config.objective == ObjectiveKind::PathLength) {
       const double step = checkStep();
+      // Guided paths are long: their shortcuts stop at the deadline (later pairs count as not
+      // visible, which keeps the path as it is).
+      const bool bounded = stats.guided;
       points = detail::pullTaut(points, field.resolution(), [&](Vec2 a, Vec2 b) {
+        if (bounded && Clock::now() >= deadline) return false;
         return field.segmentValid(a, b, required, minStep(), step);
       });
     }
     stats.simplified_length = polylineLength(points);
-    if (config.smooth && points.size() > 2) {
+    if (config.smooth && points.size() > 2 && !(stats.guided && Clock::now() >= deadline)) {
       detail::SmoothingSettings s;
       s.spacing = config.smooth_spacing_cells * field.resolution();
       s.curvature_weight = config.smooth_curvature_weight;

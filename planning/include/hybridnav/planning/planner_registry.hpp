@@ -10,6 +10,10 @@
 
 namespace hybridnav::planning {
 
+/// \brief The global planner `navigate`, the examples and the demo use unless told otherwise:
+/// BIT* guided by an A* search (README "Navigation, measured"); "thetastar" is the grid planner.
+inline constexpr const char* kDefaultPlanner = "BITstar+guided";
+
 /// \brief Settings shared by every planner the registry builds.
 struct PlannerOptions {
   bool unknown_is_free = false;  ///< whether unknown cells may be crossed
