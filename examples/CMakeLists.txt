@@ -1,5 +1,5 @@
 # One small program per environment; each drives a scene with the shipped TD3 policy behind a
-# global plan of the default planner (BIT* guided by A*), prints its table and writes a PNG.
+# global plan of the default planner (RRT-Connect guided by A*), prints its table and writes a PNG.
 set(HYBRIDNAV_EXAMPLES office warehouse maze barn crowd explore)
 foreach(example ${HYBRIDNAV_EXAMPLES})
   add_executable(example_${example} ${example}.cpp)

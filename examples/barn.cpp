@@ -1,6 +1,7 @@
 // BARN: one world of the BARN benchmark (Perille et al. 2020) under the challenge protocol
 // (start, goal 10 m ahead, 1 m success radius, 100 s), with the shipped TD3 policy tracking a
-// guided BIT* path (the default planner). Usage: barn [INDEX [BARN_DIR [PNG]]]; BARN_DIR defaults to ../shared/data/barn.
+// path of the default planner (RRT-Connect guided by A*). Usage: barn [INDEX [BARN_DIR [PNG]]];
+// BARN_DIR defaults to ../shared/data/barn.
 #include <exception>
 #include <iostream>
 #include <string>

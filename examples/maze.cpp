@@ -1,5 +1,6 @@
 // Maze: thread a perfect maze of 1.2 m corridors with the shipped TD3 policy tracking a
-// guided BIT* path (the default planner), the LiDAR missing a quarter of its field of view.
+// path of the default planner (RRT-Connect guided by A*), the LiDAR missing a quarter of its
+// field of view.
 #include <exception>
 #include <iostream>
 

@@ -1,5 +1,6 @@
 // Office: cross a generated office floor (rooms, doors, furniture) with the shipped TD3 policy
-// tracking a guided BIT* path (the default planner), the LiDAR missing a quarter of its field of view.
+// tracking a path of the default planner (RRT-Connect guided by A*), the LiDAR missing a quarter
+// of its field of view.
 #include <exception>
 #include <iostream>
 

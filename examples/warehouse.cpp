@@ -1,5 +1,5 @@
-// Warehouse: drive down shelf aisles with the shipped TD3 policy tracking a guided BIT* path
-// (the default planner), the LiDAR missing a quarter of its field of view.
+// Warehouse: drive down shelf aisles with the shipped TD3 policy tracking a path of the default
+// planner (RRT-Connect guided by A*), the LiDAR missing a quarter of its field of view.
 #include <exception>
 #include <iostream>
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs the dependencies, builds hybridnav (Release) and runs the office
-# example: the shipped TD3 policy tracks a BIT* path guided by A* (the default planner) across
-# a generated office floor with a quarter of its LiDAR's field of view dead; the run is scored
-# with FCL and drawn to out/office.png.
+# example: the shipped TD3 policy tracks an RRT-Connect path guided by A* (the default planner)
+# across a generated office floor with a quarter of its LiDAR's field of view dead; the run is
+# scored with FCL and drawn to out/office.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh

@@ -81,6 +81,13 @@ fi
 "$hn" sim-bench --scene "$scene" --steps 200 --scans 200 --json >"$tmp/bench.json" 2>&1 || bad sim-bench
 expect_contains sim-bench "$tmp/bench.json" '"lidar_scans_per_s"'
 
+# --- navigate's default planner is the guided OMPL configuration, Theta* one flag away
+"$hn" navigate --help >"$tmp/nav_help" 2>&1 || bad "navigate --help exit code"
+expect_contains navigate-help "$tmp/nav_help" "(default RRTConnect+guided)"
+expect_contains navigate-help-planners "$tmp/nav_help" "thetastar"
+"$hn" plan-bench --help >"$tmp/pb_help" 2>&1 || bad "plan-bench --help exit code"
+expect_contains plan-bench-guided "$tmp/pb_help" "BITstar+guided"
+
 # --- navigate with a classical controller, then score its trajectory independently
 if "$hn" navigate --scene "$scene" --controller pure-pursuit --json --trajectory "$tmp/run.csv" \
     --png "$tmp/run.png" >"$tmp/nav.json" 2>"$tmp/err"; then

@@ -11,8 +11,9 @@
 namespace hybridnav::planning {
 
 /// \brief The global planner `navigate`, the examples and the demo use unless told otherwise:
-/// BIT* guided by an A* search (README "Navigation, measured"); "thetastar" is the grid planner.
-inline constexpr const char* kDefaultPlanner = "BITstar+guided";
+/// RRT-Connect guided by an A* search (README "Global planners under navigation"); "thetastar" is
+/// the grid planner.
+inline constexpr const char* kDefaultPlanner = "RRTConnect+guided";
 
 /// \brief Settings shared by every planner the registry builds.
 struct PlannerOptions {
