@@ -10,6 +10,7 @@
 
 #include "example_support.hpp"
 #include "hybridnav/planning/explorer.hpp"
+#include "hybridnav/planning/grid_planner.hpp"
 
 int main(int argc, char** argv) try {
   namespace hn = hybridnav;
