@@ -33,9 +33,9 @@ inline learning::Td3Controller shippedController(const world::Scene& scene) {
   return learning::Td3Controller(policy.actor, spec);
 }
 
-/// \brief Plans with the default planner (planning::kDefaultPlanner, RRT-Connect guided by A*), tracks
-/// with the controller, scores with FCL, prints the run and writes the picture. Returns 0 when
-/// the goal was reached without a collision.
+/// \brief Plans with the default planner (planning::kDefaultPlanner, RRT-Connect guided by A*),
+/// tracks with the controller, scores with FCL, prints the run and writes the picture. Returns 0
+/// when the goal was reached without a collision.
 inline int driveAndReport(const world::Scene& scene, planning::LocalController& controller,
                           const world::SimulatorConfig& sim_config,
                           const planning::NavigatorConfig& nav_config, const std::string& png) {
