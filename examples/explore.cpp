@@ -1,8 +1,8 @@
 // Explore: map an unknown office floor while driving. The robot starts knowing nothing; it
-// picks the nearest frontier of the OctoMap it builds from its LiDAR, Theta* plans through
-// the belief (unknown space treated as free; not the default planner, whose 1 s per plan over
-// the many replanned legs costs a minute of wall time), the shipped TD3 policy tracks the
-// waypoints, and so on until no reachable frontier is left. Writes the map as .bt and a picture.
+// picks the nearest frontier of the OctoMap it builds from its LiDAR, the default planner
+// (RRT-Connect guided by A*) plans through the belief (unknown space treated as free), the
+// shipped TD3 policy tracks the waypoints, and so on until no reachable frontier is left. Writes
+// the map as .bt and a picture.
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -10,7 +10,7 @@
 
 #include "example_support.hpp"
 #include "hybridnav/planning/explorer.hpp"
-#include "hybridnav/planning/grid_planner.hpp"
+#include "hybridnav/planning/planner_registry.hpp"
 
 int main(int argc, char** argv) try {
   namespace hn = hybridnav;
@@ -21,12 +21,12 @@ int main(int argc, char** argv) try {
   hn::world::SimulatorConfig sim_config;
   sim_config.collision_mode = hn::world::CollisionMode::StopAndCount;
   hn::world::Simulator sim(scene, sim_config);
-  hn::planning::GridPlanner planner(
-      scene.grid, {.algorithm = hn::planning::GridAlgorithm::ThetaStar, .unknown_is_free = true});
+  const auto planner = hn::planning::makePlanner(hn::planning::kDefaultPlanner, scene.grid,
+                                                 {.unknown_is_free = true});
   hn::planning::ExplorationConfig config;
   config.navigator.waypoints = {1.5, 0.6};
   const hn::planning::ExplorationResult result =
-      hn::planning::explore(planner, td3, sim, config, 1);
+      hn::planning::explore(*planner, td3, sim, config, 1);
 
   std::printf("%-4s %-16s %-9s %-9s %-13s %-8s\n", "leg", "frontier goal", "cells", "route m",
               "outcome", "time s");
