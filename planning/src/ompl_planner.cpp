@@ -206,6 +206,10 @@ struct OmplPlanner::Impl {
   /// A query; `guide` replaces the grid search when given.
   PlanResult plan(const world::Pose2D& start, const world::Pose2D& goal, const PlanRequest& request,
                   const std::vector<Vec2>* guide);
+  /// Shortcuts (length objective) and smoothing of an R2 / SE2 path, in place; false when
+  /// cancelled.
+  bool refineStraight(std::vector<Vec2>& points, double required, Clock::time_point deadline,
+                      const std::function<bool()>& cancel);
   /// Installs the guidance on the query's space and objective: the tube samplers, and the taut
   /// guide as a first solution when the map accepts it. Returns the seed's path, if any.
   ob::PathPtr guide(const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
@@ -467,45 +471,8 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
     std::vector<Vec2> points = positions(path);
     // The simplifier keeps the exact endpoints; guard against a goal reached within tolerance.
     if (exact) points.back() = goal.position();
-    if (config.simplify && config.objective == ObjectiveKind::PathLength) {
-      const double step = checkStep();
-      // Guided paths are long: their shortcuts stop at the deadline (later pairs count as not
-      // visible, which keeps the path as it is).
-      const bool bounded = stats.guided;
-      points = detail::pullTaut(points, field.resolution(), [&](Vec2 a, Vec2 b) {
-        if (bounded && Clock::now() >= deadline) return false;
-        return field.segmentValid(a, b, required, minStep(), step);
-      });
-    }
-    stats.simplified_length = polylineLength(points);
-    if (config.smooth && points.size() > 2 && !(stats.guided && Clock::now() >= deadline)) {
-      detail::SmoothingSettings s;
-      s.spacing = config.smooth_spacing_cells * field.resolution();
-      s.curvature_weight = config.smooth_curvature_weight;
-      s.clearance_weight = config.smooth_clearance_weight;
-      s.target_clearance = required + config.smooth_clearance_buffer_cells * field.resolution();
-      const bool with_clearance = config.objective == ObjectiveKind::PathLengthClearance;
-      s.objective_clearance_weight = with_clearance ? config.clearance_weight : 0.0;
-      s.max_evaluations = config.smooth_max_evaluations;
-      s.max_time_s = std::max(0.005, seconds(deadline - Clock::now()));
-      s.stop = cancelPolled;
-      detail::SmoothingOutcome smoothed = detail::smoothPath(points, field, s);
-      if (cancelled) return finish(PlanStatus::Cancelled);
-      stats.smoothing_tried = true;
-      stats.smoothing_evaluations = smoothed.evaluations;
-      stats.smoothed_length = polylineLength(smoothed.points);
-      // Accepted when valid and the planner's objective is not worse than allowed.
-      auto cost = [&](const std::vector<Vec2>& p) {
-        return polylineLength(p) +
-               (with_clearance ? config.clearance_weight * detail::clearanceIntegral(p, field)
-                               : 0.0);
-      };
-      if (cost(smoothed.points) <= cost(points) * (1.0 + config.smooth_max_length_increase) &&
-          polylineValid(smoothed.points, required)) {
-        stats.smoothing_accepted = true;
-        points = std::move(smoothed.points);
-      }
-    }
+    if (!refineStraight(points, required, deadline, cancelPolled))
+      return finish(PlanStatus::Cancelled);
     result.path = detail::withHeadings(points, start, goal);
   } else {
     stats.simplified_length = path.length();
@@ -519,6 +486,50 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   stats.postprocess_time_s = seconds(Clock::now() - t_post);
   result.cost = pathLength(result.path);
   return finish(exact ? PlanStatus::Exact : PlanStatus::Approximate);
+}
+
+bool OmplPlanner::Impl::refineStraight(std::vector<Vec2>& points, double required,
+                                       Clock::time_point deadline,
+                                       const std::function<bool()>& cancel) {
+  if (config.simplify && config.objective == ObjectiveKind::PathLength) {
+    const double step = checkStep();
+    // Guided paths are long: their shortcuts stop at the deadline (later pairs count as not
+    // visible, which keeps the path as it is).
+    const bool bounded = stats.guided;
+    points = detail::pullTaut(points, field.resolution(), [&](Vec2 a, Vec2 b) {
+      if (bounded && Clock::now() >= deadline) return false;
+      return field.segmentValid(a, b, required, minStep(), step);
+    });
+  }
+  stats.simplified_length = polylineLength(points);
+  if (config.smooth && points.size() > 2 && !(stats.guided && Clock::now() >= deadline)) {
+    detail::SmoothingSettings s;
+    s.spacing = config.smooth_spacing_cells * field.resolution();
+    s.curvature_weight = config.smooth_curvature_weight;
+    s.clearance_weight = config.smooth_clearance_weight;
+    s.target_clearance = required + config.smooth_clearance_buffer_cells * field.resolution();
+    const bool with_clearance = config.objective == ObjectiveKind::PathLengthClearance;
+    s.objective_clearance_weight = with_clearance ? config.clearance_weight : 0.0;
+    s.max_evaluations = config.smooth_max_evaluations;
+    s.max_time_s = std::max(0.005, std::chrono::duration<double>(deadline - Clock::now()).count());
+    s.stop = cancel;
+    detail::SmoothingOutcome smoothed = detail::smoothPath(points, field, s);
+    if (cancel()) return false;
+    stats.smoothing_tried = true;
+    stats.smoothing_evaluations = smoothed.evaluations;
+    stats.smoothed_length = polylineLength(smoothed.points);
+    // Accepted when valid and the planner's objective is not worse than allowed.
+    auto cost = [&](const std::vector<Vec2>& p) {
+      return polylineLength(p) +
+             (with_clearance ? config.clearance_weight * detail::clearanceIntegral(p, field) : 0.0);
+    };
+    if (cost(smoothed.points) <= cost(points) * (1.0 + config.smooth_max_length_increase) &&
+        polylineValid(smoothed.points, required)) {
+      stats.smoothing_accepted = true;
+      points = std::move(smoothed.points);
+    }
+  }
+  return true;
 }
 
 ob::PathPtr OmplPlanner::Impl::guide(const ob::SpaceInformationPtr& si,
