@@ -8,6 +8,7 @@
 
 #include "hybridnav/bench/navigation_method.hpp"
 #include "hybridnav/bench/navigation_runs.hpp"
+#include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/world/scene.hpp"
 #include "hybridnav/world/scene_io.hpp"
 
@@ -18,10 +19,12 @@ inline std::filesystem::path dataDir() {
   return HYBRIDNAV_EXAMPLES_DATA_DIR;
 }
 
-/// \brief Theta* plans, the shipped TD3 local policy (the clean-trained one of the pair, the
-/// navigation default) tracks them at the waypoint rule stored with it.
+/// \brief The default planner (planning::kDefaultPlanner, RRT-Connect guided by A*) plans, the
+/// shipped TD3 local policy (the clean-trained one of the pair, the navigation default) tracks
+/// the plan at the waypoint rule stored with it.
 inline bench::MethodSpec shippedMethod() {
   bench::MethodSpec method;
+  method.planner = planning::kDefaultPlanner;
   method.policy = dataDir() / "policies" / "td3_clean.safetensors";
   return method;
 }

@@ -1,7 +1,8 @@
 // Explore: map an unknown office floor while driving. The robot starts knowing nothing; it
-// picks the nearest frontier of the OctoMap it builds from its LiDAR, Theta* plans through
-// the belief (unknown space treated as free), the shipped TD3 policy tracks the waypoints,
-// and so on until no reachable frontier is left. Writes the map as .bt and a picture.
+// picks the nearest frontier of the OctoMap it builds from its LiDAR, the default planner
+// (RRT-Connect guided by A*) plans through the belief (unknown space treated as free), the
+// shipped TD3 policy tracks the waypoints, and so on until no reachable frontier is left. Writes
+// the map as .bt and a picture.
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -9,6 +10,7 @@
 
 #include "example_support.hpp"
 #include "hybridnav/planning/explorer.hpp"
+#include "hybridnav/planning/planner_registry.hpp"
 
 int main(int argc, char** argv) try {
   namespace hn = hybridnav;

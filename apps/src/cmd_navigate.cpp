@@ -75,6 +75,7 @@ Json rowJson(const bench::RunRow& r) {
       .set("time", s.time)
       .set("reference_length", s.reference_length ? Json(*s.reference_length) : Json())
       .set("length_ratio", s.length_ratio)
+      .set("spl_reference_length", s.spl_reference_length ? Json(*s.spl_reference_length) : Json())
       .set("spl", s.spl)
       .set("navigation_score", s.navigation_score)
       .set("barn_score", s.barn_score_k2)
@@ -134,7 +135,10 @@ int runNavigate(int argc, char** argv) {
               "too); default: the scene's own robot")
       .flag("safety-filter",
             "check each command's arc against the scan and send the nearest safe one instead")
-      .option("planner", "global planner (hybridnav plan-bench --help lists them)", "thetastar")
+      .option("planner",
+              "global planner (hybridnav plan-bench --help lists them; thetastar for grid "
+              "Theta*)",
+              planning::kDefaultPlanner)
       .option("map",
               "known (the scene's map), unknown (built from the LiDAR while driving), or a map "
               "file (.bt, map_server .yaml, .map, .npy) the belief starts from and the LiDAR "
@@ -276,7 +280,8 @@ int runScore(int argc, char** argv) {
   }
   bench::RunRow row;
   row.scene = scene.name;
-  row.score = world::scoreTrajectory(scene, trajectory, reference);
+  row.score = world::scoreTrajectory(scene, trajectory, reference, {}, {},
+                                     bench::splReferenceLength(scene));
   if (args.has("json")) {
     std::cout << rowJson(row).dump() << '\n';
   } else {
