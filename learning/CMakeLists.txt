@@ -28,7 +28,7 @@ endif()
 hybridnav_add_module(learning
   SOURCES ${HYBRIDNAV_LEARNING_SOURCES}
   PUBLIC_DEPS Eigen3::Eigen hybridnav::world hybridnav::planning
-  PRIVATE_DEPS ${HYBRIDNAV_LEARNING_GEMM} yaml-cpp)
+  PRIVATE_DEPS ${HYBRIDNAV_LEARNING_GEMM} yaml-cpp nlohmann_json::nlohmann_json)
 if(TARGET hybridnav_dnnl AND HYBRIDNAV_WITH_ONEDNN)
   target_compile_definitions(hybridnav_learning PRIVATE HYBRIDNAV_HAVE_ONEDNN)
 endif()

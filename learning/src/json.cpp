@@ -1,11 +1,15 @@
-// Strict JSON reader and compact writer.
+// Strict JSON reader (nlohmann-json underneath) and compact writer.
 #include "hybridnav/learning/json.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 #include <stdexcept>
+#include <vector>
 
 #include "hybridnav/world/error.hpp"
 
@@ -14,234 +18,79 @@ namespace {
 
 constexpr int kMaxDepth = 64;
 
-class Parser {
+/// Builds a JsonValue from nlohmann-json's SAX events, which arrive from a strict RFC 8259
+/// parser that does not recurse. Adds what nlohmann leaves to the caller: duplicate keys are
+/// an error, nesting is bounded, and numbers keep their text (integers in their exact form).
+class Builder {
  public:
-  Parser(std::string_view text, const std::string& context) : s_(text), context_(context) {}
-
-  JsonValue document() {
-    skipSpace();
-    JsonValue v = value(0);
-    skipSpace();
-    if (pos_ != s_.size()) fail("unexpected text after the JSON value");
-    return v;
+  bool null() { return put(JsonValue()); }
+  bool boolean(bool b) { return put(JsonValue::boolean(b)); }
+  bool number_integer(std::int64_t v) { return put(JsonValue::number(std::to_string(v))); }
+  bool number_unsigned(std::uint64_t v) { return put(JsonValue::number(std::to_string(v))); }
+  bool number_float(double, const std::string& text) { return put(JsonValue::number(text)); }
+  bool string(std::string& v) { return put(JsonValue::string(std::move(v))); }
+  bool binary(nlohmann::json::binary_t&) { return fail("binary values are not JSON"); }
+  bool start_object(std::size_t) { return open(true); }
+  bool start_array(std::size_t) { return open(false); }
+  bool key(std::string& k) {
+    Frame& f = stack_.back();
+    if (!f.keys.insert(k).second) return fail("duplicate key " + jsonQuote(k));
+    f.key = std::move(k);
+    return true;
   }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::json::exception& e) {
+    // nlohmann counts the bytes read, the offending one included.
+    std::string what = e.what();
+    if (const auto colon = what.rfind(": "); colon != std::string::npos)
+      what = what.substr(colon + 2);
+    return fail(what + " at byte " + std::to_string(position > 0 ? position - 1 : 0));
+  }
+
+  const std::string& error() const { return error_; }
+  JsonValue take() { return std::move(root_); }
 
  private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw world::InputError(context_ + ": " + what + " at byte " + std::to_string(pos_));
-  }
+  struct Frame {
+    bool object = false;
+    JsonValue::Array items;
+    JsonValue::Object members;
+    std::string key;
+    std::set<std::string> keys;
+  };
 
-  void skipSpace() {
-    while (pos_ < s_.size() &&
-           (s_[pos_] == ' ' || s_[pos_] == '\t' || s_[pos_] == '\n' || s_[pos_] == '\r'))
-      ++pos_;
-  }
-
-  bool consume(char c) {
-    if (pos_ < s_.size() && s_[pos_] == c) {
-      ++pos_;
-      return true;
-    }
+  bool fail(std::string what) {
+    if (error_.empty()) error_ = std::move(what);
     return false;
   }
-
-  void expectWord(std::string_view word) {
-    if (s_.substr(pos_, word.size()) != word) fail("invalid literal");
-    pos_ += word.size();
-  }
-
-  JsonValue value(int depth) {
-    if (depth > kMaxDepth) fail("nesting deeper than " + std::to_string(kMaxDepth) + " levels");
-    if (pos_ >= s_.size()) fail("unexpected end of JSON");
-    const char c = s_[pos_];
-    switch (c) {
-      case '{':
-        return object(depth);
-      case '[':
-        return array(depth);
-      case '"':
-        return JsonValue::string(string());
-      case 't':
-        expectWord("true");
-        return JsonValue::boolean(true);
-      case 'f':
-        expectWord("false");
-        return JsonValue::boolean(false);
-      case 'n':
-        expectWord("null");
-        return JsonValue();
-      default:
-        if (c == '-' || (c >= '0' && c <= '9')) return number();
-        fail("unexpected character " + world::quote(std::string(1, c)));
-    }
-  }
-
-  JsonValue object(int depth) {
-    ++pos_;  // '{'
-    JsonValue::Object members;
-    skipSpace();
-    if (consume('}')) return JsonValue::object(std::move(members));
-    for (;;) {
-      skipSpace();
-      if (pos_ >= s_.size() || s_[pos_] != '"') fail("expected a string key");
-      const std::size_t key_pos = pos_;
-      std::string key = string();
-      for (const auto& m : members)
-        if (m.first == key) {
-          pos_ = key_pos;
-          fail("duplicate key \"" + key + "\"");
-        }
-      skipSpace();
-      if (!consume(':')) fail("expected ':' after a key");
-      skipSpace();
-      JsonValue v = value(depth + 1);
-      members.emplace_back(std::move(key), std::move(v));
-      skipSpace();
-      if (consume('}')) return JsonValue::object(std::move(members));
-      if (!consume(',')) fail("expected ',' or '}' in an object");
-    }
-  }
-
-  JsonValue array(int depth) {
-    ++pos_;  // '['
-    JsonValue::Array items;
-    skipSpace();
-    if (consume(']')) return JsonValue::array(std::move(items));
-    for (;;) {
-      skipSpace();
-      items.push_back(value(depth + 1));
-      skipSpace();
-      if (consume(']')) return JsonValue::array(std::move(items));
-      if (!consume(',')) fail("expected ',' or ']' in an array");
-    }
-  }
-
-  unsigned hex4() {
-    if (pos_ + 4 > s_.size()) fail("truncated \\u escape");
-    unsigned v = 0;
-    for (int k = 0; k < 4; ++k) {
-      const char h = s_[pos_++];
-      v <<= 4;
-      if (h >= '0' && h <= '9') {
-        v |= unsigned(h - '0');
-      } else if (h >= 'a' && h <= 'f') {
-        v |= unsigned(h - 'a' + 10);
-      } else if (h >= 'A' && h <= 'F') {
-        v |= unsigned(h - 'A' + 10);
-      } else {
-        --pos_;
-        fail("invalid hex digit in a \\u escape");
-      }
-    }
-    return v;
-  }
-
-  static void appendUtf8(std::string& out, unsigned cp) {
-    if (cp < 0x80) {
-      out += static_cast<char>(cp);
-    } else if (cp < 0x800) {
-      out += static_cast<char>(0xC0 | (cp >> 6));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    } else if (cp < 0x10000) {
-      out += static_cast<char>(0xE0 | (cp >> 12));
-      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
+  bool put(JsonValue v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+    } else if (stack_.back().object) {
+      stack_.back().members.emplace_back(std::move(stack_.back().key), std::move(v));
     } else {
-      out += static_cast<char>(0xF0 | (cp >> 18));
-      out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
-      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
+      stack_.back().items.push_back(std::move(v));
     }
+    return true;
+  }
+  bool open(bool object) {
+    if (stack_.size() >= kMaxDepth)
+      return fail("nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+    stack_.push_back({});
+    stack_.back().object = object;
+    return true;
+  }
+  bool close() {
+    Frame f = std::move(stack_.back());
+    stack_.pop_back();
+    return put(f.object ? JsonValue::object(std::move(f.members))
+                        : JsonValue::array(std::move(f.items)));
   }
 
-  std::string string() {
-    ++pos_;  // opening quote
-    std::string out;
-    for (;;) {
-      if (pos_ >= s_.size()) fail("unterminated string");
-      const char c = s_[pos_];
-      if (c == '"') {
-        ++pos_;
-        return out;
-      }
-      if (static_cast<unsigned char>(c) < 0x20) fail("control character inside a string");
-      if (c != '\\') {
-        out += c;
-        ++pos_;
-        continue;
-      }
-      ++pos_;
-      if (pos_ >= s_.size()) fail("unterminated escape");
-      const char e = s_[pos_++];
-      switch (e) {
-        case '"':
-        case '\\':
-        case '/':
-          out += e;
-          break;
-        case 'b':
-          out += '\b';
-          break;
-        case 'f':
-          out += '\f';
-          break;
-        case 'n':
-          out += '\n';
-          break;
-        case 'r':
-          out += '\r';
-          break;
-        case 't':
-          out += '\t';
-          break;
-        case 'u': {
-          unsigned cp = hex4();
-          if (cp >= 0xDC00 && cp <= 0xDFFF) fail("unpaired low surrogate in a \\u escape");
-          if (cp >= 0xD800 && cp <= 0xDBFF) {
-            if (s_.substr(pos_, 2) != "\\u") fail("unpaired high surrogate in a \\u escape");
-            pos_ += 2;
-            const unsigned low = hex4();
-            if (low < 0xDC00 || low > 0xDFFF) fail("invalid low surrogate in a \\u escape");
-            cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
-          }
-          appendUtf8(out, cp);
-          break;
-        }
-        default:
-          --pos_;
-          fail(std::string("invalid escape '\\") + e + "'");
-      }
-    }
-  }
-
-  bool digitAt(std::size_t i) const { return i < s_.size() && s_[i] >= '0' && s_[i] <= '9'; }
-
-  JsonValue number() {
-    const std::size_t start = pos_;
-    consume('-');
-    if (!digitAt(pos_)) fail("expected a digit");
-    if (s_[pos_] == '0') {
-      ++pos_;
-      if (digitAt(pos_)) fail("leading zero in a number");
-    } else {
-      while (digitAt(pos_)) ++pos_;
-    }
-    if (consume('.')) {
-      if (!digitAt(pos_)) fail("expected a digit after '.'");
-      while (digitAt(pos_)) ++pos_;
-    }
-    if (pos_ < s_.size() && (s_[pos_] == 'e' || s_[pos_] == 'E')) {
-      ++pos_;
-      if (!consume('+')) consume('-');
-      if (!digitAt(pos_)) fail("expected a digit in the exponent");
-      while (digitAt(pos_)) ++pos_;
-    }
-    return JsonValue::number(std::string(s_.substr(start, pos_ - start)));
-  }
-
-  std::string_view s_;
-  const std::string& context_;
-  std::size_t pos_ = 0;
+  std::vector<Frame> stack_;
+  JsonValue root_;
+  std::string error_;
 };
 
 [[noreturn]] void wrongType(const char* wanted) {
@@ -341,7 +190,14 @@ JsonValue JsonValue::object(Object members) {
 }
 
 JsonValue JsonValue::parse(std::string_view text, const std::string& context) {
-  return Parser(text, context).document();
+  Builder builder;
+  const bool ok = nlohmann::json::sax_parse(text.begin(), text.end(), &builder,
+                                            nlohmann::json::input_format_t::json, true);
+  if (!ok) {
+    const std::string& e = builder.error();
+    throw world::InputError(context + ": " + (e.empty() ? std::string("malformed JSON") : e));
+  }
+  return builder.take();
 }
 
 bool JsonValue::asBool() const {

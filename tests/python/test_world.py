@@ -203,7 +203,7 @@ class NavigatorTest(unittest.TestCase):
         self.assertEqual(run.twists.shape, (run.trajectory.shape[0], 2))
         self.assertEqual(run.first_plan_status, "exact")
         code, out, err = cli("navigate", "--scene", OFFICE, "--policy", POLICY, "--seed", "1",
-                             "--json")
+                             "--planner", "thetastar", "--json")
         self.assertEqual(code, 0, err)
         ref = json.loads(out)
         row = ref["runs"][0] if "runs" in ref else ref
