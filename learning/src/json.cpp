@@ -42,9 +42,10 @@ class Builder {
   bool end_array() { return close(); }
   bool parse_error(std::size_t position, const std::string&, const nlohmann::json::exception& e) {
     // nlohmann counts the bytes read, the offending one included.
-    std::string what = e.what();
-    if (const auto colon = what.rfind(": "); colon != std::string::npos)
-      what = what.substr(colon + 2);
+    std::string what = e.what();  // "[json.exception...] parse error at line 1, column 9: ..."
+    if (const auto col = what.find("column "); col != std::string::npos)
+      if (const auto colon = what.find(": ", col); colon != std::string::npos)
+        what = what.substr(colon + 2);
     return fail(what + " at byte " + std::to_string(position > 0 ? position - 1 : 0));
   }
 
