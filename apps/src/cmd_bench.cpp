@@ -18,36 +18,10 @@
 namespace hybridnav::cli {
 namespace {
 
-std::vector<int> parseWidths(const std::string& spec) {
-  std::vector<int> out;
-  std::stringstream s(spec);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || item.empty() || v < 1 || v > learning::kMaxLayerWidth)
-      throw UsageError("--hidden: " + world::quote(item) + " is not a layer width in [1, " +
-                       std::to_string(learning::kMaxLayerWidth) + "]");
-    out.push_back(v);
-  }
-  if (out.empty()) throw UsageError("--hidden needs at least one width, e.g. 400,300");
-  return out;
-}
-
-/// The kernels built in and loadable here, comma separated.
-std::string kernelList() {
-  std::string list;
-  for (const std::string& k : learning::gemmKernels()) list += (list.empty() ? "" : ", ") + k;
-  return list;
-}
-
-/// Comma-separated minibatch sizes in [1, kMaxBatchSize].
-std::vector<int> parseBatches(const std::string& spec) {
+/// Comma-separated integers in [1, hi], at most `most` of them, for option `option` whose
+/// values are `what`s; UsageError naming the option and the bad item otherwise.
+std::vector<int> parsePositiveList(const std::string& spec, const std::string& option,
+                                   const std::string& what, long hi, std::size_t most) {
   std::vector<int> out;
   std::stringstream s(spec);
   std::string item;
@@ -59,13 +33,30 @@ std::vector<int> parseBatches(const std::string& spec) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != item.size() || item.empty() || v < 1 || v > learning::kMaxBatchSize)
-      throw UsageError("--batch: " + world::quote(item) + " is not a batch size in [1, " +
-                       std::to_string(learning::kMaxBatchSize) + "]");
+    if (used != item.size() || item.empty() || v < 1 || v > hi)
+      throw UsageError("--" + option + ": " + world::quote(item) + " is not a " + what +
+                       " in [1, " + std::to_string(hi) + "]");
     out.push_back(static_cast<int>(v));
   }
-  if (out.empty() || out.size() > 8) throw UsageError("--batch: give 1 to 8 batch sizes");
+  if (out.empty() || out.size() > most)
+    throw UsageError("--" + option + ": give 1 to " + std::to_string(most) + " " + what + "s");
   return out;
+}
+
+std::vector<int> parseWidths(const std::string& spec) {
+  return parsePositiveList(spec, "hidden", "layer width", learning::kMaxLayerWidth, 64);
+}
+
+/// Comma-separated minibatch sizes in [1, kMaxBatchSize].
+std::vector<int> parseBatches(const std::string& spec) {
+  return parsePositiveList(spec, "batch", "batch size", learning::kMaxBatchSize, 8);
+}
+
+/// The kernels built in and loadable here, comma separated.
+std::string kernelList() {
+  std::string list;
+  for (const std::string& k : learning::gemmKernels()) list += (list.empty() ? "" : ", ") + k;
+  return list;
 }
 
 /// The kernels to time: "all" (every one built and loadable) or a comma list of names.
