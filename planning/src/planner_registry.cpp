@@ -1,42 +1,146 @@
 #include "hybridnav/planning/planner_registry.hpp"
 
 #include <algorithm>
+#include <mutex>
+#include <utility>
 
 #include "hybridnav/planning/grid_planner.hpp"
 #include "hybridnav/planning/ompl_planner.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
+namespace {
+
+struct Entry {
+  std::string name;
+  PlannerFactory factory;
+  PlannerTraits traits;
+};
+
+/// The built-in planners, then the registered ones; guarded by `mutex`.
+struct Registry {
+  std::mutex mutex;
+  std::vector<Entry> entries;
+  Registry() {
+    for (const auto algorithm : {GridAlgorithm::AStar, GridAlgorithm::ThetaStar}) {
+      const bool astar = algorithm == GridAlgorithm::AStar;
+      entries.push_back({astar ? "astar" : "thetastar",
+                         [algorithm](std::shared_ptr<const world::OccupancyGrid> grid,
+                                     const PlannerOptions& options) {
+                           GridPlannerConfig c;
+                           c.algorithm = algorithm;
+                           c.unknown_is_free = options.unknown_is_free;
+                           return std::make_unique<GridPlanner>(std::move(grid), c);
+                         },
+                         {true, astar ? "grid A*, 8-connected" : "grid Theta*, any-angle"}});
+    }
+    // OMPL draws every RNG seed from one process-wide generator.
+    for (const auto& name : OmplPlanner::plannerNames())
+      entries.push_back(
+          {name,
+           [name](std::shared_ptr<const world::OccupancyGrid> grid, const PlannerOptions& options) {
+             OmplPlannerConfig c;
+             c.planner = name;
+             c.unknown_is_free = options.unknown_is_free;
+             c.seed = options.seed;
+             return std::make_unique<OmplPlanner>(*grid, c);
+           },
+           {false, "OMPL " + name}});
+  }
+};
+
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+/// Runs the wrapped planner's queries one at a time across the process.
+class SerializedPlanner final : public GlobalPlanner {
+ public:
+  explicit SerializedPlanner(std::unique_ptr<GlobalPlanner> inner) : inner_(std::move(inner)) {}
+  PlanResult plan(const world::Pose2D& start, const world::Pose2D& goal,
+                  const PlanRequest& request) override {
+    const std::lock_guard lock(mutex());
+    return inner_->plan(start, goal, request);
+  }
+  std::string name() const override { return inner_->name(); }
+  bool updateMap(const world::OccupancyGrid& belief) override { return inner_->updateMap(belief); }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::unique_ptr<GlobalPlanner> inner_;
+};
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+Entry find(const std::string& name) {
+  Registry& r = registry();
+  std::vector<std::string> names;
+  {
+    const std::lock_guard lock(r.mutex);
+    for (const Entry& e : r.entries)
+      if (e.name == name) return e;
+    for (const Entry& e : r.entries) names.push_back(e.name);
+  }
+  throw world::InputError("unknown planner " + world::quote(name) +
+                          " (valid planners: " + joined(names) + ")");
+}
+
+}  // namespace
+
+void registerPlanner(const std::string& name, PlannerFactory factory, PlannerTraits traits) {
+  if (name.empty() || name.find_first_of(", \t\n") != std::string::npos)
+    throw world::InputError(
+        "registerPlanner: the name must be non-empty without commas or "
+        "spaces, got " +
+        world::quote(name));
+  if (!factory) throw world::InputError("registerPlanner: no factory for " + world::quote(name));
+  Registry& r = registry();
+  const std::lock_guard lock(r.mutex);
+  for (Entry& e : r.entries)
+    if (e.name == name) {
+      e.factory = std::move(factory);
+      e.traits = std::move(traits);
+      return;
+    }
+  r.entries.push_back({name, std::move(factory), std::move(traits)});
+}
 
 std::vector<std::string> plannerNames() {
-  std::vector<std::string> names = {"astar", "thetastar"};
-  for (const auto& n : OmplPlanner::plannerNames()) names.push_back(n);
+  Registry& r = registry();
+  const std::lock_guard lock(r.mutex);
+  std::vector<std::string> names;
+  for (const Entry& e : r.entries) names.push_back(e.name);
   return names;
+}
+
+bool hasPlanner(const std::string& name) {
+  const auto names = plannerNames();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+PlannerTraits plannerTraits(const std::string& name) {
+  return find(name).traits;
 }
 
 std::unique_ptr<GlobalPlanner> makePlanner(const std::string& name,
                                            std::shared_ptr<const world::OccupancyGrid> grid,
                                            const PlannerOptions& options) {
   options.validate();
-  GridPlannerConfig grid_config;
-  grid_config.unknown_is_free = options.unknown_is_free;
-  if (name == "astar" || name == "thetastar") {
-    grid_config.algorithm = name == "astar" ? GridAlgorithm::AStar : GridAlgorithm::ThetaStar;
-    return std::make_unique<GridPlanner>(std::move(grid), grid_config);
-  }
-  const auto& ompl = OmplPlanner::plannerNames();
-  if (std::find(ompl.begin(), ompl.end(), name) != ompl.end()) {
-    if (!grid) throw world::InputError("planner " + world::quote(name) + ": no grid given");
-    OmplPlannerConfig config;
-    config.planner = name;
-    config.unknown_is_free = options.unknown_is_free;
-    config.seed = options.seed;
-    return std::make_unique<OmplPlanner>(*grid, config);
-  }
-  std::string valid;
-  for (const auto& n : plannerNames()) valid += (valid.empty() ? "" : ", ") + n;
-  throw world::InputError("unknown planner " + world::quote(name) + " (valid planners: " + valid +
-                          ")");
+  const Entry entry = find(name);
+  if (!grid) throw world::InputError("planner " + world::quote(name) + ": no grid given");
+  std::unique_ptr<GlobalPlanner> planner = entry.factory(std::move(grid), options);
+  if (!planner)
+    throw world::InputError("planner " + world::quote(name) + ": its factory returned nothing");
+  if (!entry.traits.concurrent) return std::make_unique<SerializedPlanner>(std::move(planner));
+  return planner;
 }
 
 }  // namespace hybridnav::planning

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,13 +18,42 @@ struct PlannerOptions {
   void validate() const {}
 };
 
-/// \brief A planner by name: "astar", "thetastar", or an OMPL planner name.
-/// Throws InputError listing the valid names on an unknown one.
+/// \brief Builds a planner over `grid` (never null when called by the registry) with the shared
+/// options; throws InputError when the grid or the options do not suit it.
+using PlannerFactory = std::function<std::unique_ptr<GlobalPlanner>(
+    std::shared_ptr<const world::OccupancyGrid> grid, const PlannerOptions& options)>;
+
+/// \brief What callers that run many queries need to know about a registered planner.
+struct PlannerTraits {
+  /// \brief Queries of separate instances may run on several threads at once, each giving
+  /// what it gives alone. False for planners that draw from process-wide state (OMPL's seed
+  /// generator is one per process): makePlanner then returns the planner behind a process-wide
+  /// lock, so that its queries run one at a time and stay reproducible.
+  bool concurrent = true;
+  std::string summary;  ///< one line for listings ("grid A*", "OMPL RRTConnect", ...)
+};
+
+/// \brief Adds a planner under `name`, or replaces the one of that name, so that makePlanner,
+/// plannerNames() and through them `hybridnav plan`, `plan-bench`, `navigate` and the studies
+/// reach it exactly like a built-in one. Thread-safe; register before starting runs that
+/// use it. Throws InputError on an empty name, a name with a comma or space (the command line
+/// lists planners comma separated), or an empty factory.
+void registerPlanner(const std::string& name, PlannerFactory factory, PlannerTraits traits = {});
+
+/// \brief A planner by name: "astar", "thetastar", an OMPL planner name, or a registered one.
+/// Throws InputError listing the valid names on an unknown one, or when `grid` is null.
 std::unique_ptr<GlobalPlanner> makePlanner(const std::string& name,
                                            std::shared_ptr<const world::OccupancyGrid> grid,
                                            const PlannerOptions& options = {});
 
-/// \brief Every name makePlanner accepts, grid planners first.
+/// \brief Every name makePlanner accepts: grid planners first, then OMPL's, then the registered
+/// ones in registration order.
 std::vector<std::string> plannerNames();
+
+/// \brief Whether `name` is a planner makePlanner accepts.
+bool hasPlanner(const std::string& name);
+
+/// \brief The traits of a planner; InputError (listing the valid names) on an unknown one.
+PlannerTraits plannerTraits(const std::string& name);
 
 }  // namespace hybridnav::planning
