@@ -14,7 +14,7 @@ packages=(
   libnlopt-dev libnlopt-cxx-dev
   libyaml-cpp-dev
   libcairo2-dev
-  libsqlite3-dev
+  libsqlite3-dev sqlite3
   libopenblas-dev libdnnl-dev
   libopenmpi-dev openmpi-bin
   nlohmann-json3-dev

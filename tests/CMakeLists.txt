@@ -47,6 +47,16 @@ if(TARGET hybridnav)
               ${MPIEXEC_EXECUTABLE})
     set_tests_properties(cli.mpi_rollouts PROPERTIES LABELS cli TIMEOUT 300 RUN_SERIAL TRUE)
   endif()
+  # plan-bench --jobs 2 (and mpirun -n 2 when OpenMPI is built in) and navigate --jobs 2 give
+  # the serial rows.
+  set(HYBRIDNAV_TEST_MPIEXEC "")
+  if(HYBRIDNAV_WITH_MPI AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+    set(HYBRIDNAV_TEST_MPIEXEC ${MPIEXEC_EXECUTABLE})
+  endif()
+  add_test(NAME cli.plan_bench_jobs
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_bench_jobs_test.sh $<TARGET_FILE:hybridnav>
+            ${PROJECT_SOURCE_DIR} ${HYBRIDNAV_TEST_MPIEXEC})
+  set_tests_properties(cli.plan_bench_jobs PROPERTIES LABELS cli TIMEOUT 300 RUN_SERIAL TRUE)
   # kill -9 at random moments: resumed training, plan-bench --db, explore --out.
   hybridnav_add_test_suite(cli LIBS hybridnav::learning hybridnav::mapping SQLite::SQLite3)
   target_compile_definitions(test_cli PRIVATE HYBRIDNAV_CLI_BINARY="$<TARGET_FILE:hybridnav>")

@@ -15,6 +15,9 @@
 #include "hybridnav/bench/canvas.hpp"
 #include "hybridnav/bench/ompl_results.hpp"
 #include "hybridnav/bench/plan_benchmark.hpp"
+#include "hybridnav/bench/plan_mpi.hpp"
+#include "hybridnav/bench/plan_plots.hpp"
+#include "hybridnav/learning/mpi_rollouts.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/world/barn.hpp"
 #include "hybridnav/world/collision.hpp"
@@ -64,6 +67,12 @@ world::Pose2D parsePose(const std::string& text, const std::string& option) {
   }
   if (v.size() != 2 && v.size() != 3) throw bad();
   return {v[0], v[1], v.size() == 3 ? world::wrapAngle(v[2]) : 0.0};
+}
+
+std::string joinedPlannerNames() {
+  std::string s;
+  for (const auto& n : planning::plannerNames()) s += (s.empty() ? "" : ", ") + n;
+  return s;
 }
 
 Json numberOrNull(double v) {
@@ -128,6 +137,22 @@ Json summaryJson(const bench::PlannerSummary& s, std::size_t invalid) {
       .set("invalid_paths", invalid);
 }
 
+/// One row per (planner, scenario) query, planner-major as in the database.
+Json queryRows(const bench::PlanBenchResult& result) {
+  Json rows = Json::array();
+  for (const auto& r : result.runs)
+    rows.push(Json::object()
+                  .set("scenario", result.scenarios[r.scenario].id)
+                  .set("planner", result.config.planners[r.planner])
+                  .set("status", std::string(planning::toString(r.status)))
+                  .set("time", r.time_s)
+                  .set("length", r.length ? numberOrNull(*r.length) : Json(nullptr))
+                  .set("ratio", r.ratio ? numberOrNull(*r.ratio) : Json(nullptr))
+                  .set("valid", r.valid)
+                  .set("success", r.success));
+  return rows;
+}
+
 constexpr const char* kPlanBenchUsage =
     "usage: hybridnav plan-bench --movingai MAP [--scen SCEN] [--buckets A-B] [--limit N]\n"
     "                            [--sample spread|top] [options]\n"
@@ -143,7 +168,13 @@ constexpr const char* kPlanBenchUsage =
     "linearly interpolated quantiles (numpy's default). --limit keeps N scenarios after the\n"
     "bucket filter: spread = evenly through the file (every bucket keeps its share), top =\n"
     "the last N (highest buckets). --db writes an OMPL benchmark database (Planner Arena),\n"
-    "--log OMPL's benchmark log; both are replaced atomically.\n\n";
+    "--log OMPL's benchmark log; both are replaced atomically. --png draws box plots of the\n"
+    "length ratio and solve time per planner and success bars (BARN: and a per-world strip).\n"
+    "--jobs N runs the queries on N threads; under mpirun -n K the scenarios are shared out\n"
+    "over the K ranks and rank 0 writes everything. Each query's seed comes from --seed and\n"
+    "its scenario alone, so the rows are the same for any --jobs and any K (times aside).\n"
+    "OMPL planners share one process-wide seed generator: their queries run one at a time\n"
+    "within a process (grid and other concurrent planners run in parallel).\n\n";
 
 }  // namespace
 
@@ -161,19 +192,17 @@ int runPlanBench(int argc, char** argv) {
       .option("time-limit", "budget of each query (s)", "1")
       .option("margin", "clearance margin beyond the radius (m)", "0")
       .option("seed", "seed of sampling-based planners", "1")
+      .option("jobs", "threads running queries (per MPI rank)", "1")
       .option("db", "write an OMPL benchmark database (SQLite)")
       .option("log", "write an OMPL benchmark log")
+      .option("png", "draw box plots and success bars (BARN: and a per-world strip) to this PNG")
       .flag("json", "print one JSON object")
       .flag("quiet", "no progress on stderr")
       .flag("help", "show this help");
   args.parse(argc, argv, 1);
-  args.requireOutputFolders({"db", "log"});
+  args.requireOutputFolders({"db", "log", "png"});
   if (args.has("help")) {
-    std::cout << kPlanBenchUsage << args.help() << "\nplanners: " << [] {
-      std::string s;
-      for (const auto& n : planning::plannerNames()) s += (s.empty() ? "" : ", ") + n;
-      return s;
-    }() << '\n';
+    std::cout << kPlanBenchUsage << args.help() << "\nplanners: " << joinedPlannerNames() << '\n';
     return 0;
   }
   if (args.has("movingai") == args.has("barn"))
@@ -190,6 +219,8 @@ int runPlanBench(int argc, char** argv) {
   config.time_limit = args.getPositive("time-limit", planning::kMaxPlanTimeLimit);
   config.clearance_margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
   config.seed = static_cast<std::uint32_t>(args.getSeed("seed"));
+  config.jobs =
+      static_cast<std::size_t>(args.getInt("jobs", 1, static_cast<long>(bench::kMaxPlanBenchJobs)));
   config.validate();
 
   bench::ScenarioSet set;
@@ -212,12 +243,24 @@ int runPlanBench(int argc, char** argv) {
                                    args.getPositive("radius", planning::kMaxPlanRadius));
   }
 
-  removeStaleTemporaries(args, {"db", "log"});
+  // Under mpirun every rank loads the same set; rank 0 alone writes and prints.
+  const int launched = bench::mpiLaunchSize();
+  std::optional<learning::MpiSession> session;
+  if (launched > 1) session.emplace(nullptr, nullptr);
+  const int ranks = session ? session->size() : 1;
+  if (!session || session->rank() == 0) removeStaleTemporaries(args, {"db", "log", "png"});
   ProgressLine progress(!args.has("quiet"));
-  const bench::PlanBenchResult result =
-      bench::runPlanBenchmark(set, config, [&](std::size_t d, std::size_t t) { progress(d, t); });
+  const auto report = [&](std::size_t d, std::size_t t) { progress(d, t); };
+  std::optional<bench::PlanBenchResult> gathered;
+  if (session)
+    gathered = bench::runPlanBenchmarkMpi(set, config, report);
+  else
+    gathered = bench::runPlanBenchmark(set, config, report);
+  if (!gathered) return 0;  // a rank other than 0: its runs went to rank 0
+  const bench::PlanBenchResult& result = *gathered;
   if (args.has("db")) bench::writeOmplDatabase(result, args.get("db"));
   if (args.has("log")) bench::writeOmplLog(result, args.get("log"));
+  if (args.has("png")) bench::writePlanBenchPicture(result, args.get("png"), !movingai);
 
   std::vector<std::size_t> invalid(config.planners.size(), 0);
   for (const auto& r : result.runs)
@@ -233,16 +276,22 @@ int runPlanBench(int argc, char** argv) {
                    .set("robot_radius", result.robot_radius)
                    .set("time_limit", config.time_limit)
                    .set("total_time_s", result.total_time_s)
-                   .set("planners", planners);
+                   .set("jobs", config.jobs)
+                   .set("ranks", ranks)
+                   .set("planners", planners)
+                   .set("queries", queryRows(result));
     if (args.has("db")) out.set("db", args.get("db"));
     if (args.has("log")) out.set("log", args.get("log"));
+    if (args.has("png")) out.set("png", args.get("png"));
     std::cout << out.dump() << '\n';
     return 0;
   }
   std::cout << "experiment " << result.experiment << ": " << result.scenarios.size()
             << " scenarios x " << config.planners.size() << " planners, time limit "
             << fmt("%g", config.time_limit) << " s, robot radius " << fmt("%g", result.robot_radius)
-            << (movingai ? " (cells)" : " m") << ", " << fmt("%.1f", result.total_time_s) << " s\n";
+            << (movingai ? " (cells)" : " m") << ", " << fmt("%.1f", result.total_time_s) << " s"
+            << (config.jobs > 1 ? fmt(", %zu threads", config.jobs) : std::string())
+            << (ranks > 1 ? fmt(" x %d MPI ranks", ranks) : std::string()) << '\n';
   Table t({"planner", "runs", "success", "median time", "p95 time", "median ratio", "worst ratio",
            "< 1.00x", "<= 1.00x"});
   for (const auto& s : result.summaries)
@@ -263,6 +312,7 @@ int runPlanBench(int argc, char** argv) {
   }
   if (args.has("db")) std::cout << "wrote " << args.get("db") << " (OMPL benchmark database)\n";
   if (args.has("log")) std::cout << "wrote " << args.get("log") << " (OMPL benchmark log)\n";
+  if (args.has("png")) std::cout << "wrote " << args.get("png") << " (box plots, success)\n";
   return 0;
 }
 
@@ -292,7 +342,7 @@ int runPlan(int argc, char** argv) {
                  "[--time-limit S] [--png OUT] [--json]\n\n"
                  "One planning query: status, length, time and waypoints, the path checked\n"
                  "against the scene (grid and shapes) for the radius, and a picture.\n\n"
-              << args.help();
+              << args.help() << "\nplanners: " << joinedPlannerNames() << '\n';
     return 0;
   }
   if (int(args.has("scene")) + int(args.has("map")) + int(args.has("barn")) != 1)

@@ -3,13 +3,17 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <exception>
 #include <fstream>
 #include <limits>
+#include <mutex>
 #include <set>
 #include <string>
+#include <thread>
 
 #include "hybridnav/planning/limits.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
@@ -46,8 +50,9 @@ std::string cpuModel() {
   return count > 0 ? model + " (" + std::to_string(count) + " logical CPUs)" : model;
 }
 
-std::string localDate() {
-  const std::time_t now = std::time(nullptr);
+/// Local time `seconds_ago` seconds before now.
+std::string localDate(double seconds_ago) {
+  const std::time_t now = std::time(nullptr) - static_cast<std::time_t>(seconds_ago);
   std::tm tm{};
   localtime_r(&now, &tm);
   char buf[32];
@@ -79,10 +84,9 @@ const std::vector<planning::PlanStatus>& allPlanStatuses() {
 
 void PlanBenchConfig::validate() const {
   if (planners.empty()) throw InputError("planners: give at least one planner");
-  const auto names = planning::plannerNames();
   std::set<std::string> seen;
   for (const auto& p : planners) {
-    if (std::find(names.begin(), names.end(), p) == names.end())
+    if (!planning::hasPlanner(p))
       throw InputError("planners: unknown planner " + world::quote(p) +
                        " (valid planners: " + validNames() + ")");
     if (!seen.insert(p).second)
@@ -95,6 +99,9 @@ void PlanBenchConfig::validate() const {
     throw InputError("clearance_margin: must be in [0, " +
                      std::to_string(planning::kMaxClearanceMargin) + "] m, got " +
                      std::to_string(clearance_margin));
+  if (jobs < 1 || jobs > kMaxPlanBenchJobs)
+    throw InputError("jobs: must be in [1, " + std::to_string(kMaxPlanBenchJobs) + "], got " +
+                     std::to_string(jobs));
   if (!(endpoint_tolerance >= 0.0) || !std::isfinite(endpoint_tolerance))
     throw InputError("endpoint_tolerance: must be >= 0 and finite, got " +
                      std::to_string(endpoint_tolerance));
@@ -149,9 +156,19 @@ std::vector<PlannerSummary> summarizeRuns(const std::vector<std::string>& planne
   return out;
 }
 
-PlanBenchResult runPlanBenchmark(const ScenarioSet& set, const PlanBenchConfig& config,
-                                 const PlanProgress& progress) {
-  config.validate();
+std::uint32_t planQuerySeed(std::uint32_t seed, std::size_t scenario) {
+  // splitmix64 of (seed, scenario), folded to a non-zero 31-bit value.
+  std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) ^ scenario;
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<std::uint32_t>(z % 2147483646ull) + 1u;
+}
+
+namespace {
+
+void validateSet(const ScenarioSet& set) {
   if (set.scenarios.empty()) throw InputError("plan benchmark '" + set.name + "': no scenarios");
   for (const auto& m : set.maps)
     if (!m.grid || !m.collision_free)
@@ -161,8 +178,89 @@ PlanBenchResult runPlanBenchmark(const ScenarioSet& set, const PlanBenchConfig& 
     if (s.map >= set.maps.size())
       throw InputError("plan benchmark '" + set.name + "': scenario " + std::to_string(s.id) +
                        " refers to a missing map");
+}
 
-  const auto t0 = Clock::now();
+/// One query: a fresh planner seeded for the scenario, its path checked against the truth.
+PlanRun runQuery(const ScenarioSet& set, const PlanBenchConfig& config, std::size_t p,
+                 std::size_t s) {
+  const PlanScenario& sc = set.scenarios[s];
+  const BenchMap& map = set.maps[sc.map];
+  planning::PlannerOptions options;
+  options.seed = planQuerySeed(config.seed, s);
+  planning::PlanRequest request;
+  request.time_limit = config.time_limit;
+  request.robot_radius = set.robot_radius;
+  request.clearance_margin = config.clearance_margin;
+  const auto planner = planning::makePlanner(config.planners[p], map.grid, options);
+  const planning::PlanResult r = planner->plan(sc.start, sc.goal, request);
+  PlanRun run;
+  run.planner = p;
+  run.scenario = s;
+  run.status = r.status;
+  run.time_s = r.solve_time_s;
+  run.waypoints = r.path.size();
+  if (!r.path.empty()) {
+    run.length = planning::pathLength(r.path);
+    run.valid = world::distance(r.path.front().position(), sc.start.position()) <=
+                    config.endpoint_tolerance &&
+                world::distance(r.path.back().position(), sc.goal.position()) <=
+                    config.endpoint_tolerance &&
+                map.collision_free(r.path);
+  }
+  run.success = r.solved() && run.valid;
+  if (run.success)
+    run.ratio = sc.reference_length > 0.0    ? *run.length / sc.reference_length
+                : *run.length <= kZeroLength ? 1.0
+                                             : std::numeric_limits<double>::infinity();
+  return run;
+}
+
+}  // namespace
+
+std::vector<PlanRun> runPlanQueries(const ScenarioSet& set, const PlanBenchConfig& config,
+                                    const std::vector<std::size_t>& scenarios,
+                                    const PlanProgress& progress) {
+  config.validate();
+  validateSet(set);
+  for (const std::size_t s : scenarios)
+    if (s >= set.scenarios.size())
+      throw InputError("plan benchmark '" + set.name + "': no scenario " + std::to_string(s));
+  const std::size_t planners = config.planners.size(), total = scenarios.size() * planners;
+  std::vector<PlanRun> runs(total);
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;  // guards done, error and the progress callback
+  std::size_t done = 0;
+  std::exception_ptr error;
+  const auto work = [&] {
+    for (std::size_t k = next++; k < total; k = next++) {
+      try {
+        runs[k] = runQuery(set, config, k % planners, scenarios[k / planners]);
+      } catch (...) {
+        const std::lock_guard lock(mutex);
+        if (!error) error = std::current_exception();
+        next = total;
+        return;
+      }
+      const std::lock_guard lock(mutex);
+      ++done;
+      if (progress && !error) progress(done, total);
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>(config.jobs, std::max<std::size_t>(total, 1));
+  if (threads <= 1) {
+    work();
+  } else {
+    std::vector<std::jthread> pool;
+    for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(work);
+  }
+  if (error) std::rethrow_exception(error);
+  return runs;
+}
+
+PlanBenchResult assemblePlanBenchmark(const ScenarioSet& set, const PlanBenchConfig& config,
+                                      std::vector<PlanRun> runs, double total_time_s) {
+  config.validate();
+  validateSet(set);
   PlanBenchResult result;
   result.experiment = set.name;
   result.config = config;
@@ -171,7 +269,7 @@ PlanBenchResult runPlanBenchmark(const ScenarioSet& set, const PlanBenchConfig& 
   for (const auto& m : set.maps) result.map_names.push_back(m.name);
   result.host = hostName();
   result.cpu = cpuModel();
-  result.date = localDate();
+  result.date = localDate(total_time_s);
   std::string planners;
   for (const auto& p : config.planners) planners += (planners.empty() ? "" : ", ") + p;
   result.setup = set.description + "planners: " + planners + "; time limit " +
@@ -181,51 +279,35 @@ PlanBenchResult runPlanBenchmark(const ScenarioSet& set, const PlanBenchConfig& 
                  " m; success = an exact or approximate status and a collision-free path from "
                  "start to goal (within " +
                  formatNumber(config.endpoint_tolerance) + " m)\n";
-
   const std::size_t n = set.scenarios.size(), total = n * config.planners.size();
   result.runs.resize(total);
-  planning::PlannerOptions options;
-  options.seed = config.seed;
-  planning::PlanRequest request;
-  request.time_limit = config.time_limit;
-  request.robot_radius = set.robot_radius;
-  request.clearance_margin = config.clearance_margin;
-  std::size_t done = 0;
-  for (std::size_t m = 0; m < set.maps.size(); ++m) {
-    const BenchMap& map = set.maps[m];
-    for (std::size_t p = 0; p < config.planners.size(); ++p) {
-      std::unique_ptr<planning::GlobalPlanner> planner;
-      for (std::size_t s = 0; s < n; ++s) {
-        const PlanScenario& sc = set.scenarios[s];
-        if (sc.map != m) continue;
-        if (!planner) planner = planning::makePlanner(config.planners[p], map.grid, options);
-        const planning::PlanResult r = planner->plan(sc.start, sc.goal, request);
-        PlanRun& run = result.runs[p * n + s];
-        run.planner = p;
-        run.scenario = s;
-        run.status = r.status;
-        run.time_s = r.solve_time_s;
-        run.waypoints = r.path.size();
-        if (!r.path.empty()) {
-          run.length = planning::pathLength(r.path);
-          run.valid = world::distance(r.path.front().position(), sc.start.position()) <=
-                          config.endpoint_tolerance &&
-                      world::distance(r.path.back().position(), sc.goal.position()) <=
-                          config.endpoint_tolerance &&
-                      map.collision_free(r.path);
-        }
-        run.success = r.solved() && run.valid;
-        if (run.success)
-          run.ratio = sc.reference_length > 0.0    ? *run.length / sc.reference_length
-                      : *run.length <= kZeroLength ? 1.0
-                                                   : std::numeric_limits<double>::infinity();
-        if (progress) progress(++done, total);
-      }
-    }
+  std::vector<bool> seen(total, false);
+  for (PlanRun& r : runs) {
+    if (r.planner >= config.planners.size() || r.scenario >= n)
+      throw InputError("plan benchmark: a run of planner " + std::to_string(r.planner) +
+                       " on scenario " + std::to_string(r.scenario) + " is out of range");
+    const std::size_t k = r.planner * n + r.scenario;
+    if (seen[k])
+      throw InputError("plan benchmark: planner " + config.planners[r.planner] +
+                       " ran twice on scenario " + std::to_string(r.scenario));
+    seen[k] = true;
+    result.runs[k] = std::move(r);
   }
+  if (std::find(seen.begin(), seen.end(), false) != seen.end())
+    throw InputError("plan benchmark: some (planner, scenario) queries have no run");
   result.summaries = summarizeRuns(config.planners, result.runs);
-  result.total_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  result.total_time_s = total_time_s;
   return result;
+}
+
+PlanBenchResult runPlanBenchmark(const ScenarioSet& set, const PlanBenchConfig& config,
+                                 const PlanProgress& progress) {
+  const auto t0 = Clock::now();
+  std::vector<std::size_t> all(set.scenarios.size());
+  for (std::size_t s = 0; s < all.size(); ++s) all[s] = s;
+  std::vector<PlanRun> runs = runPlanQueries(set, config, all, progress);
+  return assemblePlanBenchmark(set, config, std::move(runs),
+                               std::chrono::duration<double>(Clock::now() - t0).count());
 }
 
 }  // namespace hybridnav::bench

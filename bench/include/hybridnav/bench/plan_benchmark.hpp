@@ -111,15 +111,20 @@ using world::parseBarnWorlds;
 ScenarioSet loadBarnScenarios(const std::filesystem::path& barn_dir, const std::vector<int>& worlds,
                               double robot_radius = 0.25);
 
+/// \brief Most threads a benchmark runs queries on.
+inline constexpr std::size_t kMaxPlanBenchJobs = 256;
+
 /// \brief Settings of a planning benchmark run.
 struct PlanBenchConfig {
   std::vector<std::string> planners{"astar", "thetastar"};  ///< names for planning::makePlanner
   double time_limit = 1.0;                                  ///< budget of each query (s)
   double clearance_margin = 0.0;     ///< extra clearance asked beyond the radius (m)
   double endpoint_tolerance = 1e-3;  ///< a path must start and end this close to start and goal (m)
-  std::uint32_t seed = 1;            ///< seed of sampling-based planners
+  std::uint32_t seed = 1;            ///< base seed; query s gets planQuerySeed(seed, s)
+  std::size_t jobs = 1;              ///< threads running queries; the runs do not depend on it
   /// \brief Throws InputError naming the field: no planners, an unknown or repeated name
-  /// (listing the valid ones), a non-positive time limit, a negative margin or tolerance.
+  /// (listing the valid ones), a non-positive time limit, a negative margin or tolerance, jobs
+  /// outside [1, kMaxPlanBenchJobs].
   void validate() const;
 };
 
@@ -178,9 +183,31 @@ struct PlanBenchResult {
 /// \brief Called after each query with (done, total).
 using PlanProgress = std::function<void(std::size_t done, std::size_t total)>;
 
-/// \brief Runs every planner on every scenario (one query each, in scenario order per map),
-/// checks each path against the map's truth and summarises per planner. Planners are built
-/// per map with planning::makePlanner. Throws InputError on a bad config or empty set.
+/// \brief The seed of every planner's query on scenario `scenario` (index into the scenario
+/// list) of a run with base seed `seed`: splitmix64 of the pair, non-zero, below 2^31. A query
+/// depends on nothing else, so the runs are the same for any number of threads or ranks and
+/// any order.
+std::uint32_t planQuerySeed(std::uint32_t seed, std::size_t scenario);
+
+/// \brief Runs every planner once on each of `scenarios` (indices into set.scenarios), on
+/// config.jobs threads. Each query gets a fresh planner (planning::makePlanner with
+/// planQuerySeed), and its path is checked against the map's truth. Returns the runs in
+/// scenario-major order (runs[i * planners + p] for scenarios[i]); `progress` is called under a
+/// lock, from the worker threads. The first exception of a query stops the run and is
+/// rethrown.
+std::vector<PlanRun> runPlanQueries(const ScenarioSet& set, const PlanBenchConfig& config,
+                                    const std::vector<std::size_t>& scenarios,
+                                    const PlanProgress& progress = {});
+
+/// \brief A result from every (planner, scenario) run, in any order (e.g. gathered from MPI
+/// ranks): runs placed planner-major, summaries, metadata. InputError when a run is missing,
+/// repeated or out of range.
+PlanBenchResult assemblePlanBenchmark(const ScenarioSet& set, const PlanBenchConfig& config,
+                                      std::vector<PlanRun> runs, double total_time_s);
+
+/// \brief Runs every planner on every scenario (runPlanQueries over the whole set, on
+/// config.jobs threads) and summarises per planner. Throws InputError on a bad config or an
+/// empty set.
 PlanBenchResult runPlanBenchmark(const ScenarioSet& set, const PlanBenchConfig& config,
                                  const PlanProgress& progress = {});
 
