@@ -147,6 +147,7 @@ int runNavigate(int argc, char** argv) {
       .option("margin", "planned paths keep the robot radius plus this free, m", "0.15")
       .option("runs", "runs per scene (generated scenes: a new layout per run)", "1")
       .option("seed", "seed of the first run", "1")
+      .option("jobs", "threads driving runs at once (the rows do not depend on it)", "1")
       .option("png", "picture of the first run")
       .option("trajectory", "CSV of the first run's trajectory")
       .flag("json", "print one JSON object")
@@ -168,6 +169,8 @@ int runNavigate(int argc, char** argv) {
   if (map_mode != "known" && map_mode != "unknown")
     throw UsageError("--map must be known or unknown, got " + world::quote(map_mode));
   const std::uint64_t seed = args.getSeed("seed");
+  const auto jobs = static_cast<std::size_t>(
+      args.getInt("jobs", 1, static_cast<long>(bench::kMaxNavigationJobs)));
   const double margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
   std::optional<double> spacing, switch_radius;
   if (args.has("spacing")) spacing = args.getPositive("spacing", kMaxWaypointSpacing);
@@ -195,6 +198,7 @@ int runNavigate(int argc, char** argv) {
   }
   method.validate();
   Progress progress("navigate", static_cast<long>(scenes.size()), "runs");
+  long finished = 0;
   const std::vector<bench::RunRow> rows = bench::runNavigation(
       scenes, method,
       [&](std::size_t k, const Scene& scene, const planning::NavigationResult& result,
@@ -206,8 +210,9 @@ int runNavigate(int argc, char** argv) {
         }
         if (k == 0 && args.has("trajectory"))
           world::saveTrajectoryCsv(args.get("trajectory"), result.trajectory, result.twists);
-        if (scenes.size() > 1) progress.update(static_cast<long>(k + 1));
-      });
+        if (scenes.size() > 1) progress.update(++finished);
+      },
+      jobs);
   if (scenes.size() > 1) progress.finish();
   const bench::RunSummary summary = bench::summarize(rows);
   if (args.has("json")) {

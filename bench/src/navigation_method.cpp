@@ -1,8 +1,11 @@
 // The composition layer: methods as values, the controller registry, runs over scenes.
 #include "hybridnav/bench/navigation_method.hpp"
 
+#include <atomic>
+#include <exception>
 #include <map>
 #include <mutex>
+#include <thread>
 
 #include "hybridnav/learning/observation.hpp"
 #include "hybridnav/learning/policy.hpp"
@@ -125,33 +128,71 @@ world::Scene prepareScene(world::Scene scene, const MethodSpec& spec) {
   return scene;
 }
 
-std::vector<RunRow> runNavigation(const std::vector<NavigationScene>& scenes,
-                                  const MethodSpec& spec, const RunObserver& observer) {
-  spec.validate();
-  std::vector<RunRow> rows;
-  for (std::size_t k = 0; k < scenes.size(); ++k) {
-    const world::Scene scene = prepareScene(scenes[k].scene, spec);
-    world::SimulatorConfig sim_config;
-    sim_config.collision_mode = world::CollisionMode::StopAndCount;
-    sim_config.corruption = spec.corruption;
-    world::Simulator sim(scene, sim_config);
-    planning::PlannerOptions options;
-    options.unknown_is_free = spec.map == planning::MapMode::Unknown;
-    options.seed = static_cast<std::uint32_t>(scenes[k].seed);
-    auto planner = planning::makePlanner(spec.planner, scene.grid, options);
-    ControllerChoice choice = makeController(spec, scene);
-    planning::NavigatorConfig nav;
-    nav.map_mode = spec.map;
-    nav.use_global_plan = choice.uses_global_plan;
-    nav.waypoints = choice.waypoints;
-    nav.clearance_margin = spec.margin;
-    nav.fill_dead_beams = spec.fill_dead_beams;
-    nav.track_obstacles = spec.track_obstacles;
-    planning::Navigator navigator(*planner, *choice.controller, nav);
-    const planning::NavigationResult result = navigator.run(sim, scenes[k].seed);
-    rows.push_back(scoreRun(static_cast<int>(k), scene, result, referenceLength(scene)));
-    if (observer) observer(k, scene, result, rows.back());
+namespace {
+
+/// One run: the scene driven with the method and scored.
+RunRow runOne(std::size_t k, const NavigationScene& item, const MethodSpec& spec,
+              const RunObserver& observer, std::mutex& observer_mutex) {
+  const world::Scene scene = prepareScene(item.scene, spec);
+  world::SimulatorConfig sim_config;
+  sim_config.collision_mode = world::CollisionMode::StopAndCount;
+  sim_config.corruption = spec.corruption;
+  world::Simulator sim(scene, sim_config);
+  planning::PlannerOptions options;
+  options.unknown_is_free = spec.map == planning::MapMode::Unknown;
+  options.seed = static_cast<std::uint32_t>(item.seed);
+  auto planner = planning::makePlanner(spec.planner, scene.grid, options);
+  ControllerChoice choice = makeController(spec, scene);
+  planning::NavigatorConfig nav;
+  nav.map_mode = spec.map;
+  nav.use_global_plan = choice.uses_global_plan;
+  nav.waypoints = choice.waypoints;
+  nav.clearance_margin = spec.margin;
+  nav.fill_dead_beams = spec.fill_dead_beams;
+  nav.track_obstacles = spec.track_obstacles;
+  planning::Navigator navigator(*planner, *choice.controller, nav);
+  const planning::NavigationResult result = navigator.run(sim, item.seed);
+  RunRow row = scoreRun(static_cast<int>(k), scene, result, referenceLength(scene));
+  if (observer) {
+    const std::lock_guard lock(observer_mutex);
+    observer(k, scene, result, row);
   }
+  return row;
+}
+
+}  // namespace
+
+std::vector<RunRow> runNavigation(const std::vector<NavigationScene>& scenes,
+                                  const MethodSpec& spec, const RunObserver& observer,
+                                  std::size_t jobs) {
+  spec.validate();
+  if (jobs < 1 || jobs > kMaxNavigationJobs)
+    throw InputError("jobs must be in [1, " + std::to_string(kMaxNavigationJobs) + "], got " +
+                     std::to_string(jobs));
+  std::vector<RunRow> rows(scenes.size());
+  std::mutex observer_mutex, error_mutex;
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  const auto work = [&] {
+    for (std::size_t k = next++; k < scenes.size(); k = next++) {
+      try {
+        rows[k] = runOne(k, scenes[k], spec, observer, observer_mutex);
+      } catch (...) {
+        const std::lock_guard lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = scenes.size();
+        return;
+      }
+    }
+  };
+  const std::size_t threads = std::min(jobs, std::max<std::size_t>(scenes.size(), 1));
+  if (threads <= 1) {
+    work();
+  } else {
+    std::vector<std::jthread> pool;
+    for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(work);
+  }
+  if (error) std::rethrow_exception(error);
   return rows;
 }
 

@@ -80,10 +80,17 @@ using RunObserver =
 /// \brief The scene as the method drives it (the robot profile applied).
 world::Scene prepareScene(world::Scene scene, const MethodSpec& spec);
 
+/// \brief Most threads runNavigation drives scenes on.
+inline constexpr std::size_t kMaxNavigationJobs = 256;
+
 /// \brief Drives every scene with the method (plan on the robot's map, track the waypoints,
 /// score what it drove with FCL) and returns the scored rows in scene order; `observer` sees
-/// each run as it ends.
+/// each run as it ends (one call at a time, from the thread that drove it). With `jobs` > 1
+/// the scenes are driven on that many threads; every run depends only on its scene and seed,
+/// so the rows are the same for any `jobs` (wall times aside). The first error stops the
+/// runs and is rethrown.
 std::vector<RunRow> runNavigation(const std::vector<NavigationScene>& scenes,
-                                  const MethodSpec& spec, const RunObserver& observer = {});
+                                  const MethodSpec& spec, const RunObserver& observer = {},
+                                  std::size_t jobs = 1);
 
 }  // namespace hybridnav::bench
