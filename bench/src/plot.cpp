@@ -102,7 +102,7 @@ void drawPanel(cairo_t* cr, const Panel& p, double x0, double w, double h) {
   text(cr, 0.5 * (left + right), 20.0, p.title, 0.5, 13.0);
   text(cr, 0.5 * (left + right), h - 12.0, p.x_label, 0.5, 11.0);
   cairo_save(cr);
-  cairo_move_to(cr, x0 + 16.0, 0.5 * (top + bottom));
+  cairo_translate(cr, x0 + 16.0, 0.5 * (top + bottom));
   cairo_rotate(cr, -M_PI / 2.0);
   text(cr, 0.0, 0.0, p.y_label, 0.5, 11.0);
   cairo_restore(cr);
