@@ -1,6 +1,8 @@
 // hybridnav: the command line. One subcommand per job; bad input is one line on stderr and
 // exit code 2. Whatever a message holds, it is printed with its control characters escaped,
 // so it stays one line.
+#include "hybridnav/cli/run_cli.hpp"
+
 #include <cstring>
 #include <exception>
 #include <iostream>
@@ -26,7 +28,9 @@ void printUsage(const std::vector<hybridnav::cli::Command>& commands) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace hybridnav::cli {
+
+int runCli(int argc, char** argv) {
   const auto commands = hybridnav::cli::allCommands();
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
       !std::strcmp(argv[1], "help")) {
@@ -58,3 +62,5 @@ int main(int argc, char** argv) {
             << " (hybridnav --help lists them)\n";
   return 2;
 }
+
+}  // namespace hybridnav::cli
