@@ -204,12 +204,13 @@ void drawSuccessBars(cairo_t* cr, double x0, const PlanBenchResult& result, doub
   }
 }
 
-/// Red for a failure; for a success green, lighter as the ratio grows from 1 to 1.5.
-Colour cellColour(const PlanRun& r) {
+/// Red for a failure; for a success green, lighter as the path grows from the world's
+/// shortest success (`best`) to 1.1 times it.
+Colour cellColour(const PlanRun& r, double best) {
   if (!r.success) return {0.84, 0.19, 0.15};
-  const double ratio = r.ratio && std::isfinite(*r.ratio) ? *r.ratio : 1.5;
-  const double f = std::clamp((ratio - 1.0) / 0.5, 0.0, 1.0);
-  return {0.0 + 0.65 * f, 0.45 + 0.4 * f, 0.1 + 0.55 * f};
+  const double rel = r.length && best > 0.0 ? *r.length / best : 1.1;
+  const double f = std::clamp((rel - 1.0) / 0.1, 0.0, 1.0);
+  return {0.0 + 0.7 * f, 0.45 + 0.43 * f, 0.1 + 0.6 * f};
 }
 
 void drawWorldStrip(cairo_t* cr, const PlanBenchResult& result, double y0) {
@@ -223,13 +224,20 @@ void drawWorldStrip(cairo_t* cr, const PlanBenchResult& result, double y0) {
   const double cell = (right - left) / static_cast<double>(n);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   text(cr, 0.5 * kPlanPictureWidth, y0 + 20.0,
-       "per world: red = failed, green = solved (darker = closer to the reference length)", 0.5,
-       12.0);
+       "per world: red = failed, green = solved, darker = shorter (dark: the world's shortest "
+       "solved path, light: 1.1 x it or longer)",
+       0.5, 12.0);
+  std::vector<double> best(n, 0.0);
+  for (std::size_t s = 0; s < n; ++s)
+    for (std::size_t p = 0; p < planners; ++p) {
+      const PlanRun& r = result.runs[p * n + s];
+      if (r.success && r.length && (best[s] == 0.0 || *r.length < best[s])) best[s] = *r.length;
+    }
   for (std::size_t p = 0; p < planners; ++p) {
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
     text(cr, left - 6.0, top + (p + 0.7) * row, result.config.planners[p], 1.0, 10.0);
     for (std::size_t i = 0; i < n; ++i) {
-      const Colour c = cellColour(result.runs[p * n + order[i]]);
+      const Colour c = cellColour(result.runs[p * n + order[i]], best[order[i]]);
       cairo_set_source_rgb(cr, c.r, c.g, c.b);
       cairo_rectangle(cr, left + i * cell, top + p * row, std::max(cell - 1.0, 0.5), row - 2.0);
       cairo_fill(cr);

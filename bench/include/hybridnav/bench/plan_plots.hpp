@@ -21,9 +21,10 @@ inline constexpr int planStripHeight(std::size_t planners) {
 /// quartiles (quantile()), the line is the median, whiskers reach the most extreme value
 /// within 1.5 interquartile ranges, dots beyond are outliers. With `world_strip` (the BARN
 /// form) a strip follows with one cell per scenario and planner, in scenario-id order: red
-/// for a failure, green for a success, lighter the longer the path against the reference
-/// (ratio 1 dark, 1.5 or more lightest). Size kPlanPictureWidth x (kPlanPanelsHeight +
-/// planStripHeight(planners) with the strip). InputError when the result has no runs.
+/// for a failure, green for a success, lighter the longer the path against the shortest
+/// success of any planner in that scenario (1 darkest, 1.1 times or more lightest). Size
+/// kPlanPictureWidth x (kPlanPanelsHeight + planStripHeight(planners) with the strip). InputError
+/// when the result has no runs.
 void writePlanBenchPicture(const PlanBenchResult& result, const std::filesystem::path& path,
                            bool world_strip);
 
