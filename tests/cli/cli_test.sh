@@ -394,6 +394,10 @@ expect_bad_input render-svg-dir render --scene "$scene" --svg "$tmp/outdir/"
 expect_bad_input plan-png-dir plan --scene "$scene" --png "$tmp/outdir"
 expect_bad_input plan-bench-db-dir plan-bench --movingai "$tmp/two.map" --db "$tmp/outdir"
 expect_bad_input plan-bench-log-dir plan-bench --movingai "$tmp/two.map" --log "$tmp/outdir"
+expect_bad_input plan-bench-png-dir plan-bench --movingai "$tmp/two.map" --png "$tmp/outdir"
+expect_bad_input plan-bench-jobs-zero plan-bench --movingai "$tmp/two.map" --jobs 0
+expect_bad_input plan-bench-jobs-many plan-bench --movingai "$tmp/two.map" --jobs 257
+expect_bad_input navigate-jobs-zero navigate --scene "$scene" --jobs 0
 expect_bad_input navigate-png-dir navigate --scene "$scene" --png "$tmp/outdir"
 expect_bad_input navigate-trajectory-dir navigate --scene "$scene" --trajectory "$tmp/outdir"
 [ -e "$tmp/x" ] && bad "a refused train wrote a policy" || ok
