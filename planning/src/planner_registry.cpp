@@ -54,7 +54,8 @@ Registry& registry() {
   return r;
 }
 
-/// Runs the wrapped planner's queries one at a time across the process.
+/// Runs the wrapped planner's queries one at a time across the process (recursive: a serialised
+/// planner may plan with another one inside its own query).
 class SerializedPlanner final : public GlobalPlanner {
  public:
   explicit SerializedPlanner(std::unique_ptr<GlobalPlanner> inner) : inner_(std::move(inner)) {}
@@ -67,8 +68,8 @@ class SerializedPlanner final : public GlobalPlanner {
   bool updateMap(const world::OccupancyGrid& belief) override { return inner_->updateMap(belief); }
 
  private:
-  static std::mutex& mutex() {
-    static std::mutex m;
+  static std::recursive_mutex& mutex() {
+    static std::recursive_mutex m;
     return m;
   }
   std::unique_ptr<GlobalPlanner> inner_;
