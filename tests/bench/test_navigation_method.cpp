@@ -104,3 +104,37 @@ TEST(ControllerRegistry, TheJackalProfileDefaultsToTheJackalPolicy) {
   EXPECT_THROW(bench::makeController(m, jackal), world::InputError);
   std::filesystem::current_path(here);
 }
+
+TEST(RunNavigation, TwoThreadsGiveTheRowsOfOne) {
+  // Four rooms with a pillar between start and goal, OMPL planning (its queries serialised by
+  // the registry) and DWA: the rows in scene order, equal to the serial ones.
+  std::vector<bench::NavigationScene> scenes;
+  for (int k = 0; k < 4; ++k) {
+    world::Scene s = room();
+    s.name = "room" + std::to_string(k);
+    auto grid = test::walledGrid(160, 160, 0.05);
+    for (int i = 75; i < 85; ++i)
+      for (int j = 70 + 3 * k; j < 90 + 3 * k; ++j) grid->set(i, j, world::CellState::Occupied);
+    s.grid = grid;
+    s.goal = {6.5, 3.0 + 0.5 * k, 0.0};
+    scenes.push_back({s, static_cast<std::uint64_t>(10 + k)});
+  }
+  MethodSpec m;
+  m.planner = "RRTConnect";
+  m.controller = "dwa";
+  const auto one = bench::runNavigation(scenes, m);
+  const auto two = bench::runNavigation(scenes, m, {}, 2);
+  ASSERT_EQ(one.size(), 4u);
+  ASSERT_EQ(two.size(), 4u);
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    EXPECT_EQ(two[k].run, static_cast<int>(k));
+    EXPECT_EQ(two[k].scene, one[k].scene);
+    EXPECT_EQ(two[k].score.distance, one[k].score.distance) << k;  // bit for bit
+    EXPECT_EQ(two[k].score.time, one[k].score.time) << k;
+    EXPECT_EQ(two[k].score.collisions, one[k].score.collisions) << k;
+    EXPECT_EQ(two[k].score.success, one[k].score.success) << k;
+    EXPECT_EQ(two[k].replans, one[k].replans) << k;
+    EXPECT_TRUE(one[k].score.goal_reached) << k;
+  }
+  EXPECT_THROW(bench::runNavigation(scenes, m, {}, 0), world::InputError);
+}
