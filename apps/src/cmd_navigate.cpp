@@ -158,6 +158,7 @@ int runNavigate(int argc, char** argv) {
       .option("seed", "seed of the first run", "1")
       .flag("require-success",
             "exit code 1 when any run fails (default: only a single run that fails)")
+      .option("jobs", "threads driving runs at once (the rows do not depend on it)", "1")
       .option("png", "picture of the first run")
       .option("trajectory", "CSV of the first run's trajectory")
       .flag("json", "print one JSON object")
@@ -185,6 +186,8 @@ int runNavigate(int argc, char** argv) {
     prior_map = std::make_shared<const world::OccupancyGrid>(mapping::loadMapFile(map_mode));
   }
   const std::uint64_t seed = args.getSeed("seed");
+  const auto jobs = static_cast<std::size_t>(
+      args.getInt("jobs", 1, static_cast<long>(bench::kMaxNavigationJobs)));
   const double margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
   std::optional<double> spacing, switch_radius;
   if (args.has("spacing")) spacing = args.getPositive("spacing", kMaxWaypointSpacing);
@@ -213,6 +216,7 @@ int runNavigate(int argc, char** argv) {
   }
   method.validate();
   Progress progress("navigate", static_cast<long>(scenes.size()), "runs");
+  long finished = 0;
   const std::vector<bench::RunRow> rows = bench::runNavigation(
       scenes, method,
       [&](std::size_t k, const Scene& scene, const planning::NavigationResult& result,
@@ -224,8 +228,9 @@ int runNavigate(int argc, char** argv) {
         }
         if (k == 0 && args.has("trajectory"))
           world::saveTrajectoryCsv(args.get("trajectory"), result.trajectory, result.twists);
-        if (scenes.size() > 1) progress.update(static_cast<long>(k + 1));
-      });
+        if (scenes.size() > 1) progress.update(++finished);
+      },
+      jobs);
   if (scenes.size() > 1) progress.finish();
   const bench::RunSummary summary = bench::summarize(rows);
   if (args.has("json")) {
