@@ -32,7 +32,6 @@
 namespace hybridnav::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 
 std::vector<std::string> splitList(const std::string& text, const std::string& option) {
   std::vector<std::string> out;
@@ -91,31 +90,6 @@ std::string ratioText(double r) {
 std::string millis(double s) {
   return std::isfinite(s) ? fmt("%.2f ms", 1e3 * s) : "-";
 }
-
-/// Prints "done/total, rate, ETA" on stderr at most once a second.
-class ProgressLine {
- public:
-  explicit ProgressLine(bool enabled) : enabled_(enabled), t0_(Clock::now()), last_(t0_) {}
-  void operator()(std::size_t done, std::size_t total) {
-    if (!enabled_) return;
-    const auto now = Clock::now();
-    if (done < total && now - last_ < std::chrono::seconds(1)) return;
-    last_ = now;
-    const double elapsed = std::chrono::duration<double>(now - t0_).count();
-    const double rate = elapsed > 0.0 ? done / elapsed : 0.0;
-    if (done < total) {
-      std::cerr << fmt("plan-bench: %zu/%zu queries (%.1f %%), %.1f queries/s, ETA %.0f s\n", done,
-                       total, 100.0 * done / total, rate, rate > 0.0 ? (total - done) / rate : 0.0);
-    } else {
-      std::cerr << fmt("plan-bench: %zu queries in %.1f s (%.1f queries/s)\n", total, elapsed,
-                       rate);
-    }
-  }
-
- private:
-  bool enabled_;
-  Clock::time_point t0_, last_;
-};
 
 Json summaryJson(const bench::PlannerSummary& s, std::size_t invalid) {
   Json statuses = Json::object();
@@ -250,8 +224,13 @@ int runPlanBench(int argc, char** argv) {
   if (launched > 1) session.emplace(nullptr, nullptr);
   const int ranks = session ? session->size() : 1;
   if (!session || session->rank() == 0) removeStaleTemporaries(args, {"db", "log", "png"});
-  ProgressLine progress(!args.has("quiet"));
-  const auto report = [&](std::size_t d, std::size_t t) { progress(d, t); };
+  Progress progress("plan-bench", 0, "queries");
+  const bool quiet = args.has("quiet");
+  const auto report = [&](std::size_t d, std::size_t t) {
+    if (quiet) return;
+    progress.update(static_cast<long>(d), static_cast<long>(t));
+    if (d == t) progress.finish();
+  };
   std::optional<bench::PlanBenchResult> gathered;
   if (session)
     gathered = bench::runPlanBenchmarkMpi(set, config, report);

@@ -87,13 +87,14 @@ string(FIND "${out}" "turn-and-go" at)
 if(at EQUAL -1)
   message(FATAL_ERROR "navigate --help does not list the outside controller:\n${out}")
 endif()
+# Two runs: a single failed run would exit 1 (the straight line meets the office's walls).
 run(${cli} navigate --scene ${SOURCE_DIR}/data/scenes/office_01.yaml --planner straight
-    --controller turn-and-go --json)
+    --controller turn-and-go --runs 2 --json)
 string(JSON controller GET "${out}" controller)
 string(JSON planner GET "${out}" planner)
 string(JSON runs LENGTH "${out}" runs)
 expect_equal("navigate's controller" "${controller}" "turn-and-go")
 expect_equal("navigate's planner" "${planner}" "straight")
-expect_equal("navigate's runs" "${runs}" 1)
+expect_equal("navigate's runs" "${runs}" 2)
 message(STATUS "consumer built and ran against ${WORK_DIR}/prefix; its planner and controller "
                "ran in plan-bench, plan and navigate")
