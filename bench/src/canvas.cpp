@@ -9,6 +9,7 @@
 #include <string>
 #include <variant>
 
+#include "chart_support.hpp"
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
 
@@ -16,11 +17,6 @@ namespace hybridnav::bench {
 namespace {
 
 using world::Vec2;
-
-cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
 
 /// Blue (slow) -> green -> red (fast) for t in [0, 1].
 Colour speedColour(double t) {
@@ -447,7 +443,8 @@ void SceneCanvas::writePng(const std::filesystem::path& path) const {
       cairo_image_surface_create(CAIRO_FORMAT_ARGB32, impl_->width, impl_->height);
   impl_->replay(image);
   std::string bytes;
-  const cairo_status_t status = cairo_surface_write_to_png_stream(image, appendToString, &bytes);
+  const cairo_status_t status =
+      cairo_surface_write_to_png_stream(image, detail::appendBytes, &bytes);
   cairo_surface_destroy(image);
   if (status != CAIRO_STATUS_SUCCESS)
     throw world::InputError(path.string() +
@@ -458,7 +455,7 @@ void SceneCanvas::writePng(const std::filesystem::path& path) const {
 void SceneCanvas::writeSvg(const std::filesystem::path& path) const {
   std::string bytes;
   cairo_surface_t* svg =
-      cairo_svg_surface_create_for_stream(appendToString, &bytes, impl_->width, impl_->height);
+      cairo_svg_surface_create_for_stream(detail::appendBytes, &bytes, impl_->width, impl_->height);
   impl_->replay(svg);
   cairo_surface_finish(svg);
   const cairo_status_t status = cairo_surface_status(svg);

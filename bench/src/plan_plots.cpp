@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "chart_support.hpp"
 #include "hybridnav/bench/plot.hpp"
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
@@ -19,29 +20,12 @@
 namespace hybridnav::bench {
 namespace {
 
+using detail::appendBytes;
+using detail::text;
+using detail::tickStep;
+
 constexpr double kPanelWidth = kPlanPictureWidth / 3.0;
 constexpr double kLeft = 62.0, kRight = 14.0, kTop = 34.0, kBottom = 70.0;
-
-cairo_status_t appendBytes(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
-void text(cairo_t* cr, double x, double y, const std::string& s, double align_x, double size) {
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - align_x * e.x_advance, y);
-  cairo_show_text(cr, s.c_str());
-}
-
-double tickStep(double span) {
-  const double raw = span / 5.0;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * mag >= raw) return m * mag;
-  return 10.0 * mag;
-}
 
 std::string number(double v, double step) {
   char buf[32];

@@ -9,29 +9,20 @@
 #include <cstdio>
 #include <limits>
 
+#include "chart_support.hpp"
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
 
 namespace hybridnav::bench {
 namespace {
 
+using detail::appendBytes;
+using detail::text;
+using detail::tickStep;
+
 using world::InputError;
 
 constexpr double kLeft = 62.0, kRight = 16.0, kTop = 34.0, kBottom = 48.0;
-
-cairo_status_t appendBytes(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
-/// "Nice" tick step for a span: 1, 2 or 5 times a power of ten, about five ticks.
-double tickStep(double span) {
-  const double raw = span / 5.0;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * mag >= raw) return m * mag;
-  return 10.0 * mag;
-}
 
 std::pair<double, double> dataRange(const Panel& p, bool x_axis) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -57,14 +48,6 @@ std::string tickText(double v, double step) {
   else
     std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;
-}
-
-void text(cairo_t* cr, double x, double y, const std::string& s, double align_x, double size) {
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - align_x * e.x_advance, y);
-  cairo_show_text(cr, s.c_str());
 }
 
 /// The panel's bar series, grouped side by side around each x, from `base` up.
