@@ -276,8 +276,12 @@ int runEval(int argc, char** argv) {
   }
   learning::LoadedPolicy policy = learning::loadPolicy(policy_path);
   learning::requireSpec(policy, env.spec_json);
-  const Evaluation e =
-      learning::evaluate(policy.actor, *env.eval, static_cast<int>(episodes), seed);
+  Progress progress("eval", static_cast<long>(episodes), "episodes");
+  const Evaluation e = learning::evaluate(policy.actor, *env.eval, static_cast<int>(episodes), seed,
+                                          [&progress](int done, int total) {
+                                            progress.update(done, static_cast<long>(total));
+                                            if (done == total) progress.finish();
+                                          });
   if (args.has("json")) {
     std::cout << evaluationJson(e)
                      .set("policy", policy_path)

@@ -26,7 +26,8 @@ ReturnStats returnStats(const std::vector<double>& returns) {
   return {mean, std::sqrt(sq / n)};
 }
 
-Evaluation evaluate(Mlp& actor, Environment& env, int episodes, std::uint64_t first_seed) {
+Evaluation evaluate(Mlp& actor, Environment& env, int episodes, std::uint64_t first_seed,
+                    const std::function<void(int done, int episodes)>& on_episode) {
   if (episodes < 1)
     throw world::InputError("evaluation episodes must be >= 1, got " + std::to_string(episodes));
   if (actor.inputDim() != env.observationDim() || actor.outputDim() != env.actionDim())
@@ -56,6 +57,7 @@ Evaluation evaluate(Mlp& actor, Environment& env, int episodes, std::uint64_t fi
       obs = std::move(s.obs);
     }
     ev.returns.push_back(total);
+    if (on_episode) on_episode(e + 1, episodes);
   }
   const ReturnStats stats = returnStats(ev.returns);
   ev.mean_return = stats.mean;

@@ -256,9 +256,10 @@ if HYBRIDNAV_PROGRESS=1 "$hn" train --config "$tmp/tiny.yaml" --out "$tmp/tiny.s
   a=$(grep -o '"mean_return":[^,]*' "$tmp/straight.json")
   b=$(grep -o '"mean_return":[^,]*' "$tmp/resumed.json")
   [ -n "$a" ] && [ "$a" = "$b" ] && ok || bad "resume: '$a' vs '$b'"
-  if "$hn" eval --policy "$tmp/tiny.safetensors" --config "$tmp/tiny.yaml" --episodes 3 --json \
-      >"$tmp/eval.json" 2>"$tmp/err"; then
+  if HYBRIDNAV_PROGRESS=1 "$hn" eval --policy "$tmp/tiny.safetensors" --config "$tmp/tiny.yaml" \
+      --episodes 3 --json >"$tmp/eval.json" 2>"$tmp/err"; then
     expect_contains eval "$tmp/eval.json" '"episodes":3'
+    expect_contains eval-progress "$tmp/err" 'eval: 3/3 episodes'
     expect_contains eval "$tmp/eval.json" '"timeout_rate":1'
     expect_contains eval "$tmp/eval.json" '"mean_length":200'
   else

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "hybridnav/learning/environment.hpp"
@@ -43,7 +44,9 @@ struct Evaluation {
 
 /// \brief Runs `episodes` episodes with the deterministic action actor(obs); episode e starts
 /// from env.reset(first_seed + e). Throws InputError when episodes < 1 or the actor does not
-/// fit the environment's dimensions.
-Evaluation evaluate(Mlp& actor, Environment& env, int episodes, std::uint64_t first_seed);
+/// fit the environment's dimensions. `on_episode(done, episodes)`, when given, is called after
+/// each episode (progress reports); it does not change what is computed.
+Evaluation evaluate(Mlp& actor, Environment& env, int episodes, std::uint64_t first_seed,
+                    const std::function<void(int done, int episodes)>& on_episode = {});
 
 }  // namespace hybridnav::learning
