@@ -63,7 +63,7 @@ int runExplore(int argc, char** argv) {
   removeStaleTemporaries(args, {"out", "png"});
   std::optional<world::MapServerFiles> map_files;
   if (args.has("map-out")) {
-    map_files = world::MapServerFiles{args.get("map-out") + ".yaml", args.get("map-out") + ".pgm"};
+    map_files = world::mapServerFiles(args.get("map-out"));
     world::removeStaleTemporaries(map_files->yaml);
     world::removeStaleTemporaries(map_files->pgm);
   }

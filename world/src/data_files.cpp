@@ -56,8 +56,7 @@ std::filesystem::path findDataFile(const std::filesystem::path& path) {
     for (++it; it != path.end(); ++it) relative /= *it;
   }
   for (const std::filesystem::path& dir : dataDirs())
-    for (const std::filesystem::path& candidate : {dir / relative, dir / path})
-      if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
+    if (std::filesystem::is_regular_file(dir / relative, ec)) return dir / relative;
   return path;
 }
 

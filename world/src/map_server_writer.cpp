@@ -53,14 +53,17 @@ std::string mapServerYaml(const OccupancyGrid& grid, const std::string& image) {
          ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
 }
 
+MapServerFiles mapServerFiles(const std::filesystem::path& prefix) {
+  MapServerFiles files{prefix, prefix};
+  files.yaml += ".yaml";
+  files.pgm += ".pgm";
+  return files;
+}
+
 MapServerFiles saveMapServer(const OccupancyGrid& grid, const std::filesystem::path& prefix) {
   if (prefix.filename().empty())
     throw InputError(prefix.string() + ": map prefix names a folder, not a file name");
-  MapServerFiles files;
-  files.yaml = prefix;
-  files.yaml += ".yaml";
-  files.pgm = prefix;
-  files.pgm += ".pgm";
+  const MapServerFiles files = mapServerFiles(prefix);
   // The image first: a YAML on disk always names an image that is complete.
   writeFileAtomic(files.pgm, mapServerPgm(grid));
   writeFileAtomic(files.yaml, mapServerYaml(grid, files.pgm.filename().string()));

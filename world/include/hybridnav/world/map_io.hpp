@@ -50,6 +50,9 @@ struct MapServerFiles {
   std::filesystem::path pgm;
 };
 
+/// \brief The two files a map_server map under `prefix` consists of: `prefix`.yaml, `prefix`.pgm.
+MapServerFiles mapServerFiles(const std::filesystem::path& prefix);
+
 /// \brief Writes `grid` as a map_server map, `prefix`.pgm and `prefix`.yaml, the way ROS's
 /// map_saver writes them: trinary (free 254, occupied 0, unknown 205), the YAML naming the
 /// image by file name, negate 0, occupied_thresh 0.65, free_thresh 0.196; each file written
