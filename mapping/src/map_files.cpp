@@ -6,29 +6,40 @@
 #include <string>
 
 #include "hybridnav/mapping/occupancy_map.hpp"
+#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "hybridnav/world/scene_io.hpp"
 
 namespace hybridnav::mapping {
 namespace {
 
-bool isOctoMap(const std::filesystem::path& path) {
+std::string extension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".bt";
+  return ext;
+}
+
+bool isOctoMap(const std::filesystem::path& path) {
+  return extension(path) == ".bt";
 }
 
 }  // namespace
 
 world::OccupancyGrid loadMapFile(const std::filesystem::path& path) {
   if (isOctoMap(path)) return OccupancyMap::load(path).toGrid();
+  const std::string ext = extension(path);
+  if (ext != ".yaml" && ext != ".yml" && ext != ".map" && ext != ".npy")
+    throw world::InputError(path.string() + ": unknown map extension '" + ext +
+                            "' (supported: .yaml, .yml (ROS map_server), .map (MovingAI), .npy "
+                            "(BARN grid), .bt (OctoMap))");
   return world::loadMap(path);
 }
 
 std::variant<world::Scene, world::OccupancyGrid> loadSceneOrMapFile(
     const std::filesystem::path& path) {
-  if (isOctoMap(path)) return loadMapFile(path);
+  const std::string ext = extension(path);
+  if (ext != ".yaml" && ext != ".yml") return loadMapFile(path);  // every bare-map format
   return world::loadSceneOrMap(path);
 }
 
