@@ -1,7 +1,6 @@
 // `hybridnav plan` (one query, printed and drawn) and `hybridnav plan-bench` (planners x
 // scenarios on MovingAI or BARN, with OMPL-format results).
 #include <charconv>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>

@@ -1,6 +1,5 @@
 // `hybridnav train`, `hybridnav eval` and `hybridnav td3-bench`: TD3 training runs, evaluation
 // of policy files, and update throughput.
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
