@@ -1,5 +1,5 @@
-// `hybridnav train`, `hybridnav eval` and `hybridnav td3-bench`: TD3 training runs, evaluation
-// of policy files, and update throughput.
+// `hybridnav train`, `hybridnav eval` and `hybridnav train-predictor`: training runs, evaluation
+// of policy files, and the damaged-sector predictor.
 
 #include <algorithm>
 #include <cstdio>
