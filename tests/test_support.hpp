@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "hybridnav/world/occupancy_grid.hpp"
 
@@ -55,5 +59,28 @@ inline std::shared_ptr<world::OccupancyGrid> walledGrid(int width, int height, d
 inline void wallAcross(world::OccupancyGrid& grid, int i) {
   for (int j = 0; j < grid.height(); ++j) grid.set(i, j, world::CellState::Occupied);
 }
+
+/// \brief Keeps `n` threads busy with floating-point work while it lives: a busy machine for
+/// the tests that check a result does not depend on the load.
+class BusyLoad {
+ public:
+  explicit BusyLoad(int n) {
+    for (int k = 0; k < n; ++k)
+      threads_.emplace_back([this, k] {
+        volatile double x = 1.0 + k;
+        while (!stop_.load(std::memory_order_relaxed)) x = std::sqrt(x * x + 1.0);
+      });
+  }
+  BusyLoad(const BusyLoad&) = delete;
+  BusyLoad& operator=(const BusyLoad&) = delete;
+  ~BusyLoad() {
+    stop_ = true;
+    for (auto& t : threads_) t.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> threads_;
+};
 
 }  // namespace hybridnav::test

@@ -31,7 +31,6 @@
 namespace hybridnav::cli {
 namespace {
 
-
 std::vector<std::string> splitList(const std::string& text, const std::string& option) {
   std::vector<std::string> out;
   std::size_t start = 0;
@@ -163,7 +162,12 @@ int runPlanBench(int argc, char** argv) {
       .option("worlds", "BARN worlds: test, all or N,M,A-B", "test")
       .option("radius", "BARN robot radius (m)", "0.25")
       .option("planners", "comma-separated planner names", "astar,thetastar")
-      .option("time-limit", "budget of each query (s)", "1")
+      .option("time-limit", "wall-clock cap of each query (s); a query that hits it is time_cap",
+              "1")
+      .option("iterations",
+              "work budget of each sampling query (planner iterations; 0: the planner's default "
+              "for the time limit)",
+              "0")
       .option("margin", "clearance margin beyond the radius (m)", "0")
       .option("seed", "seed of sampling-based planners", "1")
       .option("jobs", "threads running queries (per MPI rank)", "1")
@@ -191,6 +195,8 @@ int runPlanBench(int argc, char** argv) {
   bench::PlanBenchConfig config;
   config.planners = splitList(args.get("planners"), "planners");
   config.time_limit = args.getPositive("time-limit", planning::kMaxPlanTimeLimit);
+  config.iterations = static_cast<std::uint64_t>(
+      args.getInt("iterations", 0, static_cast<long>(planning::kMaxPlanIterations)));
   config.clearance_margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
   config.seed = static_cast<std::uint32_t>(args.getSeed("seed"));
   config.jobs =
@@ -306,7 +312,12 @@ int runPlan(int argc, char** argv) {
       .option("planner", "planner name", "astar")
       .option("radius", "robot radius (m; default: the scene robot's bounding radius, 0 on a map)")
       .option("margin", "clearance margin beyond the radius (m)", "0")
-      .option("time-limit", "planning budget (s)", "1")
+      .option("time-limit", "wall-clock cap of the query (s); hitting it gives status time_cap",
+              "1")
+      .option("iterations",
+              "work budget of a sampling planner (iterations; 0: the planner's default for the "
+              "time limit)",
+              "0")
       .option("seed", "seed of sampling-based planners", "1")
       .option("png", "draw map, path, start and goal to this PNG")
       .option("scale", "pixels per metre of the PNG", "40")
@@ -318,7 +329,7 @@ int runPlan(int argc, char** argv) {
     std::cout << "usage: hybridnav plan (--scene FILE | --map FILE --start x,y[,yaw] --goal "
                  "x,y[,yaw] | --barn DIR --world N)\n"
                  "                      [--planner NAME] [--radius R] [--margin M] "
-                 "[--time-limit S] [--png OUT] [--json]\n\n"
+                 "[--time-limit S] [--iterations N] [--png OUT] [--json]\n\n"
                  "One planning query: status, length, time and waypoints, the path checked\n"
                  "against the scene (grid and shapes) for the radius, and a picture. Exit code "
                  "1 when no\npath is found or the path collides, 2 on bad input.\n\n"
@@ -334,6 +345,8 @@ int runPlan(int argc, char** argv) {
       args.has("goal") ? std::optional(parsePose(args.get("goal"), "goal")) : std::nullopt;
   const double margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
   const double time_limit = args.getPositive("time-limit", planning::kMaxPlanTimeLimit);
+  const auto iterations = static_cast<std::uint64_t>(
+      args.getInt("iterations", 0, static_cast<long>(planning::kMaxPlanIterations)));
   const double scale = args.getPositive("scale", kMaxScale);
   const std::uint64_t seed = args.getSeed("seed");
 
@@ -373,6 +386,7 @@ int runPlan(int argc, char** argv) {
   auto planner = planning::makePlanner(args.get("planner"), scene.grid, options);
   planning::PlanRequest request;
   request.time_limit = time_limit;
+  request.iterations = iterations;
   request.robot_radius = radius;
   request.clearance_margin = margin;
   const planning::PlanResult result = planner->plan(scene.start, scene.goal, request);

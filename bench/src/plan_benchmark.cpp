@@ -78,7 +78,7 @@ const std::vector<planning::PlanStatus>& allPlanStatuses() {
   using S = planning::PlanStatus;
   static const std::vector<S> kAll{S::Exact,        S::Approximate, S::StartOccupied,
                                    S::GoalOccupied, S::OutOfBounds, S::NoPath,
-                                   S::Timeout,      S::Cancelled};
+                                   S::Timeout,      S::Cancelled,   S::TimeCap};
   return kAll;
 }
 
@@ -189,6 +189,7 @@ PlanRun runQuery(const ScenarioSet& set, const PlanBenchConfig& config, std::siz
   options.seed = planQuerySeed(config.seed, s);
   planning::PlanRequest request;
   request.time_limit = config.time_limit;
+  request.iterations = config.iterations;
   request.robot_radius = set.robot_radius;
   request.clearance_margin = config.clearance_margin;
   const auto planner = planning::makePlanner(config.planners[p], map.grid, options);
@@ -272,13 +273,16 @@ PlanBenchResult assemblePlanBenchmark(const ScenarioSet& set, const PlanBenchCon
   result.date = localDate(total_time_s);
   std::string planners;
   for (const auto& p : config.planners) planners += (planners.empty() ? "" : ", ") + p;
-  result.setup = set.description + "planners: " + planners + "; time limit " +
-                 formatNumber(config.time_limit) + " s per query; robot radius " +
-                 formatNumber(set.robot_radius) + " m, clearance margin " +
-                 formatNumber(config.clearance_margin) +
-                 " m; success = an exact or approximate status and a collision-free path from "
-                 "start to goal (within " +
-                 formatNumber(config.endpoint_tolerance) + " m)\n";
+  result.setup =
+      set.description + "planners: " + planners + "; work budget " +
+      (config.iterations ? std::to_string(config.iterations) + " iterations"
+                         : std::string("each planner's default")) +
+      " per sampling query, wall-clock cap " + formatNumber(config.time_limit) +
+      " s; robot radius " + formatNumber(set.robot_radius) + " m, clearance margin " +
+      formatNumber(config.clearance_margin) +
+      " m; success = an exact, approximate or time_cap status with a collision-free path from "
+      "start to goal (within " +
+      formatNumber(config.endpoint_tolerance) + " m)\n";
   const std::size_t n = set.scenarios.size(), total = n * config.planners.size();
   result.runs.resize(total);
   std::vector<bool> seen(total, false);

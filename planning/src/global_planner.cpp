@@ -26,6 +26,8 @@ std::string_view toString(PlanStatus status) {
       return "timeout";
     case PlanStatus::Cancelled:
       return "cancelled";
+    case PlanStatus::TimeCap:
+      return "time_cap";
   }
   return "unknown";
 }
@@ -43,6 +45,10 @@ void PlanRequest::validate() const {
   check(time_limit, "time_limit", false, kMaxPlanTimeLimit);
   check(robot_radius, "robot_radius", true, kMaxPlanRadius);
   check(clearance_margin, "clearance_margin", true, kMaxClearanceMargin);
+  if (iterations > kMaxPlanIterations)
+    throw world::InputError("plan request: iterations must be at most " +
+                            std::to_string(kMaxPlanIterations) + " (the limit), got " +
+                            std::to_string(iterations));
 }
 
 double pathLength(const std::vector<world::Pose2D>& path) {

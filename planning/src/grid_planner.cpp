@@ -254,7 +254,7 @@ PlanResult GridPlanner::plan(const world::Pose2D& start, const world::Pose2D& go
                                  std::chrono::duration<double>(request.time_limit));
   const Stop stop = m.search(*sc, *gc, b, m.config.algorithm == GridAlgorithm::ThetaStar, deadline,
                              request.cancel, found);
-  if (stop == Stop::Timeout) return finish(PlanStatus::Timeout);
+  if (stop == Stop::Timeout) return finish(PlanStatus::TimeCap);
   if (stop == Stop::Cancelled) return finish(PlanStatus::Cancelled);
   if (!found) return finish(PlanStatus::NoPath);
 

@@ -1,6 +1,8 @@
 // The planner table includes every OMPL planner header (each costs seconds of compile time).
 #include "ompl_components.hpp"
 
+#include "hybridnav/planning/limits.hpp"
+
 #include <ompl/geometric/planners/est/BiEST.h>
 #include <ompl/geometric/planners/est/EST.h>
 #include <ompl/geometric/planners/fmt/BFMT.h>
@@ -86,6 +88,23 @@ const PlannerFactory& findPlanner(const std::string& name) {
   for (const auto& [n, f] : plannerTable()) names += (names.empty() ? "" : ", ") + n;
   throw world::InputError("ompl planner: field 'planner' must be one of " + names + "; got " +
                           world::quote(name));
+}
+
+std::uint64_t defaultIterations(const std::string& name, bool r2, double time_limit) {
+  // Termination-condition evaluations per second, measured on arena.map with both cores busy
+  // (plan-bench --iterations 50000). Planners that stop at their first solution evaluate it
+  // cheaply and rarely need the budget; the asymptotically optimal ones spend all of it.
+  static const std::vector<std::pair<std::string, double>> rates = {
+      {"RRTstar", 16000},    {"InformedRRTstar", 10000}, {"SORRTstar", 10000}, {"RRTsharp", 10000},
+      {"RRTXstatic", 10000}, {"LBTRRT", 2000},           {"AITstar", 15000},   {"PRMstar", 40000},
+      {"PRM", 100000},       {"LazyPRMstar", 2000},      {"LazyPRM", 2000},    {"SST", 120000},
+      {"BITstar", 20000},    {"ABITstar", 20000}};
+  double rate = 100000;  // first-solution planners (RRTConnect, RRT, KPIECE1, EST, FMT, ...)
+  for (const auto& [n, r] : rates)
+    if (n == name) rate = r;
+  const double budget = std::ceil(0.5 * time_limit * rate * (r2 ? 1.0 : 0.1));
+  return static_cast<std::uint64_t>(
+      std::clamp(budget, 100.0, static_cast<double>(kMaxPlanIterations)));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -37,6 +37,12 @@ using PlannerFactory = std::function<ob::PlannerPtr(const ob::SpaceInformationPt
 const std::vector<std::pair<std::string, PlannerFactory>>& plannerTable();
 /// The factory of a planner; throws InputError listing the names on an unknown one.
 const PlannerFactory& findPlanner(const std::string& name);
+/// \brief The work budget a query of `name` gets when the request names none: its
+/// termination-condition evaluations in about half of `time_limit` on a loaded reference
+/// machine (2 cores, both busy). A fixed number for a given time limit, so that the path does
+/// not depend on the clock; the time limit stays the wall-clock cap.
+/// Outside R2 (heading, curves, rejection sampling) an evaluation costs about ten times more.
+std::uint64_t defaultIterations(const std::string& name, bool r2, double time_limit);
 
 // ---------------------------------------------------------------------------------------------
 // Determinism and console.

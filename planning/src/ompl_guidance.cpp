@@ -194,9 +194,6 @@ void GuidanceConfig::validate() const {
     fail("tube_radius_cells", "positive", tube_radius_cells);
   if (!std::isfinite(tube_fraction) || tube_fraction < 0.0 || tube_fraction >= 1.0)
     fail("tube_fraction", "in [0, 1)", tube_fraction);
-  if (!std::isfinite(search_time_fraction) || search_time_fraction <= 0.0 ||
-      search_time_fraction > 0.9)
-    fail("search_time_fraction", "in (0, 0.9]", search_time_fraction);
 }
 
 std::vector<Vec2> sampleGuidedPositions(const std::vector<Vec2>& guide, double tube_radius, Vec2 lo,

@@ -9,6 +9,7 @@
 #include <ompl/geometric/planners/sst/SST.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -145,9 +146,6 @@ void OmplPlannerConfig::validate() const {
   nonNegative(collision_check_resolution, "collision_check_resolution");
   nonNegative(range, "range");
   if (seed == 0) fail("seed", "non-zero", 0);
-  if (!std::isfinite(postprocess_fraction) || postprocess_fraction < 0.0 ||
-      postprocess_fraction > 0.9)
-    fail("postprocess_fraction", "in [0, 0.9]", postprocess_fraction);
   positive(smooth_spacing_cells, "smooth_spacing_cells");
   nonNegative(smooth_curvature_weight, "smooth_curvature_weight");
   nonNegative(smooth_clearance_weight, "smooth_clearance_weight");
@@ -208,7 +206,7 @@ struct OmplPlanner::Impl {
                   const std::vector<Vec2>* guide);
   /// Shortcuts (length objective) and smoothing of an R2 / SE2 path, in place; false when
   /// cancelled.
-  bool refineStraight(std::vector<Vec2>& points, double required, Clock::time_point deadline,
+  bool refineStraight(std::vector<Vec2>& points, double required, Clock::time_point cap,
                       const std::function<bool()>& cancel);
   /// Installs the guidance on the query's space and objective: the tube samplers, and the taut
   /// guide as a first solution when the map accepts it. Returns the seed's path, if any.
@@ -391,11 +389,20 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
     sst->setSelectionRadius(selection);
     sst->setPruningRadius(0.5 * selection);
   }
+  // The wall-clock cap; the result is fixed by the work budget unless the cap is hit first.
+  const auto cap = t0 + std::chrono::duration_cast<Clock::duration>(
+                            std::chrono::duration<double>(request.time_limit));
+  auto capHit = [&] {
+    if (!stats.time_capped && Clock::now() >= cap) stats.time_capped = true;
+    return stats.time_capped;
+  };
   ob::PathPtr seed;
   if (given || config.guidance.enabled)
-    seed = guide(si, pdef, objective, start, goal, required,
-                 config.guidance.search_time_fraction * request.time_limit, cancelPolled, given);
+    seed =
+        guide(si, pdef, objective, start, goal, required,
+              std::max(0.0, request.time_limit - seconds(Clock::now() - t0)), cancelPolled, given);
   if (cancelled) return finish(PlanStatus::Cancelled);
+  if (!seed && !given && config.guidance.enabled && capHit()) return finish(PlanStatus::TimeCap);
   planner->setProblemDefinition(pdef);
   planner->setup();
   // Some planners (LazyPRM) free their graph's states only in clear(), not when destroyed.
@@ -404,17 +411,29 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
     ~ClearOnExit() { planner.clear(); }
   } clear_on_exit{*planner};
 
-  const bool post = config.simplify || config.smooth;
-  const double plan_budget = request.time_limit * (post ? 1.0 - config.postprocess_fraction : 1.0);
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(request.time_limit));
-  const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
-      ob::timedPlannerTerminationCondition(std::max(0.0, plan_budget - seconds(Clock::now() - t0))),
-      ob::PlannerTerminationCondition(cancelPolled));
+  // Work first (the count must advance on every evaluation), then cancellation, then the cap.
+  const std::uint64_t budget =
+      request.iterations ? request.iterations
+                         : detail::defaultIterations(config.planner, is_r2, request.time_limit);
+  // Atomic: PRM-type planners evaluate the condition from a second thread.
+  std::atomic<std::uint64_t> evaluations{0};
+  std::atomic<bool> capped{false}, cancel_seen{false};
+  const ob::PlannerTerminationCondition ptc([&] {
+    if (evaluations.fetch_add(1, std::memory_order_relaxed) >= budget) return true;
+    if (request.cancel && request.cancel()) {
+      cancel_seen.store(true);
+      return true;
+    }
+    if (Clock::now() >= cap) capped.store(true);
+    return capped.load();
+  });
   const auto t_solve = Clock::now();
   const ob::PlannerStatus status = planner->solve(ptc);
   stats.planner_time_s = seconds(Clock::now() - t_solve);
   stats.ompl_status = status.asString();
+  stats.iterations = std::min<std::uint64_t>(evaluations.load(), budget);
+  if (capped.load()) stats.time_capped = true;
+  if (cancel_seen.load()) cancelled = true;
   if (cancelled) return finish(PlanStatus::Cancelled);
 
   stats.planner_solved = status == ob::PlannerStatus::EXACT_SOLUTION;
@@ -424,11 +443,9 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   const bool exact = stats.planner_solved || best;
   const bool approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION;
   if (!exact && !(approximate && config.allow_approximate)) {
-    const bool out_of_time = Clock::now() >= t0 + std::chrono::duration_cast<Clock::duration>(
-                                                      std::chrono::duration<double>(plan_budget));
-    return finish(out_of_time || approximate || status == ob::PlannerStatus::TIMEOUT
-                      ? PlanStatus::Timeout
-                      : PlanStatus::NoPath);
+    if (stats.time_capped) return finish(PlanStatus::TimeCap);
+    return finish(approximate || status == ob::PlannerStatus::TIMEOUT ? PlanStatus::Timeout
+                                                                      : PlanStatus::NoPath);
   }
   auto* solution = (best ? best : pdef->getSolutionPath())->as<og::PathGeometric>();
   og::PathGeometric path(*solution);
@@ -447,11 +464,8 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   // shortcuts and the smoothing below.
   if (config.simplify && !stats.guided) {
     og::PathSimplifier simplifier(si, pdef->getGoal(), objective);
-    // At most 40 % of what is left, the rest for smoothing.
-    const double left =
-        std::max(0.0, seconds(deadline - Clock::now())) * (config.smooth ? 0.4 : 1.0);
-    const ob::PlannerTerminationCondition post_ptc = ob::plannerOrTerminationCondition(
-        ob::timedPlannerTerminationCondition(left), ob::PlannerTerminationCondition(cancelPolled));
+    // The simplifier stops by itself when a round improves nothing; the cap only guards it.
+    const ob::PlannerTerminationCondition post_ptc([&] { return cancelPolled() || capHit(); });
     if (config.objective == ObjectiveKind::PathLength) {
       simplifier.simplify(path, post_ptc, true);
     } else {
@@ -471,8 +485,7 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
     std::vector<Vec2> points = positions(path);
     // The simplifier keeps the exact endpoints; guard against a goal reached within tolerance.
     if (exact) points.back() = goal.position();
-    if (!refineStraight(points, required, deadline, cancelPolled))
-      return finish(PlanStatus::Cancelled);
+    if (!refineStraight(points, required, cap, cancelPolled)) return finish(PlanStatus::Cancelled);
     result.path = detail::withHeadings(points, start, goal);
   } else {
     stats.simplified_length = path.length();
@@ -485,24 +498,27 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   }
   stats.postprocess_time_s = seconds(Clock::now() - t_post);
   result.cost = pathLength(result.path);
+  if (stats.time_capped) return finish(PlanStatus::TimeCap);
   return finish(exact ? PlanStatus::Exact : PlanStatus::Approximate);
 }
 
 bool OmplPlanner::Impl::refineStraight(std::vector<Vec2>& points, double required,
-                                       Clock::time_point deadline,
-                                       const std::function<bool()>& cancel) {
+                                       Clock::time_point cap, const std::function<bool()>& cancel) {
+  auto capHit = [&] {
+    if (!stats.time_capped && Clock::now() >= cap) stats.time_capped = true;
+    return stats.time_capped;
+  };
   if (config.simplify && config.objective == ObjectiveKind::PathLength) {
     const double step = checkStep();
-    // Guided paths are long: their shortcuts stop at the deadline (later pairs count as not
-    // visible, which keeps the path as it is).
-    const bool bounded = stats.guided;
+    // The shortcuts are O(n log n) visibility checks; past the cap later pairs count as not
+    // visible, which keeps the path as it is (and the query reports the cap).
     points = detail::pullTaut(points, field.resolution(), [&](Vec2 a, Vec2 b) {
-      if (bounded && Clock::now() >= deadline) return false;
+      if (capHit()) return false;
       return field.segmentValid(a, b, required, minStep(), step);
     });
   }
   stats.simplified_length = polylineLength(points);
-  if (config.smooth && points.size() > 2 && !(stats.guided && Clock::now() >= deadline)) {
+  if (config.smooth && points.size() > 2 && !capHit()) {
     detail::SmoothingSettings s;
     s.spacing = config.smooth_spacing_cells * field.resolution();
     s.curvature_weight = config.smooth_curvature_weight;
@@ -511,10 +527,12 @@ bool OmplPlanner::Impl::refineStraight(std::vector<Vec2>& points, double require
     const bool with_clearance = config.objective == ObjectiveKind::PathLengthClearance;
     s.objective_clearance_weight = with_clearance ? config.clearance_weight : 0.0;
     s.max_evaluations = config.smooth_max_evaluations;
-    s.max_time_s = std::max(0.005, std::chrono::duration<double>(deadline - Clock::now()).count());
+    // Bounded by evaluations; the time is the cap's rest, an outer guard reported as such.
+    s.max_time_s = std::max(0.005, std::chrono::duration<double>(cap - Clock::now()).count());
     s.stop = cancel;
     detail::SmoothingOutcome smoothed = detail::smoothPath(points, field, s);
     if (cancel()) return false;
+    capHit();
     stats.smoothing_tried = true;
     stats.smoothing_evaluations = smoothed.evaluations;
     stats.smoothed_length = polylineLength(smoothed.points);

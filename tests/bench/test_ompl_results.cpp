@@ -231,7 +231,8 @@ TEST(OmplResults, LogReadsBackWithCountsAndValues) {
   EXPECT_DOUBLE_EQ(log.memory, 0.0);
   EXPECT_EQ(log.runs_per_planner, 3);
   EXPECT_DOUBLE_EQ(log.total_time, 1.25);
-  ASSERT_EQ(log.status_names.size(), 8u);
+  ASSERT_EQ(log.status_names.size(), 9u);
+  EXPECT_EQ(log.status_names[static_cast<int>(PlanStatus::TimeCap)], "time_cap");
   EXPECT_EQ(log.status_names[static_cast<int>(PlanStatus::Timeout)], "timeout");
   EXPECT_EQ(log.status_names[static_cast<int>(PlanStatus::NoPath)], "no_path");
 
@@ -305,7 +306,7 @@ TEST(OmplResults, DatabaseHasOmplSchemaRowsAndValues) {
   EXPECT_EQ(db.scalar("SELECT count(*) FROM experiments"), "1");
   EXPECT_EQ(db.scalar("SELECT count(*) FROM plannerConfigs"), "2");
   EXPECT_EQ(db.scalar("SELECT count(*) FROM runs"), "6");
-  EXPECT_EQ(db.scalar("SELECT count(*) FROM enums WHERE name = 'status'"), "8");
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM enums WHERE name = 'status'"), "9");
   EXPECT_EQ(db.scalar("SELECT count(*) FROM progress"), "0");
 
   const auto exp = db.query(

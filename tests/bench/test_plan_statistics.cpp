@@ -76,7 +76,7 @@ TEST(PlanStatistics, SummaryCountsSuccessesAndSummarisesRatiosOfSuccessesOnly) {
 
 TEST(PlanStatistics, StatusListCoversEveryStatusInEnumOrder) {
   const auto& all = bench::allPlanStatuses();
-  ASSERT_EQ(all.size(), 8u);
+  ASSERT_EQ(all.size(), 9u);
   for (std::size_t k = 0; k < all.size(); ++k) EXPECT_EQ(static_cast<std::size_t>(all[k]), k);
-  EXPECT_EQ(planning::toString(all.back()), "cancelled");
+  EXPECT_EQ(planning::toString(all.back()), "time_cap");
 }

@@ -101,8 +101,8 @@ TEST(GridPlanner, CancelAndTimeoutStopALongSearch) {
   const world::Pose2D s{1.5, 1.5, 0}, e{398.5, 398.5, 0};
   EXPECT_EQ(astar.plan(s, e, {.cancel = [] { return true; }}).status, PlanStatus::Cancelled);
   planning::PlanRequest request;
-  request.time_limit = 1e-9;
-  EXPECT_EQ(astar.plan(s, e, request).status, PlanStatus::Timeout);
+  request.time_limit = 1e-9;  // the cap: a grid search is otherwise bounded by the grid
+  EXPECT_EQ(astar.plan(s, e, request).status, PlanStatus::TimeCap);
   request.time_limit = 30.0;
   EXPECT_EQ(astar.plan(s, e, request).status, PlanStatus::Exact);
 }

@@ -180,7 +180,11 @@ TEST(OmplGuidance, StillSolvesWhenTheTubeIsWrong) {
     for (const bool seed : {true, false}) {
       OmplPlanner planner(twoDoorMap(true), guidedConfig(p, seed));
       planner.updateMap(closed);
-      const auto r = planner.planAlong(s, e, request(0.6, radius), guide);
+      // A wrong tube leaves 10 % of the samples to find the far door: more work than the
+      // default budget of a 0.6 s cap.
+      PlanRequest far = request(5.0, radius);
+      far.iterations = 40000;
+      const auto r = planner.planAlong(s, e, far, guide);
       ASSERT_EQ(r.status, PlanStatus::Exact) << p << " seed " << seed;
       EXPECT_TRUE(planner.lastPlanStats().guided);
       EXPECT_FALSE(planner.lastPlanStats().seeded) << "the stale guide crosses the closed door";

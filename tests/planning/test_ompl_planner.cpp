@@ -127,7 +127,7 @@ TEST(OmplPlanner, BadConfigNamesTheField) {
   };
   EXPECT_NE(messageOf({.turning_radius = -1.0}).find("turning_radius"), std::string::npos);
   EXPECT_NE(messageOf({.seed = 0}).find("seed"), std::string::npos);
-  EXPECT_NE(messageOf({.postprocess_fraction = 1.5}).find("postprocess_fraction"),
+  EXPECT_NE(messageOf({.smooth_max_evaluations = 0}).find("smooth_max_evaluations"),
             std::string::npos);
   EXPECT_EQ(messageOf({}), "");
   const std::vector<std::string> required = {"RRTConnect",      "RRT",     "RRTstar",
@@ -160,7 +160,10 @@ TEST(OmplPlanner, InformedPlannersWorkInEveryStateSpace) {
     for (StateSpaceKind space :
          {StateSpaceKind::SE2, StateSpaceKind::Dubins, StateSpaceKind::ReedsShepp}) {
       OmplPlanner planner(g, {.planner = name, .space = space, .curve_spacing = 0.01});
-      const PlanResult r = planner.plan(s, e, request(0.5));
+      // The default budget of a 0.5 s query, under a cap that leaves room for a busy machine.
+      PlanRequest q = request(4.0);
+      q.iterations = planner.name().rfind("BITstar", 0) == 0 ? 500 : 1000;
+      const PlanResult r = planner.plan(s, e, q);
       expectSolvedAndValid(g, r, s, e, 0.1, planner.name());
     }
 }

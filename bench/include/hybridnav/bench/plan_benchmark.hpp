@@ -117,7 +117,8 @@ inline constexpr std::size_t kMaxPlanBenchJobs = 256;
 /// \brief Settings of a planning benchmark run.
 struct PlanBenchConfig {
   std::vector<std::string> planners{"astar", "thetastar"};  ///< names for planning::makePlanner
-  double time_limit = 1.0;                                  ///< budget of each query (s)
+  double time_limit = 1.0;                                  ///< wall-clock cap of each query (s)
+  std::uint64_t iterations = 0;      ///< work budget of each query (0: kDefaultPlanIterations)
   double clearance_margin = 0.0;     ///< extra clearance asked beyond the radius (m)
   double endpoint_tolerance = 1e-3;  ///< a path must start and end this close to start and goal (m)
   std::uint32_t seed = 1;            ///< base seed; query s gets planQuerySeed(seed, s)

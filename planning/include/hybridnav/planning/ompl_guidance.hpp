@@ -33,7 +33,6 @@ struct GuidanceConfig {
   double tube_radius_cells = 1.5;               ///< tube half-width beyond the clearance (cells)
   double tube_fraction = 0.9;                   ///< share of samples drawn in the tube, [0, 1)
   bool seed_solution = true;                    ///< hand the grid path over as a first solution
-  double search_time_fraction = 0.3;            ///< share of the time limit for step 1, (0, 0.9]
   /// \brief Throws InputError on a value outside its range.
   void validate() const;
 };

@@ -50,8 +50,6 @@ struct OmplPlannerConfig {
   double range = 0.0;      ///< extension range (m); 0 = 15 cells, or OMPL's extent / 5 if shorter
   std::uint32_t seed = 1;  ///< seed of the sampling; the k-th plan() of a planner is reproducible
   bool allow_approximate = false;  ///< report paths that end short of the goal as Approximate
-  double postprocess_fraction =
-      0.2;               ///< share of the time limit kept for simplify + smooth, [0, 0.9]
   bool simplify = true;  ///< OMPL PathSimplifier: vertex reduction, shortcuts, B-spline smoothing
   bool smooth = true;    ///< NLopt smoothing of the waypoint positions (R2 and SE2 only)
   double smooth_spacing_cells =
@@ -87,6 +85,8 @@ struct OmplPlanStats {
   bool seeded = false;              ///< the taut guide passed the motion check: a first solution
   bool planner_solved = false;      ///< the OMPL planner found an exact solution itself
   bool seed_kept = false;  ///< the post-processed solution was the seed, not the planner's own
+  std::uint64_t iterations = 0;  ///< termination-condition evaluations of the planner (its work)
+  bool time_capped = false;      ///< the wall-clock cap stopped some step (status TimeCap)
 };
 
 /// \brief Sampling-based global planning with OMPL (Sucan, Moll & Kavraki, "The Open Motion
@@ -102,11 +102,12 @@ struct OmplPlanStats {
 ///
 /// Before sampling, plan() proves "no path" when no 8-connected chain of cells that could hold a
 /// valid point joins start and goal, and reports NoPath at once; otherwise a sampling planner that
-/// finds nothing reports Timeout. Asymptotically optimal planners use the planning share of the
-/// time limit: the objectives keep OMPL's default cost threshold (never satisfied).
+/// finds nothing within the request's work budget reports Timeout. Asymptotically optimal planners
+/// use the whole work budget (PlanRequest::iterations, counted as evaluations of the termination
+/// condition): the objectives keep OMPL's default cost threshold (never satisfied).
 ///
 /// Post-processing: OMPL's PathSimplifier (for the clearance objective only its cost-aware
-/// shortcuts and perturbations), with at most 40 % of the remaining time when smoothing follows;
+/// shortcuts and perturbations, ten rounds at most), which stops when a round improves nothing;
 /// in R2 and SE2 with the length objective, greedy line-of-sight shortcuts over the path densified
 /// at one cell. Then, in R2 and SE2, the path is densified and its interior
 /// positions optimised with NLopt L-BFGS: length + curvature weight * sum |second difference|^2 /
@@ -121,7 +122,11 @@ struct OmplPlanStats {
 /// length, not this cost. Outside R2, path-length informed sampling uses rejection sampling
 /// (BIT* in SE(2) with OMPL 1.5's direct sampler misses part of the informed set).
 ///
-/// Determinism: OMPL draws from one process-wide seed generator. Each plan() re-seeds it from
+/// Determinism: every step is bounded by work (the planner's iterations, the shortcuts' O(n log n)
+/// checks, the optimiser's evaluations), never by the clock, so the path depends on the inputs,
+/// the seed and the budget alone. The request's time limit is an outer cap: a query that reaches
+/// it anywhere stops there and reports PlanStatus::TimeCap (with the path found so far).
+/// OMPL draws from one process-wide seed generator. Each plan() re-seeds it from
 /// (seed, number of earlier plan() calls of this planner), so the k-th query of a planner gives the
 /// same path in any process and whatever other planners ran before, provided no other thread uses
 /// OMPL at the same time. OMPL's console output is limited to errors on first construction.
