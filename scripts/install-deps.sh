@@ -14,7 +14,7 @@ packages=(
   libnlopt-dev libnlopt-cxx-dev
   libyaml-cpp-dev
   libcairo2-dev
-  libsqlite3-dev sqlite3
+  libsqlite3-dev sqlite3 libssl-dev
   libopenblas-dev libdnnl-dev libblis-dev libxsmm-dev
   libopenmpi-dev openmpi-bin
   nlohmann-json3-dev libcli11-dev libfmt-dev

@@ -20,7 +20,7 @@ namespace hybridnav::cli {
 int runExplore(int argc, char** argv) {
   Args args;
   args.option("scene", "scene YAML (its map is the truth the robot discovers)")
-      .option("controller", "local controller: " + joinedControllerNames(), "td3")
+      .option("controller", "local controller: " + joinedControllerNames(), "policy")
       .option("policy",
               std::string("trained policy (safetensors) for the td3 controllers (default ") +
                   bench::kShippedPolicy + ")")

@@ -84,6 +84,8 @@ Json rowJson(const bench::RunRow& r) {
       .set("mean_abs_angular_acceleration", s.mean_abs_angular_acceleration)
       .set("mean_abs_jerk", s.mean_abs_jerk)
       .set("replans", r.replans)
+      .set("steps", r.steps)
+      .set("filter_interventions", r.filter_interventions)
       .set("wall_time_s", r.wall_time_s);
 }
 
@@ -100,7 +102,9 @@ Json summaryJson(const bench::RunSummary& s) {
       .set("mean_spl", s.mean_spl)
       .set("mean_distance", s.mean_distance)
       .set("mean_time", s.mean_time)
-      .set("mean_wall_time_s", s.mean_wall_time_s);
+      .set("mean_wall_time_s", s.mean_wall_time_s)
+      .set("filter_interventions_per_run", s.filter_interventions_per_run)
+      .set("filter_step_fraction", s.filter_step_fraction);
 }
 
 void printRows(const std::vector<bench::RunRow>& rows, const bench::RunSummary& s) {
@@ -125,11 +129,12 @@ int runNavigate(int argc, char** argv) {
   args.option("scene", "scene YAML")
       .option("barn", "BARN dataset folder (instead of --scene)")
       .option("worlds", "BARN worlds: test (index % 6 == 0), train, all, or N,M,A-B", "test")
-      .option("controller", "local controller: " + joinedControllerNames(), "td3")
+      .option("controller", "local controller: " + joinedControllerNames(), "policy")
       .option("policy",
-              std::string("trained policy (safetensors) for the td3 controllers (default ") +
-                  bench::kShippedPolicy + "; with --robot jackal " + bench::kShippedJackalPolicy +
-                  ")")
+              std::string("trained policy (safetensors) for the learned controllers (default: "
+                          "policy and td3 ") +
+                  bench::kShippedPolicy + "; with --robot jackal policy and ppo " +
+                  bench::kShippedJackalPolicy + ", td3 " + bench::kShippedJackalTd3Policy + ")")
       .option("robot",
               "robot profile: disc (0.25 m, 0.5 m/s) or jackal (the BARN kit's; its LiDAR "
               "too); default: the scene's own robot")
@@ -215,6 +220,7 @@ int runNavigate(int argc, char** argv) {
     method.waypoints = w;
   }
   method.validate();
+  const std::optional<bench::PolicyProvenance> provenance = bench::policyProvenance(method);
   Progress progress("navigate", static_cast<long>(scenes.size()), "runs");
   long finished = 0;
   const std::vector<bench::RunRow> rows = bench::runNavigation(
@@ -238,6 +244,11 @@ int runNavigate(int argc, char** argv) {
     for (const auto& r : rows) list.push(rowJson(r));
     std::cout << Json::object()
                      .set("controller", args.get("controller"))
+                     .set("policy", provenance ? Json::object()
+                                                     .set("file", provenance->file.string())
+                                                     .set("algorithm", provenance->algorithm)
+                                                     .set("sha256", provenance->sha256)
+                                               : Json())
                      .set("planner", args.get("planner"))
                      .set("map", map_mode)
                      .set("corruption", args.get("corruption"))
@@ -250,6 +261,11 @@ int runNavigate(int argc, char** argv) {
                      .dump()
               << '\n';
   } else {
+    if (provenance)
+      std::cout << "policy: " << provenance->file.string() << " ("
+                << (provenance->algorithm.empty() ? "algorithm not recorded"
+                                                  : provenance->algorithm)
+                << ", sha256 " << provenance->sha256.substr(0, 16) << "...)\n";
     printRows(rows, summary);
     if (args.has("png")) std::cout << "picture: " << args.get("png") << '\n';
   }

@@ -7,12 +7,15 @@
 #include <mutex>
 #include <thread>
 
+#include <openssl/sha.h>
+
 #include "hybridnav/learning/observation.hpp"
 #include "hybridnav/learning/policy.hpp"
-#include "hybridnav/learning/td3_controller.hpp"
+#include "hybridnav/learning/policy_controller.hpp"
 #include "hybridnav/planning/limits.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/planning/safety_filter.hpp"
+#include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/corruption.hpp"
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/robot_profile.hpp"
@@ -22,17 +25,30 @@ namespace {
 
 using world::InputError;
 
+/// The file a learned controller of `spec` reads.
+std::filesystem::path policyFile(const MethodSpec& spec) {
+  return spec.policy.empty() ? defaultPolicy(spec.robot, spec.controller) : spec.policy;
+}
+
 /// A learned policy behind the controller contract; the policy file is read per call (cheap
-/// next to a run) so that factories stay stateless.
-ControllerChoice learned(const world::Scene& scene, const MethodSpec& spec, bool end_to_end) {
-  const std::filesystem::path path =
-      spec.policy.empty() ? std::filesystem::path(defaultPolicy(spec.robot)) : spec.policy;
-  const learning::LoadedPolicy policy = learning::loadPolicy(path);
+/// next to a run) so that factories stay stateless. `algorithm` ("" for any) is the one the
+/// controller's name promises: a file trained otherwise is refused.
+ControllerChoice learned(const world::Scene& scene, const MethodSpec& spec,
+                         const std::string& algorithm, bool end_to_end) {
+  const learning::LoadedPolicy policy = learning::loadPolicy(policyFile(spec));
+  const std::string trained_by = policy.algorithm();
+  const bool fits =
+      algorithm.empty() || trained_by == algorithm || (algorithm == "ppo" && trained_by == "appo");
+  if (!fits)
+    throw InputError(
+        "controller " + world::quote(spec.controller) + " runs " + algorithm + " policies, but " +
+        policy.source + " was trained with " +
+        (trained_by.empty() ? std::string("an algorithm it does not name") : trained_by) +
+        " (use --controller policy for any learned policy)");
   const learning::NavSpec nav = learning::NavSpec::fromJson(policy.spec_json);
   nav.requireSensor(scene.lidar);
   ControllerChoice c;
-  c.controller =
-      std::make_unique<learning::Td3Controller>(policy.actor, nav, end_to_end ? "e2e-td3" : "td3");
+  c.controller = std::make_unique<learning::PolicyController>(policy.actor, nav, spec.controller);
   // The handoff the policy was trained to track; local-goal policies get goals 1.5 m apart.
   const auto trained = policy.waypoints();
   c.waypoints = trained ? planning::WaypointConfig{trained->first, trained->second}
@@ -45,10 +61,18 @@ struct Registry {
   std::mutex mutex;
   std::vector<std::pair<std::string, ControllerFactory>> entries;
   Registry() {
-    entries.emplace_back(
-        "td3", [](const world::Scene& s, const MethodSpec& m) { return learned(s, m, false); });
-    entries.emplace_back(
-        "e2e-td3", [](const world::Scene& s, const MethodSpec& m) { return learned(s, m, true); });
+    entries.emplace_back("policy", [](const world::Scene& s, const MethodSpec& m) {
+      return learned(s, m, "", false);
+    });
+    entries.emplace_back("td3", [](const world::Scene& s, const MethodSpec& m) {
+      return learned(s, m, "td3", false);
+    });
+    entries.emplace_back("ppo", [](const world::Scene& s, const MethodSpec& m) {
+      return learned(s, m, "ppo", false);
+    });
+    entries.emplace_back("e2e-td3", [](const world::Scene& s, const MethodSpec& m) {
+      return learned(s, m, "td3", true);
+    });
     entries.emplace_back("pure-pursuit", [](const world::Scene& s, const MethodSpec&) {
       planning::PurePursuitConfig c;
       c.v_max = s.robot.limits.v_max;
@@ -77,7 +101,44 @@ ControllerFactory factoryOf(const std::string& name) {
   return {};
 }
 
+bool learnedController(const std::string& name) {
+  return name == "policy" || name == "td3" || name == "ppo" || name == "e2e-td3";
+}
+
+std::string sha256Hex(const std::filesystem::path& file) {
+  const std::string bytes = world::readFile(file);  // loadPolicy has read it already
+  unsigned char digest[SHA256_DIGEST_LENGTH];
+  SHA256(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), digest);
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned char b : digest) {
+    out += hex[b >> 4];
+    out += hex[b & 15];
+  }
+  return out;
+}
+
 }  // namespace
+
+std::filesystem::path defaultPolicy(const std::string& robot, const std::string& controller) {
+  const bool jackal = robot == "jackal";
+  if (controller == "td3" || controller == "e2e-td3")
+    return jackal ? kShippedJackalTd3Policy : kShippedPolicy;
+  if (controller == "ppo") {
+    if (!jackal)
+      throw InputError("controller 'ppo': no PPO policy is shipped for the " +
+                       (robot.empty() ? std::string("scene's") : world::quote(robot)) +
+                       " robot; give --policy FILE");
+    return kShippedJackalPolicy;
+  }
+  return jackal ? kShippedJackalPolicy : kShippedPolicy;
+}
+
+std::optional<PolicyProvenance> policyProvenance(const MethodSpec& spec) {
+  if (!learnedController(spec.controller)) return std::nullopt;
+  const learning::LoadedPolicy policy = learning::loadPolicy(policyFile(spec));
+  return PolicyProvenance{policy.source, policy.algorithm(), sha256Hex(policy.source)};
+}
 
 void registerController(const std::string& name, ControllerFactory factory) {
   if (name.empty() || !factory) throw InputError("registerController: a name and a factory");
@@ -156,6 +217,9 @@ RunRow runOne(std::size_t k, const NavigationScene& item, const MethodSpec& spec
   planning::Navigator navigator(*planner, *choice.controller, nav);
   const planning::NavigationResult result = navigator.run(sim, item.seed);
   RunRow row = scoreRun(static_cast<int>(k), scene, result, referenceLength(scene));
+  row.steps = static_cast<int>(result.twists.size());
+  if (const auto* filter = dynamic_cast<const planning::SafetyFilter*>(choice.controller.get()))
+    row.filter_interventions = filter->interventions();
   if (observer) {
     const std::lock_guard lock(observer_mutex);
     observer(k, scene, result, row);

@@ -144,6 +144,7 @@ RunSummary summarize(const std::vector<RunRow>& rows) {
   RunSummary s;
   s.runs = static_cast<int>(rows.size());
   if (rows.empty()) return s;
+  double steps = 0.0;
   for (const RunRow& r : rows) {
     const world::TrajectoryScore& t = r.score;
     s.success_rate += t.success;
@@ -157,11 +158,15 @@ RunSummary summarize(const std::vector<RunRow>& rows) {
     s.mean_distance += t.distance;
     s.mean_time += t.time;
     s.mean_wall_time_s += r.wall_time_s;
+    s.filter_interventions_per_run += r.filter_interventions;
+    steps += r.steps;
   }
+  s.filter_step_fraction = steps > 0 ? s.filter_interventions_per_run / steps : 0.0;
   const double n = static_cast<double>(rows.size());
-  for (double* v : {&s.success_rate, &s.collision_rate, &s.timeout_rate, &s.collisions_per_run,
-                    &s.mean_navigation_score, &s.mean_barn_score_k2, &s.mean_barn_score_k4,
-                    &s.mean_spl, &s.mean_distance, &s.mean_time, &s.mean_wall_time_s})
+  for (double* v :
+       {&s.success_rate, &s.collision_rate, &s.timeout_rate, &s.collisions_per_run,
+        &s.mean_navigation_score, &s.mean_barn_score_k2, &s.mean_barn_score_k4, &s.mean_spl,
+        &s.mean_distance, &s.mean_time, &s.mean_wall_time_s, &s.filter_interventions_per_run})
     *v /= n;
   return s;
 }

@@ -73,7 +73,7 @@ std::vector<RobustnessLine> runRobustnessStudy(const RobustnessConfig& config,
         RobustnessLine line{set.name, name, repaired, {}, {}};
         for (int percent : config.dead_percent) {
           MethodSpec m;
-          m.controller = name == "dwa" ? "dwa" : "td3";
+          m.controller = name == "dwa" ? "dwa" : "policy";
           m.policy = policy;
           m.corruption = deadSectorSpec(percent);
           m.fill_dead_beams = repaired;

@@ -56,6 +56,18 @@ std::optional<std::pair<double, double>> LoadedPolicy::waypoints() const {
   return std::pair{spacing->asDouble(), radius->asDouble()};
 }
 
+std::string LoadedPolicy::algorithm() const {
+  if (config_json.empty()) return "";
+  const JsonValue c = JsonValue::parse(config_json, source + ": metadata 'config'");
+  if (!c.isObject()) return "";
+  if (const JsonValue* a = c.find("algorithm"); a && a->isString()) {
+    const std::string name = a->asString();
+    return name == "td3" || name == "ppo" || name == "appo" ? name : "";
+  }
+  // TD3 runs wrote their td3: block without an algorithm: field.
+  return c.find("td3") ? "td3" : "";
+}
+
 void savePolicy(const std::filesystem::path& path, const Td3Agent& agent,
                 const std::string& spec_json, const std::string& config_json) {
   savePolicy(path, agent.actor(), spec_json, config_json);

@@ -1,4 +1,4 @@
-#include "hybridnav/learning/td3_controller.hpp"
+#include "hybridnav/learning/policy_controller.hpp"
 
 #include <string>
 
@@ -6,7 +6,7 @@
 
 namespace hybridnav::learning {
 
-Td3Controller::Td3Controller(Mlp actor, NavSpec spec, std::string name)
+PolicyController::PolicyController(Mlp actor, NavSpec spec, std::string name)
     : actor_(std::move(actor)), builder_(spec), name_(std::move(name)) {
   if (actor_.inputDim() != spec.observationDim() || actor_.outputDim() != spec.actionDim())
     throw world::InputError("policy network takes " + std::to_string(actor_.inputDim()) +
@@ -15,12 +15,12 @@ Td3Controller::Td3Controller(Mlp actor, NavSpec spec, std::string name)
                             std::to_string(spec.observationDim()) + " and 2");
 }
 
-void Td3Controller::reset() {
+void PolicyController::reset() {
   builder_.reset();
   last_action_.setZero();
 }
 
-world::Twist Td3Controller::command(const planning::Observation& o) {
+world::Twist PolicyController::command(const planning::Observation& o) {
   const Eigen::VectorXf obs =
       builder_.build(o.scan, o.pose, o.waypoint, o.next_waypoint, last_action_);
   const auto& y = actor_.forward(obs);

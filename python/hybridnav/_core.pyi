@@ -154,7 +154,7 @@ class NavigationRun:
     wall_time: float
 
 class Navigator:
-    def __init__(self, planner: str = "thetastar", controller: str = "td3", policy: str = "",
+    def __init__(self, planner: str = "thetastar", controller: str = "policy", policy: str = "",
                  corruption: str = "", map: str = "known", fill_dead_beams: bool = True,
                  track_obstacles: bool = True, margin: float = 0.15,
                  safety_filter: bool = False, robot: str = "") -> None: ...

@@ -161,10 +161,11 @@ void bindPlanning(py::module_& m) {
                                 "A navigation method: global planner, local controller (with "
                                 "its policy), sensor damage, map mode, dead-beam repair. "
                                 "run(scene, seed) drives the scene as `hybridnav navigate` does.")
-      .def(py::init(&methodSpec), py::arg("planner") = "thetastar", py::arg("controller") = "td3",
-           py::arg("policy") = "", py::arg("corruption") = "", py::arg("map") = "known",
-           py::arg("fill_dead_beams") = true, py::arg("track_obstacles") = true,
-           py::arg("margin") = 0.15, py::arg("safety_filter") = false, py::arg("robot") = "",
+      .def(py::init(&methodSpec), py::arg("planner") = "thetastar",
+           py::arg("controller") = "policy", py::arg("policy") = "", py::arg("corruption") = "",
+           py::arg("map") = "known", py::arg("fill_dead_beams") = true,
+           py::arg("track_obstacles") = true, py::arg("margin") = 0.15,
+           py::arg("safety_filter") = false, py::arg("robot") = "",
            "policy '' takes the shipped default (data/policies/td3_clean.safetensors, relative "
            "to the working folder); map 'known' or 'unknown'.")
       .def_readonly("planner", &bench::MethodSpec::planner)

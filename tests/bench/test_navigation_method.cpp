@@ -4,8 +4,10 @@
 #include <algorithm>
 
 #include "hybridnav/bench/navigation_method.hpp"
+#include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/planning/safety_filter.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/scene_io.hpp"
 #include "test_support.hpp"
 
 using namespace hybridnav;
@@ -93,7 +95,7 @@ TEST(ControllerRegistry, TheJackalProfileDefaultsToTheJackalPolicy) {
   const std::filesystem::path here = std::filesystem::current_path();
   std::filesystem::current_path(HYBRIDNAV_SOURCE_DIR);
   MethodSpec m;
-  m.controller = "td3";
+  m.controller = "policy";
   m.robot = "jackal";
   const world::Scene jackal = bench::prepareScene(room(), m);
   // ppo_jackal_conv reads the Jackal's 720-beam LiDAR and tracks waypoints 1 m apart.
@@ -137,4 +139,30 @@ TEST(RunNavigation, TwoThreadsGiveTheRowsOfOne) {
     EXPECT_TRUE(one[k].score.goal_reached) << k;
   }
   EXPECT_THROW(bench::runNavigation(scenes, m, {}, 0), world::InputError);
+}
+
+TEST(RunNavigation, TheDefaultPlannerGivesTheSameRunsOnAQuietAndABusyMachine) {
+  // office_01 as `hybridnav navigate --scene` runs it: the default planner (OMPL guided by A*,
+  // bounded by work, not by the clock) and the shipped policy; then again with both cores busy.
+  const std::filesystem::path here = std::filesystem::current_path();
+  std::filesystem::current_path(HYBRIDNAV_SOURCE_DIR);
+  const world::LoadedScene office = world::loadSceneFile("data/scenes/office_01.yaml");
+  MethodSpec m;
+  m.planner = planning::kDefaultPlanner;
+  const std::vector<bench::NavigationScene> scenes = {{office.scene, 1}};
+  const auto quiet = bench::runNavigation(scenes, m);
+  std::vector<bench::RunRow> busy;
+  {
+    const test::BusyLoad load(2);
+    busy = bench::runNavigation(scenes, m);
+  }
+  std::filesystem::current_path(here);
+  ASSERT_EQ(quiet.size(), 1u);
+  ASSERT_EQ(busy.size(), 1u);
+  EXPECT_TRUE(quiet[0].score.goal_reached);
+  EXPECT_EQ(busy[0].score.distance, quiet[0].score.distance);  // bit for bit
+  EXPECT_EQ(busy[0].score.time, quiet[0].score.time);
+  EXPECT_EQ(busy[0].score.min_clearance, quiet[0].score.min_clearance);
+  EXPECT_EQ(busy[0].score.spl, quiet[0].score.spl);
+  EXPECT_EQ(busy[0].replans, quiet[0].replans);
 }

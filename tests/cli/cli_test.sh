@@ -163,6 +163,18 @@ expect_contains navigate-single-fails-json "$tmp/out" '"success":false'
 expect_exit navigate-many-fail 0 navigate --scene "$tmp/office_2s.yaml" --runs 2
 expect_exit navigate-require-success 1 navigate --scene "$tmp/office_2s.yaml" --runs 2 \
   --require-success
+# --- controller names say what runs: td3 and ppo refuse a file of the other algorithm; every
+# run's JSON names the policy file, its algorithm and its SHA-256
+expect_bad_input td3-given-a-ppo-policy navigate --scene "$tmp/office_2s.yaml" --controller td3 \
+  --policy "$src/data/policies/ppo_jackal_conv.safetensors" --robot jackal
+expect_contains td3-given-a-ppo-policy-message "$tmp/err" "was trained with ppo"
+expect_bad_input ppo-given-a-td3-policy navigate --scene "$tmp/office_2s.yaml" --controller ppo \
+  --policy "$src/data/policies/td3_clean.safetensors"
+expect_exit navigate-provenance 1 navigate --scene "$tmp/office_2s.yaml" --json
+sha=$(sha256sum "$src/data/policies/td3_clean.safetensors" | cut -d' ' -f1)
+expect_contains navigate-provenance-sha "$tmp/out" "\"sha256\":\"$sha\""
+expect_contains navigate-provenance-algorithm "$tmp/out" '"algorithm":"td3"'
+expect_contains navigate-provenance-controller "$tmp/out" '"controller":"policy"'
 # --- plot: a training curve and a navigation summary, PNGs of the expected size
 png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{print $3*256+$4 "x" $7*256+$8}'; }
 if "$hn" plot --log "$src/data/policies/td3_clean.csv" --png "$tmp/curve.png" >/dev/null 2>"$tmp/err"; then

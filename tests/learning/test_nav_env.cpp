@@ -7,7 +7,7 @@
 #include "hybridnav/learning/env_registry.hpp"
 #include "hybridnav/learning/nav_env.hpp"
 #include "hybridnav/learning/observation.hpp"
-#include "hybridnav/learning/td3_controller.hpp"
+#include "hybridnav/learning/policy_controller.hpp"
 #include "hybridnav/world/error.hpp"
 #include "test_support.hpp"
 
@@ -226,12 +226,12 @@ TEST(NavEnv, BadConfigNamesTheField) {
   EXPECT_THROW(learning::makeEnvironment("type: teleport\n", "."), world::InputError);
 }
 
-TEST(Td3Controller, RejectsAnActorOfTheWrongSize) {
+TEST(PolicyController, RejectsAnActorOfTheWrongSize) {
   world::Rng rng(1);
   NavSpec spec = smallSpec(DamagedBeams::Zero);
   learning::Mlp wrong(spec.observationDim() + 1,
                       learning::mlpLayers({8}, 2, learning::Relu{}, learning::Tanh{}), rng);
-  EXPECT_THROW(learning::Td3Controller(wrong, spec), world::InputError);
+  EXPECT_THROW(learning::PolicyController(wrong, spec), world::InputError);
 }
 
 TEST(NavEnv, CurriculumAdvancesOnTheRunningSuccessRate) {

@@ -16,25 +16,45 @@
 
 namespace hybridnav::bench {
 
-/// \brief The policy the learned controllers use when a method names none: the clean-trained
-/// one of the shipped pair (the navigator fills dead beams from its map, so damage reaches
-/// it only with fill_dead_beams off).
+/// \brief The disc robot's policy of record (TD3): the clean-trained one of the shipped pair
+/// (the navigator fills dead beams from its map, so damage reaches it only with
+/// fill_dead_beams off).
 inline constexpr const char* kShippedPolicy = "data/policies/td3_clean.safetensors";
-/// \brief The learned controllers' default with the Jackal profile (its LiDAR, its speed).
+/// \brief The Jackal's policy of record (PPO, Conv1d encoder): what `policy` loads with the
+/// jackal profile.
 inline constexpr const char* kShippedJackalPolicy = "data/policies/ppo_jackal_conv.safetensors";
-/// \brief The policy a learned controller loads when MethodSpec::policy is empty: the
-/// Jackal's for the jackal profile, kShippedPolicy otherwise.
-inline const char* defaultPolicy(const std::string& robot) {
-  return robot == "jackal" ? kShippedJackalPolicy : kShippedPolicy;
-}
+/// \brief The Jackal's TD3 policy: what `td3` loads with the jackal profile.
+inline constexpr const char* kShippedJackalTd3Policy = "data/policies/td3_jackal.safetensors";
+
+/// \brief The policy a learned controller loads when MethodSpec::policy is empty.
+///
+/// `policy` (the learned policy in the file, whatever trained it) takes the robot's policy of
+/// record; `td3` / `e2e-td3` the robot's TD3 policy; `ppo` the robot's PPO policy. Throws
+/// InputError when no shipped policy fits (PPO for the disc robot).
+std::filesystem::path defaultPolicy(const std::string& robot,
+                                    const std::string& controller = "policy");
+
+struct MethodSpec;
+
+/// \brief Where a run's learned policy came from: its file, the algorithm that trained it
+/// (from the file's metadata) and the SHA-256 of its bytes, for every run's JSON and table.
+struct PolicyProvenance {
+  std::filesystem::path file;  ///< as resolved (a data file found where it was looked for)
+  std::string algorithm;       ///< "td3", "ppo", "appo" or "" when the file does not say
+  std::string sha256;          ///< lower-case hex
+};
+
+/// \brief The policy a method's learned controller runs; nullopt for classical controllers.
+std::optional<PolicyProvenance> policyProvenance(const MethodSpec& spec);
 
 /// \brief A navigation method as a value: global planner, local controller (with its policy),
 /// sensor damage, map mode, dead-beam repair, waypoint rule, safety filter and robot.
 struct MethodSpec {
   std::string planner = "thetastar";  ///< a name of the planner registry
-  std::string controller = "td3";     ///< a name of controllerNames()
-  std::filesystem::path policy;       ///< learned controllers; empty: defaultPolicy(robot)
-  std::string corruption;             ///< sensor damage spec; "" clean
+  std::string controller = "policy";  ///< a name of controllerNames()
+  /// \brief The learned controllers' file; empty: defaultPolicy(robot, controller).
+  std::filesystem::path policy;
+  std::string corruption;  ///< sensor damage spec; "" clean
   planning::MapMode map = planning::MapMode::Known;
   /// \brief With map Unknown: the starting belief (planning::NavigatorConfig::prior_map).
   std::shared_ptr<const world::OccupancyGrid> prior_map;
@@ -63,8 +83,9 @@ using ControllerFactory =
 /// \brief Adds a controller under `name` (or replaces one), so that navigate, the studies and
 /// library users reach it by name like a built-in one.
 void registerController(const std::string& name, ControllerFactory factory);
-/// \brief Registered names: td3 (a trained policy tracking the waypoints), e2e-td3 (the same
-/// driving straight at the goal), pure-pursuit, dwa, then the added ones.
+/// \brief Registered names: policy (the learned policy in the file tracking the waypoints,
+/// whatever trained it), td3 and ppo (the same, refusing a file of the other algorithm),
+/// e2e-td3 (a TD3 policy driving straight at the goal), pure-pursuit, dwa, then the added ones.
 std::vector<std::string> controllerNames();
 /// \brief The controller of spec for the scene, inside a SafetyFilter when spec asks for one.
 ControllerChoice makeController(const MethodSpec& spec, const world::Scene& scene);

@@ -19,6 +19,8 @@ struct RunRow {
   world::TrajectoryScore score;
   int replans = 0;
   double wall_time_s = 0.0;
+  int steps = 0;                 ///< control steps driven
+  int filter_interventions = 0;  ///< commands the safety filter replaced (0 without one)
 };
 
 /// \brief Averages over runs.
@@ -35,6 +37,8 @@ struct RunSummary {
   double mean_distance = 0.0;     ///< m
   double mean_time = 0.0;         ///< s, simulated
   double mean_wall_time_s = 0.0;  ///< s
+  double filter_interventions_per_run = 0.0;
+  double filter_step_fraction = 0.0;  ///< replaced commands over all control steps
 };
 
 /// \brief The reference length of a scene: its own (e.g. BARN's L) when it has one,

@@ -16,6 +16,9 @@ struct LoadedPolicy {
   /// \brief The waypoint handoff the policy was trained with, from the file's metadata
   /// (nullopt for policies trained on local goals only).
   std::optional<std::pair<double, double>> waypoints() const;
+  /// \brief The algorithm that trained it: "td3", "ppo" or "appo" from the training config in
+  /// the metadata; "" when the file does not say.
+  std::string algorithm() const;
 
   Mlp actor;                                    ///< observation -> action in [-1, 1]^n
   std::string spec_json;                        ///< observation/action spec it was trained with

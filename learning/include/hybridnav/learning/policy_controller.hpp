@@ -8,15 +8,16 @@
 
 namespace hybridnav::learning {
 
-/// \brief A trained TD3 actor behind the planning::LocalController contract.
+/// \brief A trained policy's deterministic actor (TD3's actor, or PPO's mean action) behind
+/// the planning::LocalController contract.
 ///
 /// Builds the policy's observation (scan bins, the tracked waypoint in polar form, the last
 /// action) exactly as NavEnv does in training and maps its tanh output to a twist.
-class Td3Controller final : public planning::LocalController {
+class PolicyController final : public planning::LocalController {
  public:
   /// \brief actor: observation -> 2 actions in [-1, 1]; throws InputError when its input size
   /// differs from the spec's observation size.
-  Td3Controller(Mlp actor, NavSpec spec, std::string name = "td3");
+  PolicyController(Mlp actor, NavSpec spec, std::string name = "policy");
 
   world::Twist command(const planning::Observation& observation) override;
   void reset() override;
