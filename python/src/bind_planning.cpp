@@ -166,8 +166,10 @@ void bindPlanning(py::module_& m) {
            py::arg("map") = "known", py::arg("fill_dead_beams") = true,
            py::arg("track_obstacles") = true, py::arg("margin") = 0.15,
            py::arg("safety_filter") = false, py::arg("robot") = "",
-           "policy '' takes the shipped default (data/policies/td3_clean.safetensors, relative "
-           "to the working folder); map 'known' or 'unknown'.")
+           "controller 'policy' runs the learned policy in the file whatever trained it; 'td3' "
+           "and 'ppo' refuse a file of the other algorithm. policy '' takes the robot's shipped "
+           "default (data/policies/td3_clean.safetensors; with robot 'jackal' "
+           "ppo_jackal_conv, or td3_jackal for 'td3'); map 'known' or 'unknown'.")
       .def_readonly("planner", &bench::MethodSpec::planner)
       .def_readonly("controller", &bench::MethodSpec::controller)
       .def_readonly("corruption", &bench::MethodSpec::corruption)
