@@ -339,7 +339,7 @@ void SafeTensors::save(const std::filesystem::path& path) const {
 }
 
 SafeTensors SafeTensors::load(const std::filesystem::path& path) {
-  return deserialize(world::readFile(path), path.string());
+  return deserialize(world::readFile(path, kMaxFileBytes), path.string());
 }
 
 #define HYBRIDNAV_SAFETENSORS_TYPE(T)                                                              \

@@ -330,7 +330,7 @@ YAML::Node resolveEnvFile(const YAML::Node& env, const std::string& source,
                      env["file"].as<std::string>() + "'");
   YAML::Node loaded;
   const std::string text = world::readFile(file);
-  world::requireUniqueYamlKeys(text, file.string());
+  world::requireStrictYaml(text, file.string());
   try {
     loaded = YAML::Load(text);
   } catch (const YAML::Exception& e) {
@@ -360,7 +360,7 @@ std::string encoderJson(const std::optional<ConvEncoder>& e) {
 TrainingConfig parseTrainingConfig(const std::string& yaml, const std::string& source,
                                    const std::filesystem::path& base_dir) {
   YAML::Node root;
-  world::requireUniqueYamlKeys(yaml, source);
+  world::requireStrictYaml(yaml, source);
   try {
     root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {

@@ -73,6 +73,9 @@ bool SafetyFilter::clear(const Observation& o, const world::Twist& command,
   const double stop = robot_.limits.a_max > 0.0 ? std::abs(command.v) / robot_.limits.a_max : 0.0;
   const double duration = std::max(config_.horizon, stop + config_.step);
   const double track_end = o.tracks.empty() ? 0.0 : config_.track_horizon;
+  // A motion that takes longer than kMaxRolloutSteps to check (a robot that cannot brake in
+  // time, or an absurd speed) is not proven safe: the bound holds whatever the scene says.
+  if (!(std::max(duration, track_end) / config_.step <= kMaxRolloutSteps)) return false;
   world::Pose2D pose = o.pose;
   world::Twist twist = o.twist;
   for (double t = 0.0; t <= std::max(duration, track_end) + 1e-9; t += config_.step) {

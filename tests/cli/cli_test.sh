@@ -163,6 +163,27 @@ expect_contains navigate-single-fails-json "$tmp/out" '"success":false'
 expect_exit navigate-many-fail 0 navigate --scene "$tmp/office_2s.yaml" --runs 2
 expect_exit navigate-require-success 1 navigate --scene "$tmp/office_2s.yaml" --runs 2 \
   --require-success
+# --- reads are bounded before they happen: devices, FIFOs and directories are refused by kind
+expect_bad_input policy-dev-zero eval --policy /dev/zero --config "$src/data/configs/td3_clean.yaml"
+expect_contains policy-dev-zero-message "$tmp/err" "is a character device"
+expect_bad_input policy-dev-urandom navigate --scene "$tmp/office_2s.yaml" --policy /dev/urandom
+expect_bad_input train-config-dev-zero train --config /dev/zero --out "$tmp/never.safetensors"
+mkdir -p "$tmp/folder.yaml"
+expect_bad_input scene-directory scene --scene "$tmp/folder.yaml"
+expect_contains scene-directory-message "$tmp/err" "is a directory"
+# --- a YAML alias bomb (ten levels of ten aliases) is refused before any tree is walked
+{
+  echo 'a: &a [x, x, x, x, x, x, x, x, x, x]'
+  prev=a
+  for c in b c d e f g h i j; do
+    echo "$c: &$c [*$prev, *$prev, *$prev, *$prev, *$prev, *$prev, *$prev, *$prev, *$prev, *$prev]"
+    prev=$c
+  done
+} >"$tmp/bomb.yaml"
+expect_bad_input yaml-alias-scene scene --scene "$tmp/bomb.yaml"
+expect_contains yaml-alias-scene-message "$tmp/err" "YAML aliases"
+expect_bad_input yaml-alias-train train --config "$tmp/bomb.yaml" --out "$tmp/never.safetensors"
+expect_bad_input yaml-alias-map navigate --scene "$tmp/office_2s.yaml" --map "$tmp/bomb.yaml"
 # --- controller names say what runs: td3 and ppo refuse a file of the other algorithm; every
 # run's JSON names the policy file, its algorithm and its SHA-256
 expect_bad_input td3-given-a-ppo-policy navigate --scene "$tmp/office_2s.yaml" --controller td3 \

@@ -152,3 +152,19 @@ TEST(SafetyFilter, ATrackedPersonCrossingThePathVetoesTheCommand) {
   SafetyFilter short_sighted(std::make_unique<Blind>(ahead), robot, cfg);
   EXPECT_TRUE(short_sighted.safe(o, ahead));
 }
+
+TEST(SafetyFilter, ARobotThatCannotBrakeInTimeEndsItsCheckAndStandsStill) {
+  // a_max = 1e-12 makes braking from 0.3 m/s take 3e11 s: the forward check is bounded
+  // (kMaxRolloutSteps), such a command is not proven safe, and the filter answers at once
+  // with the one command whose check ends: standing still.
+  world::RobotProfile p = world::robotProfile("jackal");
+  p.robot.limits.a_max = 1e-12;
+  SafetyFilter f(std::make_unique<Blind>(world::Twist{0.3, 0.0}), p.robot);
+  Observation o;
+  o.lidar = p.lidar;
+  std::vector<float> scan(static_cast<std::size_t>(p.lidar.beams), 25.0f);
+  o.scan = scan;
+  const world::Twist t = f.command(o);
+  EXPECT_EQ(t.v, 0.0);
+  EXPECT_EQ(f.interventions(), 1);
+}

@@ -1,5 +1,6 @@
 // Atomic writes and the clean-up of temporaries that killed writers leave behind.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "hybridnav/world/atomic_file.hpp"
+#include "hybridnav/world/error.hpp"
 #include "loader_fixtures.hpp"
 
 using namespace hybridnav;
@@ -103,4 +105,47 @@ TEST(AtomicFile, ATargetInTheWorkingDirectory) {
   world::writeFileAtomic("here.txt", "x");
   fs::current_path(before);
   EXPECT_EQ(filesIn(dir.path()), std::set<std::string>{"here.txt"});
+}
+
+/// The message of the InputError `f` throws ("" when it throws none).
+template <typename F>
+std::string errorOf(F&& f) {
+  try {
+    f();
+  } catch (const world::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ReadFile, RefusesWhatIsNotARegularFileBeforeReading) {
+  TempDir dir;
+  EXPECT_NE(errorOf([&] { world::readFile(dir.path()); }).find("is a directory"),
+            std::string::npos);
+  // /dev/zero and /dev/urandom never end: a read without a check would never return.
+  EXPECT_NE(errorOf([] { world::readFile("/dev/zero"); }).find("is a character device"),
+            std::string::npos);
+  EXPECT_NE(errorOf([] { world::readFile("/dev/urandom"); }).find("character device"),
+            std::string::npos);
+  const fs::path fifo = dir.path() / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(errorOf([&] { world::readFile(fifo); }).find("is a FIFO"), std::string::npos);
+  EXPECT_NE(errorOf([&] { world::readFile(dir.path() / "absent"); }).find("cannot open file"),
+            std::string::npos);
+}
+
+TEST(ReadFile, ChecksTheSizeBeforeReading) {
+  TempDir dir;
+  const fs::path big = dir.path() / "sparse.yaml";
+  // A 6 GiB sparse file: refused from its size alone, nothing is read.
+  { std::ofstream(big).put('x'); }
+  fs::resize_file(big, std::uintmax_t{6} << 30);
+  EXPECT_NE(errorOf([&] { world::readFile(big); })
+                .find("is too large (6442450944 bytes, limit " +
+                      std::to_string(world::kMaxReadBytes) + ")"),
+            std::string::npos);
+  const fs::path small = dir.path() / "small.txt";
+  world::writeFileAtomic(small, "0123456789");
+  EXPECT_EQ(world::readFile(small, 10), "0123456789");  // the limit is inclusive
+  EXPECT_NE(errorOf([&] { world::readFile(small, 9); }).find("limit 9"), std::string::npos);
 }

@@ -12,7 +12,7 @@ namespace {
 
 std::string errorOf(const std::string& yaml) {
   try {
-    requireUniqueYamlKeys(yaml, "t.yaml");
+    requireStrictYaml(yaml, "t.yaml");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -44,4 +44,25 @@ TEST(YamlKeys, ScenesWithARepeatedKeyAreRefused) {
     EXPECT_NE(std::string(e.what()).find("duplicate key 'time_limit'"), std::string::npos)
         << e.what();
   }
+}
+
+TEST(StrictYaml, AliasesAreRefusedBeforeAnyTreeIsBuilt) {
+  // A "billion laughs" document of about 1 KB: ten levels of ten aliases each expand to 10^10
+  // leaves. It must be refused at once, naming the file and the line of the first alias.
+  std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x, x]\n";
+  char prev = 'a';
+  for (char c = 'b'; c <= 'k'; ++c, ++prev) {
+    bomb += std::string(1, c) + ": &" + c + " [";
+    for (int k = 0; k < 10; ++k) bomb += std::string(k ? ", *" : "*") + prev;
+    bomb += "]\n";
+  }
+  try {
+    requireStrictYaml(bomb, "bomb.yaml");
+    FAIL() << "an alias was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "bomb.yaml:2: YAML aliases (*name) are not accepted; write the value out");
+  }
+  // An anchor alone is harmless; plain documents pass.
+  EXPECT_NO_THROW(requireStrictYaml("a: &x 1\nb: 2\n", "ok.yaml"));
 }

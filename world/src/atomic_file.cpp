@@ -1,10 +1,13 @@
 #include "hybridnav/world/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <optional>
@@ -95,12 +98,50 @@ void writeFileAtomic(const std::filesystem::path& path, std::string_view bytes) 
   }
 }
 
-std::string readFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+namespace {
+
+/// What a path that is not a regular file is, for messages.
+const char* fileKind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+}  // namespace
+
+std::string readFile(const std::filesystem::path& path, std::uint64_t limit) {
+  const std::string where = path.string();
+  // Opened first, then fstat on the descriptor: what is checked is what is read. O_NONBLOCK
+  // keeps the open of a FIFO without a writer from blocking.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw InputError(where + ": cannot open file (" + std::strerror(errno) + ")");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0)
+    throw InputError(where + ": cannot read file (" + std::strerror(errno) + ")");
+  if (!S_ISREG(st.st_mode))
+    throw InputError(where + ": is " + fileKind(st.st_mode) + ", not a regular file");
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  if (size > limit)
+    throw InputError(where + ": is too large (" + std::to_string(size) + " bytes, limit " +
+                     std::to_string(limit) + ")");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError(where + ": cannot read file (" + std::strerror(errno) + ")");
+    if (n == 0) break;  // shrank while read: keep what is there
+    done += static_cast<std::size_t>(n);
+  }
+  bytes.resize(done);
+  return bytes;
 }
 
 }  // namespace hybridnav::world

@@ -80,7 +80,7 @@ MapYaml parseMapYaml(std::string_view yaml_text, const std::filesystem::path& ya
   const std::string src = yaml_path.string();
   YAML::Node doc;
   const std::string text(yaml_text);
-  requireUniqueYamlKeys(text, src);
+  requireStrictYaml(text, src);
   try {
     doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {

@@ -492,7 +492,7 @@ struct FieldWriter {
 };
 
 YAML::Node loadYaml(std::string_view text, const fs::path& origin) {
-  requireUniqueYamlKeys(text, origin.string());
+  requireStrictYaml(text, origin.string());
   try {
     return YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {

@@ -1,9 +1,11 @@
 // Repeated mapping keys in YAML documents.
 #include "hybridnav/world/yaml_keys.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <map>
+#include <sstream>
 
 #include "hybridnav/world/error.hpp"
 
@@ -30,9 +32,46 @@ void walk(const YAML::Node& node, const std::string& source, int depth) {
   }
 }
 
+/// Parser events that throw at the first alias; everything else is ignored.
+class AliasRefuser final : public YAML::EventHandler {
+ public:
+  explicit AliasRefuser(const std::string& source) : source_(source) {}
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    throw InputError(source_ + ":" + std::to_string(mark.line + 1) +
+                     ": YAML aliases (*name) are not accepted; write the value out");
+  }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  const std::string& source_;
+};
+
+void refuseAliases(std::string_view text, const std::string& source) {
+  std::istringstream in{std::string(text)};
+  AliasRefuser refuser(source);
+  try {
+    YAML::Parser parser(in);
+    while (parser.HandleNextDocument(refuser)) {
+    }
+  } catch (const YAML::Exception&) {
+    // Malformed YAML is the caller's parser's to report.
+  }
+}
+
 }  // namespace
 
-void requireUniqueYamlKeys(std::string_view text, const std::string& source) {
+void requireStrictYaml(std::string_view text, const std::string& source) {
+  refuseAliases(text, source);
   YAML::Node root;
   try {
     root = YAML::Load(std::string(text));

@@ -84,7 +84,10 @@ class SafeTensors {
 
   /// \brief Writes the file atomically (temporary file + rename).
   void save(const std::filesystem::path& path) const;
-  /// \brief Reads and validates a file; InputError naming it on any problem.
+  /// \brief Largest file load() reads: 16 GiB (a checkpoint holds its replay buffer).
+  static constexpr std::uint64_t kMaxFileBytes = std::uint64_t{16} << 30;
+  /// \brief Reads and validates a file; InputError naming it on any problem (a file over
+  /// kMaxFileBytes, or not a regular file, is refused before it is read).
   static SafeTensors load(const std::filesystem::path& path);
 
   /// \brief The file this came from ("" when built in memory).

@@ -10,6 +10,11 @@
 namespace hybridnav::planning {
 
 /// \brief Settings of SafetyFilter.
+/// \brief Steps of one forward check at most; a command whose braking would take longer to
+/// check counts as unsafe (so a scene with a_max near 0 or a huge v_max cannot make a rollout
+/// endless).
+inline constexpr double kMaxRolloutSteps = 4000;
+
 struct SafetyFilterConfig {
   double horizon = 0.2;  ///< the commanded twist is held this long (s), then the robot brakes
                          ///< to a stop at its acceleration limits; the whole motion is checked

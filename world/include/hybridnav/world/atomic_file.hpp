@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string_view>
 
@@ -12,8 +13,15 @@ namespace hybridnav::world {
 /// Throws InputError naming the path when the folder is not writable.
 void writeFileAtomic(const std::filesystem::path& path, std::string_view bytes);
 
-/// \brief Reads a whole file; throws InputError naming the path when it cannot be read.
-std::string readFile(const std::filesystem::path& path);
+/// \brief Largest file readFile reads by default (scenes, maps, configs, logs): 512 MiB, above
+/// the largest grid a PGM may hold (kMaxGridCells bytes).
+inline constexpr std::uint64_t kMaxReadBytes = std::uint64_t{512} << 20;
+
+/// \brief Reads a whole regular file of at most `limit` bytes. The size is checked (fstat)
+/// before anything is read; directories, devices, FIFOs and sockets are refused. Throws
+/// InputError naming the path and what it is ("is a directory", "is a character device",
+/// "is too large (N bytes, limit L)") or why it cannot be read.
+std::string readFile(const std::filesystem::path& path, std::uint64_t limit = kMaxReadBytes);
 
 /// \brief The temporary file this process writes `path` through: `.<name>.tmp<pid>` in the
 /// same folder (hidden, and named after the target and the writer's process).
