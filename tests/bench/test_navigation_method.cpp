@@ -166,3 +166,38 @@ TEST(RunNavigation, TheDefaultPlannerGivesTheSameRunsOnAQuietAndABusyMachine) {
   EXPECT_EQ(busy[0].score.spl, quiet[0].score.spl);
   EXPECT_EQ(busy[0].replans, quiet[0].replans);
 }
+
+TEST(ControllerRegistry, NamesSayWhichPolicyRunsAndRefuseTheOtherAlgorithm) {
+  const std::filesystem::path here = std::filesystem::current_path();
+  std::filesystem::current_path(HYBRIDNAV_SOURCE_DIR);
+  MethodSpec m;
+  m.robot = "jackal";
+  m.controller = "td3";  // the Jackal's TD3 policy
+  auto p = bench::policyProvenance(m);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->file.filename(), "td3_jackal.safetensors");
+  EXPECT_EQ(p->algorithm, "td3");
+  EXPECT_EQ(p->sha256.size(), 64u);
+  m.controller = "policy";  // the Jackal's policy of record
+  EXPECT_EQ(bench::policyProvenance(m)->file.filename(), "ppo_jackal_conv.safetensors");
+  EXPECT_EQ(bench::policyProvenance(m)->algorithm, "ppo");
+  m.controller = "ppo";
+  EXPECT_EQ(bench::policyProvenance(m)->algorithm, "ppo");
+  // td3 given a PPO file: refused, naming the file and what trained it.
+  m.controller = "td3";
+  m.policy = bench::kShippedJackalPolicy;
+  const world::Scene jackal = bench::prepareScene(room(), m);
+  try {
+    bench::makeController(m, jackal);
+    ADD_FAILURE() << "a PPO file ran under the td3 name";
+  } catch (const world::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("was trained with ppo"), std::string::npos) << e.what();
+  }
+  // No PPO policy is shipped for the disc robot.
+  MethodSpec disc;
+  disc.controller = "ppo";
+  EXPECT_THROW(bench::policyProvenance(disc), world::InputError);
+  disc.controller = "dwa";
+  EXPECT_FALSE(bench::policyProvenance(disc));
+  std::filesystem::current_path(here);
+}
