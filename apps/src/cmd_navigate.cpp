@@ -55,6 +55,7 @@ std::vector<RunScene> runScenes(const Args& args, long runs, std::uint64_t seed)
       s.name = loaded.scene.name;
       s.goal_tolerance = loaded.scene.goal_tolerance;
       s.time_limit = loaded.scene.time_limit;
+      s.unseen_obstacles = loaded.scene.unseen_obstacles;
       rs.scene = std::move(s);
     }
     out.push_back(std::move(rs));
@@ -86,6 +87,7 @@ Json rowJson(const bench::RunRow& r) {
       .set("replans", r.replans)
       .set("steps", r.steps)
       .set("filter_interventions", r.filter_interventions)
+      .set("unseen_obstacles", r.unseen_obstacles)
       .set("wall_time_s", r.wall_time_s);
 }
 

@@ -196,7 +196,15 @@ namespace {
 /// One run: the scene driven with the method and scored.
 RunRow runOne(std::size_t k, const NavigationScene& item, const MethodSpec& spec,
               const RunObserver& observer, std::mutex& observer_mutex) {
-  const world::Scene scene = prepareScene(item.scene, spec);
+  world::Scene scene = prepareScene(item.scene, spec);
+  // Obstacles the map does not hold go into the true world only: the planner below plans on
+  // scene.grid, the simulator and the scorer see the shapes too.
+  int unseen = 0;
+  if (scene.unseen_obstacles) {
+    const auto extra = world::placeUnseenObstacles(scene, *scene.unseen_obstacles, item.seed);
+    unseen = static_cast<int>(extra.size());
+    scene.shapes.insert(scene.shapes.end(), extra.begin(), extra.end());
+  }
   world::SimulatorConfig sim_config;
   sim_config.collision_mode = world::CollisionMode::StopAndCount;
   sim_config.corruption = spec.corruption;
@@ -218,6 +226,7 @@ RunRow runOne(std::size_t k, const NavigationScene& item, const MethodSpec& spec
   const planning::NavigationResult result = navigator.run(sim, item.seed);
   RunRow row = scoreRun(static_cast<int>(k), scene, result, referenceLength(scene));
   row.steps = static_cast<int>(result.twists.size());
+  row.unseen_obstacles = unseen;
   if (const auto* filter = dynamic_cast<const planning::SafetyFilter*>(choice.controller.get()))
     row.filter_interventions = filter->interventions();
   if (observer) {

@@ -22,6 +22,7 @@ std::vector<NavigationScene> sceneRuns(const world::LoadedScene& loaded, int run
       s.name = loaded.scene.name;
       s.goal_tolerance = loaded.scene.goal_tolerance;
       s.time_limit = loaded.scene.time_limit;
+      s.unseen_obstacles = loaded.scene.unseen_obstacles;
       ns.scene = std::move(s);
     }
     out.push_back(std::move(ns));

@@ -359,6 +359,27 @@ double nonNegative(const Reader& r, const YAML::Node& n, std::string_view field)
   return v;
 }
 
+UnseenObstaclesConfig readUnseen(const Reader& r, const YAML::Node& n) {
+  r.requireMap(n, "unseen_obstacles");
+  r.requireKeys(n, "unseen_obstacles",
+                {"count", "min_size", "max_size", "box_fraction", "max_offset", "keep_out"});
+  UnseenObstaclesConfig c;
+  if (const YAML::Node v = n["count"]) c.count = r.integer<int>(v, "unseen_obstacles.count");
+  const std::pair<const char*, double*> fields[] = {{"min_size", &c.min_size},
+                                                    {"max_size", &c.max_size},
+                                                    {"box_fraction", &c.box_fraction},
+                                                    {"max_offset", &c.max_offset},
+                                                    {"keep_out", &c.keep_out}};
+  for (const auto& [key, out] : fields)
+    if (const YAML::Node v = n[key]) *out = r.number(v, std::string("unseen_obstacles.") + key);
+  try {
+    c.validate();
+  } catch (const InputError& e) {
+    r.rethrow(n, e);
+  }
+  return c;
+}
+
 std::vector<Shape> readShapes(const Reader& r, const YAML::Node& list) {
   if (!list.IsSequence()) r.fail(list, "shapes", "must be a list");
   if (list.size() > kMaxShapes)
@@ -509,7 +530,7 @@ LoadedScene parseScene(std::string_view yaml_text, const fs::path& origin) {
   if (!root.IsMap()) throw InputError(origin.string() + ": a scene file must be a YAML mapping");
   r.requireKeys(root, "",
                 {"name", "map", "generator", "robot", "lidar", "start", "goal", "goal_tolerance",
-                 "time_limit", "reference_length", "shapes", "agents"});
+                 "time_limit", "reference_length", "shapes", "agents", "unseen_obstacles"});
 
   const RobotSpec robot = root["robot"] ? readRobot(r, root["robot"]) : RobotSpec{};
   const LidarSpec lidar = root["lidar"] ? readLidar(r, root["lidar"]) : LidarSpec{};
@@ -553,6 +574,7 @@ LoadedScene parseScene(std::string_view yaml_text, const fs::path& origin) {
     scene.reference_length = positive(r, n, "reference_length");
   if (const YAML::Node n = root["shapes"]) scene.shapes = readShapes(r, n);
   if (const YAML::Node n = root["agents"]) scene.agents = readAgents(r, n);
+  if (const YAML::Node n = root["unseen_obstacles"]) scene.unseen_obstacles = readUnseen(r, n);
 
   const OccupancyGrid& grid = *scene.grid;
   requireInside(r, grid, root["start"] ? root["start"] : root, "start", scene.start.position());

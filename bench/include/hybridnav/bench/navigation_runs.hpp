@@ -21,6 +21,7 @@ struct RunRow {
   double wall_time_s = 0.0;
   int steps = 0;                 ///< control steps driven
   int filter_interventions = 0;  ///< commands the safety filter replaced (0 without one)
+  int unseen_obstacles = 0;      ///< obstacles put on the route that the map did not hold
 };
 
 /// \brief Averages over runs.

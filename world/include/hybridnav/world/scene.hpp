@@ -11,6 +11,7 @@
 #include "hybridnav/world/occupancy_grid.hpp"
 #include "hybridnav/world/robot.hpp"
 #include "hybridnav/world/shapes.hpp"
+#include "hybridnav/world/unseen_obstacles.hpp"
 
 namespace hybridnav::world {
 
@@ -31,6 +32,9 @@ struct Scene {
   double time_limit = 100.0;    ///< episode limit (s of simulated time)
   /// \brief A known reference (optimal) path length for scoring, e.g. BARN's L (m).
   std::optional<double> reference_length;
+  /// \brief Obstacles the map does not hold, drawn per run onto the route into the true world
+  /// (placeUnseenObstacles); the navigation runs add them to `shapes` with the run's seed.
+  std::optional<UnseenObstaclesConfig> unseen_obstacles;
 
   /// \brief Throws InputError if the grid is missing or any field is out of range (limits.hpp
   /// bounds the time limit and the agents).
