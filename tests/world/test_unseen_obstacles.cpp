@@ -10,6 +10,7 @@
 #include "hybridnav/world/scene.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "hybridnav/world/unseen_obstacles.hpp"
+#include "loader_fixtures.hpp"
 #include "test_support.hpp"
 
 using namespace hybridnav;
@@ -101,4 +102,20 @@ TEST(UnseenObstacles, ASceneOptionWithItsFieldsChecked) {
                world::InputError);
   EXPECT_THROW(world::parseScene(base + "unseen_obstacles: {cuont: 2}\n", "u.yaml"),
                world::InputError);
+}
+
+TEST(UnseenObstacles, TheOptionSurvivesASaveAndALoad) {
+  test::TempDir dir;
+  const auto loaded = world::parseScene(
+      "generator: {type: random, seed: 1, width: 10, height: 8, resolution: 0.05, boxes: 2,\n"
+      "            circles: 2, min_start_goal_distance: 6}\n"
+      "unseen_obstacles: {count: 2, min_size: 0.25}\n",
+      dir.path() / "u.yaml");
+  const auto file = dir.path() / "s.yaml";
+  world::saveScene(loaded.scene, file, loaded.map);
+  const auto back = world::loadSceneFile(file);
+  ASSERT_TRUE(back.scene.unseen_obstacles);
+  EXPECT_EQ(back.scene.unseen_obstacles->count, 2);
+  EXPECT_EQ(back.scene.unseen_obstacles->min_size, 0.25);
+  EXPECT_EQ(back.scene.unseen_obstacles->keep_out, 1.5);
 }

@@ -648,6 +648,11 @@ std::string formatScene(const Scene& scene, const MapSource& map, const fs::path
   out += "goal_tolerance: " + num(scene.goal_tolerance) + "\n";
   out += "time_limit: " + num(scene.time_limit) + "\n";
   if (scene.reference_length) out += "reference_length: " + num(*scene.reference_length) + "\n";
+  if (const auto& u = scene.unseen_obstacles)
+    out += "unseen_obstacles: {count: " + std::to_string(u->count) +
+           ", min_size: " + num(u->min_size) + ", max_size: " + num(u->max_size) +
+           ", box_fraction: " + num(u->box_fraction) + ", max_offset: " + num(u->max_offset) +
+           ", keep_out: " + num(u->keep_out) + "}\n";
   out += scene.shapes.empty() ? "shapes: []\n" : "shapes:\n";
   for (const Shape& shape : scene.shapes) {
     if (const auto* c = std::get_if<Circle>(&shape)) {
