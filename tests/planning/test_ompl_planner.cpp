@@ -145,7 +145,10 @@ TEST(OmplPlanner, EveryNamedPlannerSolvesAnEasyProblem) {
   const Pose2D s{0.55, 0.55, 0.0}, e{3.45, 3.45, 0.0};
   for (const auto& name : OmplPlanner::plannerNames()) {
     OmplPlanner planner(g, {.planner = name});
-    const PlanResult r = planner.plan(s, e, request(0.5));
+    // A fixed work budget under a cap far above it: the result cannot depend on the load.
+    PlanRequest q = request(10.0);
+    q.iterations = 5000;
+    const PlanResult r = planner.plan(s, e, q);
     expectSolvedAndValid(g, r, s, e, 0.1, name);
     // Around the box: never shorter than the straight line, never absurdly long.
     EXPECT_GE(r.cost, std::hypot(2.9, 2.9)) << name;
