@@ -12,6 +12,7 @@
 
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/numbers.hpp"
 #include "limits.hpp"
 #include "table.hpp"
 
@@ -129,16 +130,11 @@ std::string fmtNumber(double v) {
 
 /// The value of option `name` as a finite number; UsageError otherwise.
 double finiteValue(const std::string& name, const std::string& s) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != s.size() || s.empty() || !std::isfinite(v))
-    throw UsageError("option --" + name + ": " + world::quote(s) + " is not a finite number");
-  return v;
+  const std::optional<double> v = world::parseDecimal(s);
+  if (!v)
+    throw UsageError("option --" + name + ": " + world::quote(s) +
+                     " is not a finite decimal number");
+  return *v;
 }
 
 }  // namespace

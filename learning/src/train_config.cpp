@@ -17,6 +17,7 @@
 #include "hybridnav/world/atomic_file.hpp"
 #include "hybridnav/world/data_files.hpp"
 #include "hybridnav/world/error.hpp"
+#include "hybridnav/world/numbers.hpp"
 #include "hybridnav/world/yaml_keys.hpp"
 
 namespace hybridnav::learning {
@@ -66,11 +67,9 @@ class Reader {
 
   double number(const YAML::Node& n, const std::string& field) const {
     const std::string s = scalar(n, field);
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || end != s.data() + s.size() || s.empty() || !std::isfinite(v))
-      fail(field, "must be a finite number, got " + world::quote(s));
-    return v;
+    const std::optional<double> v = world::parseDecimal(s);
+    if (!v) fail(field, "must be a finite decimal number, got " + world::quote(s));
+    return *v;
   }
 
   std::vector<int> widths(const YAML::Node& n, const std::string& field) const {

@@ -184,6 +184,12 @@ expect_bad_input yaml-alias-scene scene --scene "$tmp/bomb.yaml"
 expect_contains yaml-alias-scene-message "$tmp/err" "YAML aliases"
 expect_bad_input yaml-alias-train train --config "$tmp/bomb.yaml" --out "$tmp/never.safetensors"
 expect_bad_input yaml-alias-map navigate --scene "$tmp/office_2s.yaml" --map "$tmp/bomb.yaml"
+# --- one number grammar: no hexadecimal, no surrounding spaces, in options and in files
+expect_bad_input float-hex navigate --scene "$tmp/office_2s.yaml" --margin 0x10
+expect_contains float-hex-message "$tmp/err" "is not a finite decimal number"
+expect_bad_input float-space navigate --scene "$tmp/office_2s.yaml" --margin " 0.1"
+sed 's/^goal_tolerance: 0.3/goal_tolerance: 0x1/' "$scene" >"$tmp/hex_scene.yaml"
+expect_bad_input scene-hex-number scene --scene "$tmp/hex_scene.yaml"
 # --- controller names say what runs: td3 and ppo refuse a file of the other algorithm; every
 # run's JSON names the policy file, its algorithm and its SHA-256
 expect_bad_input td3-given-a-ppo-policy navigate --scene "$tmp/office_2s.yaml" --controller td3 \

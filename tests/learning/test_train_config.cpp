@@ -143,7 +143,7 @@ TEST(TrainConfig, BadInputNamesTheFileAndKey) {
   has(parseError("td3: {encoder: {bins: 8, stages: [{kernel: 3, strde: 1}]}}\nenv: {type: x}\n"),
       "unknown key 'td3.encoder.stages[0].strde'");
   has(parseError("td3: {gamma: abc}\nenv: {type: pendulum}\n"),
-      "cfg.yaml: field 'td3.gamma' must be a finite number, got 'abc'");
+      "cfg.yaml: field 'td3.gamma' must be a finite decimal number, got 'abc'");
   has(parseError("td3: {batch_size: 1.5}\nenv: {type: pendulum}\n"),
       "field 'td3.batch_size' must be an integer, got '1.5'");
   has(parseError("td3: {actor_hidden: 400}\nenv: {type: pendulum}\n"),

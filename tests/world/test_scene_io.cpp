@@ -365,7 +365,7 @@ TEST(SceneIo, ErrorsGiveTheLineOfTheField) {
       "robot:\n"
       "  footprint: circle\n"
       "  radius: wide\n";
-  EXPECT_THAT(errorOf(yaml), HasSubstr("scenes/bad.yaml:4: field 'robot.radius' must be a number"));
+  EXPECT_THAT(errorOf(yaml), HasSubstr("scenes/bad.yaml:4: field 'robot.radius' must be a finite decimal number, got 'wide'"));
   EXPECT_THAT(errorOf("generator: {type: random, seed: 1\n"), HasSubstr("malformed YAML"));
   EXPECT_THAT(errorOf("- 1\n- 2\n"), HasSubstr("must be a YAML mapping"));
 }

@@ -21,6 +21,7 @@
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
+#include "hybridnav/world/numbers.hpp"
 #include "hybridnav/world/yaml_keys.hpp"
 
 namespace hybridnav::world {
@@ -58,15 +59,11 @@ YAML::Node requireField(const YAML::Node& doc, const char* key, const std::strin
 }
 
 double readNumber(const YAML::Node& node, const std::string& field, const std::string& src) {
-  double v = 0.0;
-  try {
-    v = node.as<double>();
-  } catch (const YAML::Exception&) {
-    throw InputError(src + ": field '" + field + "' must be a number, got " + shown(node));
-  }
-  if (!std::isfinite(v))
-    throw InputError(src + ": field '" + field + "' must be finite, got " + shown(node));
-  return v;
+  const std::optional<double> v = node.IsScalar() ? parseDecimal(node.Scalar()) : std::nullopt;
+  if (!v)
+    throw InputError(src + ": field '" + field + "' must be a finite decimal number, got " +
+                     shown(node));
+  return *v;
 }
 
 double readThreshold(const YAML::Node& doc, const char* key, const std::string& src) {

@@ -20,6 +20,7 @@
 #include "hybridnav/world/error.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
+#include "hybridnav/world/numbers.hpp"
 
 namespace hybridnav::world {
 namespace {
@@ -80,11 +81,9 @@ class Reader {
   }
 
   double number(const YAML::Node& n, std::string_view field) const {
-    double v = 0.0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v))
-      fail(n, field, "must be a number, got " + shown(n));
-    if (!std::isfinite(v)) fail(n, field, "must be finite, got " + quote(n.Scalar()));
-    return v;
+    const std::optional<double> v = n.IsScalar() ? parseDecimal(n.Scalar()) : std::nullopt;
+    if (!v) fail(n, field, "must be a finite decimal number, got " + shown(n));
+    return *v;
   }
 
   template <class Int>

@@ -1,4 +1,5 @@
 #include "hybridnav/world/scoring.hpp"
+#include "hybridnav/world/numbers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -211,14 +212,9 @@ std::vector<TimedPose> parseTrajectoryCsv(std::string_view text, const std::stri
       if (c >= static_cast<int>(cells.size()))
         throw InputError(source + ":" + std::to_string(line_no) + ": missing column '" + name +
                          "'");
-      std::size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(cells[c], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != cells[c].size() || !std::isfinite(v))
+      const std::optional<double> parsed = parseDecimal(cells[c]);
+      const double v = parsed.value_or(0.0);
+      if (!parsed)
         throw InputError(source + ":" + std::to_string(line_no) + ": column '" + name +
                          "' is not a finite number: " + quote(cells[c]));
       return v;
