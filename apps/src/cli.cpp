@@ -77,6 +77,10 @@ void Args::parse(int argc, char** argv, int first) {
     throw UsageError("unexpected argument " + world::quote(x));
   }
   for (const std::string& name : order_)
+    if (opts.at(name)->count() > 1)
+      throw UsageError("option --" + name + " is given " + std::to_string(opts.at(name)->count()) +
+                       " times; give it once");
+  for (const std::string& name : order_)
     if (opts.at(name)->count() > 0) values_[name] = specs_.at(name).takes_value ? text[name] : "";
 }
 

@@ -261,6 +261,8 @@ int runEval(int argc, char** argv) {
   const std::string policy_path = args.require("policy");
   const long episodes = args.getInt("episodes", 1, learning::kMaxEvalEpisodes);
   const std::uint64_t seed = args.getSeed("seed");
+  if (args.has("predictor") && args.get("fill") != "predictor")
+    throw UsageError("option --predictor needs --fill predictor (it is read only then)");
   const learning::TrainingConfig config = learning::loadTrainingConfig(args.require("config"));
   learning::EnvironmentHandle env;
   try {

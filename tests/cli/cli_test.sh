@@ -42,8 +42,14 @@ expect_bad_input switch-with-value scene --json=1 --scene "$src/data/scenes/offi
 expect_bad_input option-without-value navigate --seed
 expect_bad_input positional-argument scene stray
 expect_bad_input exclusive-options train --env pendulum --out "$tmp/p.safetensors" --resume a --init b
-"$hn" scene --scene=/no/such.yaml --scene="$src/data/scenes/office_01.yaml" --json >"$tmp/out" 2>&1 \
-  && ok || bad "--name=value, last of a repeated option wins: $(cat "$tmp/out")"
+"$hn" scene --scene="$src/data/scenes/office_01.yaml" --json >"$tmp/out" 2>&1 \
+  && ok || bad "--name=value: $(cat "$tmp/out")"
+expect_bad_input repeated-option navigate --scene "$src/data/scenes/office_01.yaml" --runs 1 --runs 2
+expect_contains repeated-option-message "$tmp/err" "option --runs is given 2 times; give it once"
+expect_bad_input predictor-without-fill eval --policy "$src/data/policies/td3_clean.safetensors" \
+  --config "$src/data/configs/td3_clean.yaml" --predictor "$src/data/policies/ppo_jackal_predictor.safetensors"
+expect_contains predictor-without-fill-message "$tmp/err" "needs --fill predictor"
+expect_bad_input repeated-flag scene --scene "$src/data/scenes/office_01.yaml" --json --json
 
 # --- scene summaries of the shipped scenes
 for f in "$src"/data/scenes/*.yaml; do
