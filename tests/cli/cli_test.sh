@@ -196,6 +196,11 @@ expect_contains float-hex-message "$tmp/err" "is not a finite decimal number"
 expect_bad_input float-space navigate --scene "$tmp/office_2s.yaml" --margin " 0.1"
 sed 's/^goal_tolerance: 0.3/goal_tolerance: 0x1/' "$scene" >"$tmp/hex_scene.yaml"
 expect_bad_input scene-hex-number scene --scene "$tmp/hex_scene.yaml"
+# --- echoed values are capped at 120 bytes and bytes that are not UTF-8 are written out
+expect_bad_input long-value navigate --scene "$tmp/office_2s.yaml" --planner "$(head -c 100000 /dev/zero | tr '\0' a)"
+[ "$(wc -c <"$tmp/err")" -lt 2000 ] && ok || bad "long-value: $(wc -c <"$tmp/err") bytes on stderr"
+expect_bad_input raw-bytes navigate --scene "$tmp/office_2s.yaml" --planner "$(printf 'x\xff\xfey')"
+expect_contains raw-bytes-escaped "$tmp/err" 'x\\xff\\xfey'
 # --- controller names say what runs: td3 and ppo refuse a file of the other algorithm; every
 # run's JSON names the policy file, its algorithm and its SHA-256
 expect_bad_input td3-given-a-ppo-policy navigate --scene "$tmp/office_2s.yaml" --controller td3 \

@@ -25,3 +25,25 @@ TEST(Quote, EscapesBetweenSingleQuotes) {
   EXPECT_EQ(quote("bogus\nmodel"), "'bogus\\nmodel'");
   EXPECT_EQ(quote(""), "''");
 }
+
+TEST(Escaped, BytesThatAreNotUtf8AreWrittenOut) {
+  EXPECT_EQ(escaped("caf\xc3\xa9"), "caf\xc3\xa9");  // valid UTF-8 passes
+  EXPECT_EQ(escaped("a\xff"
+                    "b"),
+            "a\\xffb");                                      // never a UTF-8 byte
+  EXPECT_EQ(escaped("\x80"), "\\x80");                       // a stray continuation byte
+  EXPECT_EQ(escaped("\xc3"), "\\xc3");                       // a sequence cut short
+  EXPECT_EQ(escaped("\xc0\xaf"), "\\xc0\\xaf");              // an overlong '/'
+  EXPECT_EQ(escaped("\xed\xa0\x80"), "\\xed\\xa0\\x80");     // a UTF-16 surrogate
+  EXPECT_EQ(escaped(escaped("x\xfey")), escaped("x\xfey"));  // still idempotent
+}
+
+TEST(Quote, LongValuesAreCutAtTheLimit) {
+  const std::string long_value(100000, 'a');
+  const std::string q = quote(long_value);
+  EXPECT_EQ(q, "'" + std::string(hybridnav::world::kMaxQuotedBytes, 'a') + "...'");
+  // Never inside an escape: 118 letters then a newline's escape "\n" (2 bytes) fit; the
+  // escape of a byte 0x01 ("\x01", 4 bytes) at 118 would not, and is cut whole.
+  EXPECT_EQ(quote(std::string(118, 'b') + "\x01" + "tail"), "'" + std::string(118, 'b') + "...'");
+  EXPECT_EQ(quote("short"), "'short'");
+}
