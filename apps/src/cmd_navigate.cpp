@@ -135,8 +135,8 @@ int runNavigate(int argc, char** argv) {
       .option("policy",
               std::string("trained policy (safetensors) for the learned controllers (default: "
                           "policy and td3 ") +
-                  bench::kShippedPolicy + "; with --robot jackal policy and ppo " +
-                  bench::kShippedJackalPolicy + ", td3 " + bench::kShippedJackalTd3Policy + ")")
+                  bench::kShippedPolicy + "; with --robot jackal policy and td3 " +
+                  bench::kShippedJackalPolicy + ", ppo " + bench::kShippedJackalPpoPolicy + ")")
       .option("robot",
               "robot profile: disc (0.25 m, 0.5 m/s) or jackal (the BARN kit's; its LiDAR "
               "too); default: the scene's own robot")

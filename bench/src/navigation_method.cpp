@@ -12,6 +12,7 @@
 #include "hybridnav/learning/observation.hpp"
 #include "hybridnav/learning/policy.hpp"
 #include "hybridnav/learning/policy_controller.hpp"
+#include "hybridnav/learning/safetensors.hpp"
 #include "hybridnav/planning/limits.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/planning/safety_filter.hpp"
@@ -106,7 +107,8 @@ bool learnedController(const std::string& name) {
 }
 
 std::string sha256Hex(const std::filesystem::path& file) {
-  const std::string bytes = world::readFile(file);  // loadPolicy has read it already
+  // loadPolicy has read it already, within the same limit.
+  const std::string bytes = world::readFile(file, learning::SafeTensors::kMaxFileBytes);
   unsigned char digest[SHA256_DIGEST_LENGTH];
   SHA256(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), digest);
   static const char* hex = "0123456789abcdef";
@@ -123,13 +125,13 @@ std::string sha256Hex(const std::filesystem::path& file) {
 std::filesystem::path defaultPolicy(const std::string& robot, const std::string& controller) {
   const bool jackal = robot == "jackal";
   if (controller == "td3" || controller == "e2e-td3")
-    return jackal ? kShippedJackalTd3Policy : kShippedPolicy;
+    return jackal ? kShippedJackalPolicy : kShippedPolicy;
   if (controller == "ppo") {
     if (!jackal)
       throw InputError("controller 'ppo': no PPO policy is shipped for the " +
                        (robot.empty() ? std::string("scene's") : world::quote(robot)) +
                        " robot; give --policy FILE");
-    return kShippedJackalPolicy;
+    return kShippedJackalPpoPolicy;
   }
   return jackal ? kShippedJackalPolicy : kShippedPolicy;
 }

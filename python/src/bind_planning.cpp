@@ -169,7 +169,7 @@ void bindPlanning(py::module_& m) {
            "controller 'policy' runs the learned policy in the file whatever trained it; 'td3' "
            "and 'ppo' refuse a file of the other algorithm. policy '' takes the robot's shipped "
            "default (data/policies/td3_clean.safetensors; with robot 'jackal' "
-           "ppo_jackal_conv, or td3_jackal for 'td3'); map 'known' or 'unknown'.")
+           "td3_jackal, or ppo_jackal_conv for 'ppo'); map 'known' or 'unknown'.")
       .def_readonly("planner", &bench::MethodSpec::planner)
       .def_readonly("controller", &bench::MethodSpec::controller)
       .def_readonly("corruption", &bench::MethodSpec::corruption)

@@ -98,7 +98,7 @@ TEST(ControllerRegistry, TheJackalProfileDefaultsToTheJackalPolicy) {
   m.controller = "policy";
   m.robot = "jackal";
   const world::Scene jackal = bench::prepareScene(room(), m);
-  // ppo_jackal_conv reads the Jackal's 720-beam LiDAR and tracks waypoints 1 m apart.
+  // td3_jackal reads the Jackal's 720-beam LiDAR and tracks waypoints 1 m apart.
   EXPECT_EQ(bench::makeController(m, jackal).waypoints.spacing, 1.0);
   EXPECT_TRUE(bench::runNavigation({{room(), 3}}, m).at(0).score.success);
   // The disc's default (td3_clean, 360 beams) does not fit the Jackal's sensor.
@@ -178,14 +178,14 @@ TEST(ControllerRegistry, NamesSayWhichPolicyRunsAndRefuseTheOtherAlgorithm) {
   EXPECT_EQ(p->file.filename(), "td3_jackal.safetensors");
   EXPECT_EQ(p->algorithm, "td3");
   EXPECT_EQ(p->sha256.size(), 64u);
-  m.controller = "policy";  // the Jackal's policy of record
-  EXPECT_EQ(bench::policyProvenance(m)->file.filename(), "ppo_jackal_conv.safetensors");
-  EXPECT_EQ(bench::policyProvenance(m)->algorithm, "ppo");
+  m.controller = "policy";  // the Jackal's policy of record: TD3 too
+  EXPECT_EQ(bench::policyProvenance(m)->file.filename(), "td3_jackal.safetensors");
   m.controller = "ppo";
+  EXPECT_EQ(bench::policyProvenance(m)->file.filename(), "ppo_jackal_conv.safetensors");
   EXPECT_EQ(bench::policyProvenance(m)->algorithm, "ppo");
   // td3 given a PPO file: refused, naming the file and what trained it.
   m.controller = "td3";
-  m.policy = bench::kShippedJackalPolicy;
+  m.policy = bench::kShippedJackalPpoPolicy;
   const world::Scene jackal = bench::prepareScene(room(), m);
   try {
     bench::makeController(m, jackal);

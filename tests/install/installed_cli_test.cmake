@@ -14,6 +14,7 @@ function(run)
 endfunction()
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
 foreach(f policies/td3_clean.safetensors policies/ppo_jackal_conv.safetensors
+          policies/td3_jackal.safetensors
           configs/td3_clean.yaml scenes/office_01.yaml)
   if(NOT EXISTS ${WORK_DIR}/prefix/share/hybridnav/${f})
     message(FATAL_ERROR "not installed: share/hybridnav/${f}")

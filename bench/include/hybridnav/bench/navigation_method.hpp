@@ -20,11 +20,11 @@ namespace hybridnav::bench {
 /// (the navigator fills dead beams from its map, so damage reaches it only with
 /// fill_dead_beams off).
 inline constexpr const char* kShippedPolicy = "data/policies/td3_clean.safetensors";
-/// \brief The Jackal's policy of record (PPO, Conv1d encoder): what `policy` loads with the
-/// jackal profile.
-inline constexpr const char* kShippedJackalPolicy = "data/policies/ppo_jackal_conv.safetensors";
-/// \brief The Jackal's TD3 policy: what `td3` loads with the jackal profile.
-inline constexpr const char* kShippedJackalTd3Policy = "data/policies/td3_jackal.safetensors";
+/// \brief The Jackal's policy of record (TD3, Conv1d encoder, trained among people): what
+/// `policy` and `td3` load with the jackal profile.
+inline constexpr const char* kShippedJackalPolicy = "data/policies/td3_jackal.safetensors";
+/// \brief The Jackal's PPO policy (Conv1d encoder): what `ppo` loads with the jackal profile.
+inline constexpr const char* kShippedJackalPpoPolicy = "data/policies/ppo_jackal_conv.safetensors";
 
 /// \brief The policy a learned controller loads when MethodSpec::policy is empty.
 ///
