@@ -212,12 +212,11 @@ std::vector<TimedPose> parseTrajectoryCsv(std::string_view text, const std::stri
       if (c >= static_cast<int>(cells.size()))
         throw InputError(source + ":" + std::to_string(line_no) + ": missing column '" + name +
                          "'");
-      const std::optional<double> parsed = parseDecimal(cells[c]);
-      const double v = parsed.value_or(0.0);
-      if (!parsed)
+      const std::optional<double> v = parseDecimal(cells[c]);
+      if (!v)
         throw InputError(source + ":" + std::to_string(line_no) + ": column '" + name +
                          "' is not a finite number: " + quote(cells[c]));
-      return v;
+      return *v;
     };
     TimedPose p;
     p.t = number(col_t, "t");
