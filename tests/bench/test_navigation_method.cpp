@@ -144,6 +144,9 @@ TEST(RunNavigation, TwoThreadsGiveTheRowsOfOne) {
 TEST(RunNavigation, TheDefaultPlannerGivesTheSameRunsOnAQuietAndABusyMachine) {
   // office_01 as `hybridnav navigate --scene` runs it: the default planner (OMPL guided by A*,
   // bounded by work, not by the clock) and the shipped policy; then again with both cores busy.
+  // Under the sanitizers a query of the work budget takes several times the navigator's 1 s cap
+  // with both cores busy, so the cap (reported, not silent) would decide: Release checks this.
+  if (test::kTimeScale > 1.0) GTEST_SKIP() << "the navigator's 1 s planning cap binds under ASan";
   const std::filesystem::path here = std::filesystem::current_path();
   std::filesystem::current_path(HYBRIDNAV_SOURCE_DIR);
   const world::LoadedScene office = world::loadSceneFile("data/scenes/office_01.yaml");
