@@ -529,7 +529,7 @@ bool OmplPlanner::Impl::refineStraight(std::vector<Vec2>& points, double require
     s.max_evaluations = config.smooth_max_evaluations;
     // Bounded by evaluations; the time is the cap's rest, an outer guard reported as such.
     s.max_time_s = std::max(0.005, std::chrono::duration<double>(cap - Clock::now()).count());
-    s.stop = cancel;
+    s.stop = [&] { return cancel() || capHit(); };  // NLopt's own maxtime is not honoured
     detail::SmoothingOutcome smoothed = detail::smoothPath(points, field, s);
     if (cancel()) return false;
     capHit();
@@ -541,7 +541,9 @@ bool OmplPlanner::Impl::refineStraight(std::vector<Vec2>& points, double require
       return polylineLength(p) +
              (with_clearance ? config.clearance_weight * detail::clearanceIntegral(p, field) : 0.0);
     };
-    if (cost(smoothed.points) <= cost(points) * (1.0 + config.smooth_max_length_increase) &&
+    // Past the cap the (long) validity check of the smoothed path is skipped: it is kept out.
+    if (!capHit() &&
+        cost(smoothed.points) <= cost(points) * (1.0 + config.smooth_max_length_increase) &&
         polylineValid(smoothed.points, required)) {
       stats.smoothing_accepted = true;
       points = std::move(smoothed.points);
@@ -581,10 +583,18 @@ ob::PathPtr OmplPlanner::Impl::guide(const ob::SpaceInformationPtr& si,
     std::vector<Vec2> points = *poly;
     if (!(points.front() == start.position())) points.insert(points.begin(), start.position());
     if (!(points.back() == goal.position())) points.push_back(goal.position());
+    // The seed's shortcuts are O(n log n) checks over a long guide: past the cap they stop and
+    // the query reports TimeCap (no seed is added).
+    const auto cap = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(time_limit));
     points = detail::pullTaut(points, field.resolution(), [&](Vec2 a, Vec2 b) {
+      if (stats.time_capped || Clock::now() >= cap) {
+        stats.time_capped = true;
+        return false;
+      }
       return field.segmentValid(a, b, required, minStep(), checkStep());
     });
-    if (polylineValid(points, required)) {
+    if (!stats.time_capped && polylineValid(points, required)) {
       const std::vector<world::Pose2D> poses = detail::withHeadings(points, start, goal);
       auto path = std::make_shared<og::PathGeometric>(si);
       ob::State* state = si->allocState();
