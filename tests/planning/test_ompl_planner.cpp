@@ -163,8 +163,8 @@ TEST(OmplPlanner, InformedPlannersWorkInEveryStateSpace) {
     for (StateSpaceKind space :
          {StateSpaceKind::SE2, StateSpaceKind::Dubins, StateSpaceKind::ReedsShepp}) {
       OmplPlanner planner(g, {.planner = name, .space = space, .curve_spacing = 0.01});
-      // The default budget of a 0.5 s query, under a cap that leaves room for a busy machine.
-      PlanRequest q = request(4.0);
+      // A fixed work budget under a cap that leaves room for a busy machine.
+      PlanRequest q = request(30.0);
       q.iterations = planner.name().rfind("BITstar", 0) == 0 ? 500 : 1000;
       const PlanResult r = planner.plan(s, e, q);
       expectSolvedAndValid(g, r, s, e, 0.1, planner.name());
