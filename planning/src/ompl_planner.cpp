@@ -191,6 +191,11 @@ struct OmplPlanner::Impl {
                                                    : 0.5 * field.resolution();
   }
   double minStep() const { return 0.01 * field.resolution(); }
+  /// \brief True once the wall-clock cap has passed (remembered in stats.time_capped).
+  bool capReached(Clock::time_point cap) {
+    if (!stats.time_capped && Clock::now() >= cap) stats.time_capped = true;
+    return stats.time_capped;
+  }
 
   bool polylineValid(const std::vector<Vec2>& points, double required) const {
     if (points.empty()) return false;
@@ -392,10 +397,7 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   // The wall-clock cap; the result is fixed by the work budget unless the cap is hit first.
   const auto cap = t0 + std::chrono::duration_cast<Clock::duration>(
                             std::chrono::duration<double>(request.time_limit));
-  auto capHit = [&] {
-    if (!stats.time_capped && Clock::now() >= cap) stats.time_capped = true;
-    return stats.time_capped;
-  };
+  auto capHit = [&] { return capReached(cap); };
   ob::PathPtr seed;
   if (given || config.guidance.enabled)
     seed =
@@ -504,10 +506,7 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
 
 bool OmplPlanner::Impl::refineStraight(std::vector<Vec2>& points, double required,
                                        Clock::time_point cap, const std::function<bool()>& cancel) {
-  auto capHit = [&] {
-    if (!stats.time_capped && Clock::now() >= cap) stats.time_capped = true;
-    return stats.time_capped;
-  };
+  auto capHit = [&] { return capReached(cap); };
   if (config.simplify && config.objective == ObjectiveKind::PathLength) {
     const double step = checkStep();
     // The shortcuts are O(n log n) visibility checks; past the cap later pairs count as not
@@ -588,10 +587,7 @@ ob::PathPtr OmplPlanner::Impl::guide(const ob::SpaceInformationPtr& si,
     const auto cap = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                         std::chrono::duration<double>(time_limit));
     points = detail::pullTaut(points, field.resolution(), [&](Vec2 a, Vec2 b) {
-      if (stats.time_capped || Clock::now() >= cap) {
-        stats.time_capped = true;
-        return false;
-      }
+      if (capReached(cap)) return false;
       return field.segmentValid(a, b, required, minStep(), checkStep());
     });
     if (!stats.time_capped && polylineValid(points, required)) {
