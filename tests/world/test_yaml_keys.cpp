@@ -66,3 +66,12 @@ TEST(StrictYaml, AliasesAreRefusedBeforeAnyTreeIsBuilt) {
   // An anchor alone is harmless; plain documents pass.
   EXPECT_NO_THROW(requireStrictYaml("a: &x 1\nb: 2\n", "ok.yaml"));
 }
+
+TEST(StrictYaml, ReturnsOnTextThatMakesTheParserRepeatEmptyDocuments) {
+  // yaml-cpp 0.7 reads a lone "," as an endless run of empty documents (found by fuzzing:
+  // map_server and train_config hung). Only the first document is looked at, as YAML::Load
+  // does, so this returns; a second document's alias is not read by anyone.
+  EXPECT_NO_THROW(requireStrictYaml(",", "comma.yaml"));
+  EXPECT_NO_THROW(requireStrictYaml("a: 1\n,\n", "comma.yaml"));
+  EXPECT_NO_THROW(requireStrictYaml("a: 1\n---\nb: *x\n", "two.yaml"));
+}

@@ -60,9 +60,10 @@ void refuseAliases(std::string_view text, const std::string& source) {
   std::istringstream in{std::string(text)};
   AliasRefuser refuser(source);
   try {
+    // The first document only: it is all YAML::Load reads, and yaml-cpp 0.7's parser hands out
+    // empty documents without end after some malformed text (a lone ",").
     YAML::Parser parser(in);
-    while (parser.HandleNextDocument(refuser)) {
-    }
+    parser.HandleNextDocument(refuser);
   } catch (const YAML::Exception&) {
     // Malformed YAML is the caller's parser's to report.
   }
