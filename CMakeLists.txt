@@ -28,8 +28,9 @@ include(HybridnavSanitizers)
 include(HybridnavModule)
 include(GNUInstallDirs)
 
-# Modules, in dependency order: world -> mapping -> planning -> learning -> bench -> apps.
-foreach(module world mapping planning learning bench)
+# Modules, in dependency order: core -> nn, core -> world -> mapping -> planning -> learning
+# -> compose -> bench -> apps.
+foreach(module core nn world mapping planning learning compose bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "example_support.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/barn.hpp"
-#include "hybridnav/world/error.hpp"
 
 int main(int argc, char** argv) try {
   using namespace hybridnav;
@@ -17,12 +17,12 @@ int main(int argc, char** argv) try {
   if (argc > 1) {
     const std::vector<int> worlds = world::parseBarnWorlds(argv[1], "INDEX");
     if (worlds.size() != 1)
-      throw world::InputError(std::string("INDEX: one BARN world, got '") + argv[1] + "'");
+      throw core::InputError(std::string("INDEX: one BARN world, got '") + argv[1] + "'");
     index = worlds.front();
   }
   const std::filesystem::path dir = argc > 2 ? argv[2] : HYBRIDNAV_SHARED_DATA_DIR "/barn";
   const world::Scene scene = world::loadBarnScene(dir, index);
-  bench::MethodSpec method = examples::shippedMethod();
+  compose::MethodSpec method = examples::shippedMethod();
   method.margin = 0.05;  // BARN's gaps are narrow
   return examples::driveAndReport(scene, method,
                                   argc > 3 ? argv[3] : "barn_" + std::to_string(index) + ".png");

@@ -6,8 +6,9 @@
 #include <filesystem>
 #include <string>
 
-#include "hybridnav/bench/navigation_method.hpp"
-#include "hybridnav/bench/navigation_runs.hpp"
+#include "hybridnav/bench/run_pictures.hpp"
+#include "hybridnav/compose/navigation_method.hpp"
+#include "hybridnav/compose/navigation_runs.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/world/scene.hpp"
 #include "hybridnav/world/scene_io.hpp"
@@ -19,24 +20,23 @@ inline std::filesystem::path dataDir() {
   return HYBRIDNAV_EXAMPLES_DATA_DIR;
 }
 
-/// \brief The default planner (planning::kDefaultPlanner, RRT-Connect guided by A*) plans, the
-/// shipped TD3 local policy (the clean-trained one of the pair, the navigation default) tracks
-/// the plan at the waypoint rule stored with it.
-inline bench::MethodSpec shippedMethod() {
-  bench::MethodSpec method;
-  method.planner = planning::kDefaultPlanner;
+/// \brief The defaults every entry point shares (compose::MethodSpec: the default planner,
+/// RRT-Connect guided by A*, and the robot's shipped policy), with the policy file found in
+/// this repository's data folder wherever the example runs from.
+inline compose::MethodSpec shippedMethod() {
+  compose::MethodSpec method;
   method.policy = dataDir() / "policies" / "td3_clean.safetensors";
   return method;
 }
 
 /// \brief One run of the scene under the method (seed 1): prints the scores, writes the
 /// picture. Returns 0 when the goal was reached without a collision.
-inline int driveAndReport(const world::Scene& scene, const bench::MethodSpec& method,
+inline int driveAndReport(const world::Scene& scene, const compose::MethodSpec& method,
                           const std::string& png) {
-  const std::vector<bench::RunRow> rows = bench::runNavigation(
+  const std::vector<compose::RunRow> rows = compose::runNavigation(
       {{scene, 1}}, method,
       [&](std::size_t, const world::Scene& s, const planning::NavigationResult& result,
-          const bench::RunRow& row) {
+          const compose::RunRow& row) {
         bench::SceneCanvas canvas(s);
         bench::drawRun(canvas, s, result, row);
         canvas.writePng(png);
@@ -56,7 +56,7 @@ inline int driveAndReport(const world::Scene& scene, const bench::MethodSpec& me
 /// the LiDAR missing a quarter of its field of view, collisions counted (not fatal).
 inline int runDamagedSensorExample(const std::string& scene_name, int argc, char** argv) {
   const world::Scene scene = world::loadScene(dataDir() / "scenes" / (scene_name + ".yaml"));
-  bench::MethodSpec method = shippedMethod();
+  compose::MethodSpec method = shippedMethod();
   method.corruption = "sectors:fraction=25%,k=2";
   return driveAndReport(scene, method, argc > 1 ? argv[1] : scene_name + ".png");
 }

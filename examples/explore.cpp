@@ -17,8 +17,8 @@ int main(int argc, char** argv) try {
   const std::string out = argc > 1 ? argv[1] : "explore";
   const hn::world::Scene scene =
       hn::world::loadScene(hn::examples::dataDir() / "scenes" / "explore_01.yaml");
-  const hn::bench::ExplorationRun run =
-      hn::bench::runExploration(scene, hn::examples::shippedMethod(), 1);
+  const hn::compose::ExplorationRun run =
+      hn::compose::runExploration(scene, hn::examples::shippedMethod(), 1);
   const hn::planning::ExplorationResult& result = run.result;
 
   std::printf("%-4s %-16s %-9s %-9s %-13s %-8s\n", "leg", "frontier goal", "cells", "route m",

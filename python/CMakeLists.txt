@@ -7,7 +7,7 @@ pybind11_add_module(hybridnav_python MODULE NO_EXTRAS ${HYBRIDNAV_PYTHON_SOURCES
 set_target_properties(hybridnav_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${HYBRIDNAV_PYTHON_PACKAGE_DIR})
-target_link_libraries(hybridnav_python PRIVATE hybridnav::learning hybridnav::bench
+target_link_libraries(hybridnav_python PRIVATE hybridnav::learning hybridnav::compose
                                                hybridnav::planning hybridnav::world)
 target_compile_definitions(hybridnav_python PRIVATE
   HYBRIDNAV_VERSION="${PROJECT_VERSION}" HYBRIDNAV_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -21,6 +21,8 @@ function(hybridnav_add_test_suite module)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
 endfunction()
 
+hybridnav_add_test_suite(core LIBS hybridnav::core)
+hybridnav_add_test_suite(nn LIBS hybridnav::nn)
 hybridnav_add_test_suite(world LIBS hybridnav::world)
 
 # An outside project builds against the installed package (find_package(hybridnav)).
@@ -39,6 +41,7 @@ add_test(NAME install.cli_from_anywhere
 set_tests_properties(install.cli_from_anywhere PROPERTIES LABELS install TIMEOUT 300)
 hybridnav_add_test_suite(mapping LIBS hybridnav::mapping)
 hybridnav_add_test_suite(planning LIBS hybridnav::planning)
+hybridnav_add_test_suite(compose LIBS hybridnav::compose)
 hybridnav_add_test_suite(bench LIBS hybridnav::bench SQLite::SQLite3 PkgConfig::CAIRO)
 
 # The command line end to end: real runs and bad input (exit code 2, one line on stderr).
@@ -92,6 +95,9 @@ if(HYBRIDNAV_PYTHON_EXECUTABLE)
   endif()
   if(TARGET hybridnav)
     list(APPEND python_env "HYBRIDNAV_CLI=$<TARGET_FILE:hybridnav>")
+  endif()
+  if(TARGET example_office)
+    list(APPEND python_env "HYBRIDNAV_EXAMPLE_OFFICE=$<TARGET_FILE:example_office>")
   endif()
   file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
   foreach(test ${python_tests})

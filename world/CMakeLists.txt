@@ -1,7 +1,7 @@
 file(GLOB HYBRIDNAV_WORLD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 hybridnav_add_module(world
   SOURCES ${HYBRIDNAV_WORLD_SOURCES}
-  PUBLIC_DEPS Eigen3::Eigen
+  PUBLIC_DEPS Eigen3::Eigen hybridnav::core
   PRIVATE_DEPS fcl yaml-cpp)
 # Where findDataFile() looks for the shipped data besides $HYBRIDNAV_DATA_DIR and the running
 # executable's ../share/hybridnav (README, "Installed data").

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/numbers.hpp"
 #include "limits.hpp"
 #include "table.hpp"
@@ -62,9 +62,9 @@ void Args::parse(int argc, char** argv, int first) {
     throw;
   } catch (const CLI::ArgumentMismatch& e) {  // "--name: 1 required TEXT missing"
     const std::string what = e.what();
-    throw UsageError("option " + world::escaped(what.substr(0, what.find(':'))) + " needs a value");
+    throw UsageError("option " + core::escaped(what.substr(0, what.find(':'))) + " needs a value");
   } catch (const CLI::ParseError& e) {
-    throw UsageError(world::escaped(e.what()));
+    throw UsageError(core::escaped(e.what()));
   }
   const std::vector<std::string> extras = app.remaining();
   if (!extras.empty()) {
@@ -72,9 +72,9 @@ void Args::parse(int argc, char** argv, int first) {
     if (x.rfind("--", 0) == 0) {
       const std::string name =
           x.substr(2, x.find('=') == std::string::npos ? std::string::npos : x.find('=') - 2);
-      throw UsageError("unknown option --" + world::escaped(name));
+      throw UsageError("unknown option --" + core::escaped(name));
     }
-    throw UsageError("unexpected argument " + world::quote(x));
+    throw UsageError("unexpected argument " + core::quote(x));
   }
   for (const std::string& name : order_)
     if (opts.at(name)->count() > 1)
@@ -111,9 +111,9 @@ std::optional<std::string> outputFileProblem(const std::filesystem::path& file) 
   const std::filesystem::path folder = file.parent_path();
   std::error_code ec;
   if (!folder.empty() && !std::filesystem::is_directory(folder, ec))
-    return "folder " + world::quote(folder.string()) + " does not exist";
+    return "folder " + core::quote(folder.string()) + " does not exist";
   if (file.empty() || !file.has_filename() || std::filesystem::is_directory(file, ec))
-    return world::quote(file.string()) + " is a directory, not a file name";
+    return core::quote(file.string()) + " is a directory, not a file name";
   return std::nullopt;
 }
 
@@ -136,7 +136,7 @@ std::string fmtNumber(double v) {
 double finiteValue(const std::string& name, const std::string& s) {
   const std::optional<double> v = world::parseDecimal(s);
   if (!v)
-    throw UsageError("option --" + name + ": " + world::quote(s) +
+    throw UsageError("option --" + name + ": " + core::quote(s) +
                      " is not a finite decimal number");
   return *v;
 }
@@ -148,7 +148,7 @@ double Args::getDouble(const std::string& name, double lo, double hi) const {
   const double v = finiteValue(name, s);
   if (v < lo || v > hi)
     throw UsageError("option --" + name + " must be in [" + fmtNumber(lo) + ", " + fmtNumber(hi) +
-                     "], got " + world::quote(s));
+                     "], got " + core::quote(s));
   return v;
 }
 
@@ -157,7 +157,7 @@ double Args::getPositive(const std::string& name, double hi) const {
   const double v = finiteValue(name, s);
   if (!(v > 0.0) || v > hi)
     throw UsageError("option --" + name + " must be in (0, " + fmtNumber(hi) + "], got " +
-                     world::quote(s));
+                     core::quote(s));
   return v;
 }
 
@@ -168,10 +168,10 @@ long Args::getInt(const std::string& name, long lo, long hi) const {
   long v = 0;
   const auto [end, ec] = std::from_chars(first, last, v);
   if (first == last || end != last || (ec != std::errc() && ec != std::errc::result_out_of_range))
-    throw UsageError("option --" + name + ": " + world::quote(s) + " is not an integer");
+    throw UsageError("option --" + name + ": " + core::quote(s) + " is not an integer");
   if (ec == std::errc::result_out_of_range || v < lo || v > hi)
     throw UsageError("option --" + name + " must be an integer in [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "], got " + world::quote(s));
+                     std::to_string(hi) + "], got " + core::quote(s));
   return v;
 }
 
@@ -194,7 +194,7 @@ std::string Args::help() const {
 
 void removeStaleTemporaries(const Args& args, std::initializer_list<const char*> names) {
   for (const char* name : names)
-    if (args.has(name)) world::removeStaleTemporaries(args.get(name));
+    if (args.has(name)) core::removeStaleTemporaries(args.get(name));
 }
 
 }  // namespace hybridnav::cli

@@ -71,7 +71,7 @@ class Args {
 /// itself), or nullopt when it can.
 std::optional<std::string> outputFileProblem(const std::filesystem::path& file);
 /// \brief Removes what killed earlier runs left next to the files these options name
-/// (world::removeStaleTemporaries), before a command starts its work.
+/// (core::removeStaleTemporaries), before a command starts its work.
 void removeStaleTemporaries(const Args& args, std::initializer_list<const char*> names);
 
 /// \brief One subcommand: its name, a one-line summary and its entry point.

@@ -6,11 +6,11 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "hybridnav/learning/blas.hpp"
-#include "hybridnav/learning/gemm_bench.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/algorithms/td3_bench.hpp"
 #include "hybridnav/learning/limits.hpp"
-#include "hybridnav/learning/td3_bench.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/nn/blas.hpp"
+#include "hybridnav/nn/gemm_bench.hpp"
 #include "json.hpp"
 #include "limits.hpp"
 #include "table.hpp"
@@ -34,8 +34,8 @@ std::vector<int> parsePositiveList(const std::string& spec, const std::string& o
       used = 0;
     }
     if (used != item.size() || item.empty() || v < 1 || v > hi)
-      throw UsageError("--" + option + ": " + world::quote(item) + " is not a " + what +
-                       " in [1, " + std::to_string(hi) + "]");
+      throw UsageError("--" + option + ": " + core::quote(item) + " is not a " + what + " in [1, " +
+                       std::to_string(hi) + "]");
     out.push_back(static_cast<int>(v));
   }
   if (out.empty() || out.size() > most)
@@ -44,7 +44,7 @@ std::vector<int> parsePositiveList(const std::string& spec, const std::string& o
 }
 
 std::vector<int> parseWidths(const std::string& spec) {
-  return parsePositiveList(spec, "hidden", "layer width", learning::kMaxLayerWidth, 64);
+  return parsePositiveList(spec, "hidden", "layer width", nn::kMaxLayerWidth, 64);
 }
 
 /// Comma-separated minibatch sizes in [1, kMaxBatchSize].
@@ -55,25 +55,25 @@ std::vector<int> parseBatches(const std::string& spec) {
 /// The kernels built in and loadable here, comma separated.
 std::string kernelList() {
   std::string list;
-  for (const std::string& k : learning::gemmKernels()) list += (list.empty() ? "" : ", ") + k;
+  for (const std::string& k : nn::gemmKernels()) list += (list.empty() ? "" : ", ") + k;
   return list;
 }
 
 /// The kernels to time: "all" (every one built and loadable) or a comma list of names.
 std::vector<std::string> parseKernels(const std::string& spec) {
-  if (spec == "all") return learning::gemmKernels();
+  if (spec == "all") return nn::gemmKernels();
   std::vector<std::string> out;
   std::stringstream s(spec);
   std::string item;
   while (std::getline(s, item, ',')) {
-    learning::setGemmKernel(item);  // InputError naming it and the available ones
+    nn::setGemmKernel(item);  // InputError naming it and the available ones
     out.push_back(item);
   }
   if (out.empty()) throw UsageError("--kernels: name at least one kernel");
   return out;
 }
 
-std::string shapeText(const learning::GemmShape& s) {
+std::string shapeText(const nn::GemmShape& s) {
   return std::to_string(s.m) + "x" + std::to_string(s.n) + "x" + std::to_string(s.k) + " " +
          (s.trans_a ? "T" : "N") + (s.trans_b ? "T" : "N");
 }
@@ -81,16 +81,16 @@ std::string shapeText(const learning::GemmShape& s) {
 /// One minibatch size: every product's rate per kernel and the update mix.
 struct BatchTiming {
   int batch = 0;
-  std::vector<learning::GemmShape> shapes;
+  std::vector<nn::GemmShape> shapes;
   std::map<std::string, std::vector<double>> rates;  // kernel -> rate per shape
   std::map<std::string, double> mix;
 };
 
 std::string describe(const std::string& kernel) {
-  const std::string previous = learning::gemmKernel();
-  learning::setGemmKernel(kernel);
-  const std::string text = learning::gemmKernelDescription();
-  learning::setGemmKernel(previous);
+  const std::string previous = nn::gemmKernel();
+  nn::setGemmKernel(kernel);
+  const std::string text = nn::gemmKernelDescription();
+  nn::setGemmKernel(previous);
   return text;
 }
 
@@ -110,7 +110,7 @@ void printGemmJson(const std::vector<std::string>& kernels, const std::vector<Ba
   for (const BatchTiming& t : timings) {
     Json shapes = Json::array();
     for (std::size_t i = 0; i < t.shapes.size(); ++i) {
-      const learning::GemmShape& s = t.shapes[i];
+      const nn::GemmShape& s = t.shapes[i];
       std::map<std::string, double> rate;
       for (const std::string& k : kernels) rate[k] = t.rates.at(k)[i];
       shapes.push(Json::object()
@@ -133,7 +133,7 @@ void printGemmJson(const std::vector<std::string>& kernels, const std::vector<Ba
                    .set("batches", bs)
                    .set("square", side)
                    .set("square_gflops", rateObject(kernels, square_rate))
-                   .dump()
+                   .report()
             << '\n';
 }
 
@@ -160,7 +160,7 @@ int printGemmBench(const std::vector<std::string>& kernels, const std::vector<Ba
   Table table(header);
   for (const BatchTiming& t : timings) {
     for (std::size_t i = 0; i < t.shapes.size(); ++i) {
-      const learning::GemmShape& s = t.shapes[i];
+      const nn::GemmShape& s = t.shapes[i];
       std::vector<std::string> row{std::to_string(t.batch), s.role, shapeText(s),
                                    fmt("%.1f", s.per_update)};
       for (const std::string& k : kernels) row.push_back(fmt("%.1f", t.rates.at(k)[i]));
@@ -205,8 +205,7 @@ int runGemmBench(int argc, char** argv) {
               <<
         [] {
           std::string list;
-          for (const std::string& k : learning::gemmKernels())
-            list += (list.empty() ? "" : ", ") + k;
+          for (const std::string& k : nn::gemmKernels()) list += (list.empty() ? "" : ", ") + k;
           return list;
         }() << "\n\n"
               << args.help();
@@ -224,19 +223,18 @@ int runGemmBench(int argc, char** argv) {
   for (int batch : batches) {
     BatchTiming t;
     t.batch = batch;
-    t.shapes =
-        learning::td3UpdateShapes(static_cast<int>(obs), hidden, static_cast<int>(action), batch);
+    t.shapes = nn::td3UpdateShapes(static_cast<int>(obs), hidden, static_cast<int>(action), batch);
     for (const std::string& k : kernels) {
-      for (const learning::GemmShape& s : t.shapes)
-        t.rates[k].push_back(learning::gemmShapeGflops(k, s, seconds));
-      t.mix[k] = learning::mixGflops(t.shapes, t.rates[k]);
+      for (const nn::GemmShape& s : t.shapes)
+        t.rates[k].push_back(nn::gemmShapeGflops(k, s, seconds));
+      t.mix[k] = nn::mixGflops(t.shapes, t.rates[k]);
     }
     timings.push_back(std::move(t));
   }
   const int side = static_cast<int>(square);
-  const learning::GemmShape big{"square", false, false, side, side, side, 1.0};
+  const nn::GemmShape big{"square", false, false, side, side, side, 1.0};
   std::map<std::string, double> square_rate;
-  for (const std::string& k : kernels) square_rate[k] = learning::gemmShapeGflops(k, big, seconds);
+  for (const std::string& k : kernels) square_rate[k] = nn::gemmShapeGflops(k, big, seconds);
   return printGemmBench(kernels, timings, square_rate, side, args.has("json"));
 }
 
@@ -261,7 +259,7 @@ int runTd3Bench(int argc, char** argv) {
               << args.help();
     return 0;
   }
-  if (args.has("kernel")) learning::setGemmKernel(args.get("kernel"));
+  if (args.has("kernel")) nn::setGemmKernel(args.get("kernel"));
   const std::vector<int> hidden = parseWidths(args.get("hidden"));
   const long batch = args.getInt("batch", 1, learning::kMaxBatchSize);
   const long obs = args.getInt("obs", 1, learning::kMaxObservationDim);
@@ -291,7 +289,7 @@ int runTd3Bench(int argc, char** argv) {
                      .set("blas_core", r.blas_core)
                      .set("gemm_kernel", r.gemm_kernel)
                      .set("blas_threads", r.blas_threads)
-                     .dump()
+                     .report()
               << '\n';
     return 0;
   }

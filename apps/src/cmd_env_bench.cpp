@@ -5,10 +5,10 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "hybridnav/learning/env_registry.hpp"
-#include "hybridnav/learning/train_config.hpp"
-#include "hybridnav/world/error.hpp"
-#include "hybridnav/world/random.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
+#include "hybridnav/learning/envs/env_registry.hpp"
+#include "hybridnav/learning/training/train_config.hpp"
 #include "json.hpp"
 #include "limits.hpp"
 #include "table.hpp"
@@ -43,11 +43,11 @@ int runEnvBench(int argc, char** argv) {
   learning::EnvironmentHandle env;
   try {
     env = learning::makeEnvironment(config.env_yaml, config.base_dir);
-  } catch (const world::InputError& e) {
-    throw world::InputError(config.source + ": " + e.what());
+  } catch (const core::InputError& e) {
+    throw core::InputError(config.source + ": " + e.what());
   }
   learning::Environment& e = *env.train;
-  world::Rng rng(seed);
+  core::Rng rng(seed);
   std::uint64_t episode_seed = seed;
   long episodes = 0;
   Eigen::VectorXf action(e.actionDim());
@@ -81,7 +81,7 @@ int runEnvBench(int argc, char** argv) {
                      .set("steps_per_s", steps / seconds)
                      .set("cpu_seconds", cpu_seconds)
                      .set("steps_per_cpu_s", steps / cpu_seconds)
-                     .dump()
+                     .report()
               << '\n';
     return 0;
   }

@@ -3,12 +3,13 @@
 #include <optional>
 
 #include "commands.hpp"
-#include "hybridnav/bench/navigation_method.hpp"
-#include "hybridnav/bench/navigation_runs.hpp"
+#include "hybridnav/bench/run_pictures.hpp"
+#include "hybridnav/compose/navigation_method.hpp"
+#include "hybridnav/compose/navigation_runs.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/explorer.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "json.hpp"
@@ -20,11 +21,13 @@ namespace hybridnav::cli {
 int runExplore(int argc, char** argv) {
   Args args;
   args.option("scene", "scene YAML (its map is the truth the robot discovers)")
-      .option("controller", "local controller: " + joinedControllerNames(), "policy")
+      .option("controller", "local controller: " + joinedControllerNames(),
+              compose::MethodSpec{}.controller)
       .option("policy",
               std::string("trained policy (safetensors) for the td3 controllers (default ") +
-                  bench::kShippedPolicy + ")")
-      .option("planner", "global planner on the belief (unknown space free)", "thetastar")
+                  compose::kShippedPolicy + ")")
+      .option("planner", "global planner on the belief (unknown space free)",
+              compose::MethodSpec{}.planner)
       .option("corruption", "sensor corruption spec, e.g. sectors:fraction=25%,k=2")
       .option("time-limit", "simulated seconds (default: the scene's time_limit)")
       .option("seed", "seed of the run", "1")
@@ -55,7 +58,7 @@ int runExplore(int argc, char** argv) {
   const std::uint64_t seed = args.getSeed("seed");
   world::Scene scene = world::loadScene(args.require("scene"));
   if (has_time_limit) scene.time_limit = time_limit;
-  bench::MethodSpec method;
+  compose::MethodSpec method;
   method.controller = args.get("controller");
   method.policy = args.get("policy");
   method.corruption = args.get("corruption");
@@ -64,11 +67,10 @@ int runExplore(int argc, char** argv) {
   std::optional<world::MapServerFiles> map_files;
   if (args.has("map-out")) {
     map_files = world::mapServerFiles(args.get("map-out"));
-    world::removeStaleTemporaries(map_files->yaml);
-    world::removeStaleTemporaries(map_files->pgm);
+    core::removeStaleTemporaries(map_files->yaml);
+    core::removeStaleTemporaries(map_files->pgm);
   }
-  method.validate();
-  const bench::ExplorationRun run = bench::runExploration(scene, method, seed);
+  const compose::ExplorationRun run = compose::runExploration(scene, method, seed);
   const planning::ExplorationResult& r = run.result;
   const world::TrajectoryScore& score = run.score;
   if (args.has("out")) r.map->save(args.get("out"));
@@ -105,7 +107,7 @@ int runExplore(int argc, char** argv) {
                      .set("collisions", score.collisions)
                      .set("wall_time_s", r.navigation.wall_time_s)
                      .set("map_yaml", map_files ? Json(map_files->yaml.string()) : Json())
-                     .dump()
+                     .report()
               << '\n';
     return 0;
   }

@@ -7,13 +7,16 @@
 #include <optional>
 #include <variant>
 
+#include <fmt/format.h>
+
 #include "commands.hpp"
-#include "hybridnav/bench/navigation_method.hpp"
-#include "hybridnav/bench/navigation_runs.hpp"
+#include "hybridnav/bench/run_pictures.hpp"
+#include "hybridnav/compose/navigation_method.hpp"
+#include "hybridnav/compose/navigation_runs.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/map_files.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/world/barn.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/generators.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "json.hpp"
@@ -25,7 +28,7 @@ namespace {
 
 using world::Scene;
 
-using RunScene = bench::NavigationScene;
+using RunScene = compose::NavigationScene;
 
 /// Every run of a navigate call holds its scene from the start: bounded before any is loaded.
 void requireRunCount(std::size_t scenes, long runs) {
@@ -63,7 +66,7 @@ std::vector<RunScene> runScenes(const Args& args, long runs, std::uint64_t seed)
   return out;
 }
 
-Json rowJson(const bench::RunRow& r) {
+Json rowJson(const compose::RunRow& r) {
   const world::TrajectoryScore& s = r.score;
   return Json::object()
       .set("run", r.run)
@@ -91,7 +94,7 @@ Json rowJson(const bench::RunRow& r) {
       .set("wall_time_s", r.wall_time_s);
 }
 
-Json summaryJson(const bench::RunSummary& s) {
+Json summaryJson(const compose::RunSummary& s) {
   return Json::object()
       .set("runs", s.runs)
       .set("success_rate", s.success_rate)
@@ -109,7 +112,7 @@ Json summaryJson(const bench::RunSummary& s) {
       .set("filter_step_fraction", s.filter_step_fraction);
 }
 
-void printRows(const std::vector<bench::RunRow>& rows, const bench::RunSummary& s) {
+void printRows(const std::vector<compose::RunRow>& rows, const compose::RunSummary& s) {
   Table t({"run", "scene", "distance", "collisions", "goal", "time", "nav score", "barn score"});
   for (const auto& r : rows)
     t.add({std::to_string(r.run), r.scene, fmt("%.2f m", r.score.distance),
@@ -131,12 +134,13 @@ int runNavigate(int argc, char** argv) {
   args.option("scene", "scene YAML")
       .option("barn", "BARN dataset folder (instead of --scene)")
       .option("worlds", "BARN worlds: test (index % 6 == 0), train, all, or N,M,A-B", "test")
-      .option("controller", "local controller: " + joinedControllerNames(), "policy")
+      .option("controller", "local controller: " + joinedControllerNames(),
+              compose::MethodSpec{}.controller)
       .option("policy",
               std::string("trained policy (safetensors) for the learned controllers (default: "
                           "policy and td3 ") +
-                  bench::kShippedPolicy + "; with --robot jackal policy and td3 " +
-                  bench::kShippedJackalPolicy + ", ppo " + bench::kShippedJackalPpoPolicy + ")")
+                  compose::kShippedPolicy + "; with --robot jackal policy and td3 " +
+                  compose::kShippedJackalPolicy + ", ppo " + compose::kShippedJackalPpoPolicy + ")")
       .option("robot",
               "robot profile: disc (0.25 m, 0.5 m/s) or jackal (the BARN kit's; its LiDAR "
               "too); default: the scene's own robot")
@@ -145,7 +149,7 @@ int runNavigate(int argc, char** argv) {
       .option("planner",
               "global planner (hybridnav plan-bench --help lists them; thetastar for grid "
               "Theta*)",
-              planning::kDefaultPlanner)
+              compose::MethodSpec{}.planner)
       .option("map",
               "known (the scene's map), unknown (built from the LiDAR while driving), or a map "
               "file (.bt, map_server .yaml, .map, .npy) the belief starts from and the LiDAR "
@@ -160,7 +164,8 @@ int runNavigate(int argc, char** argv) {
       .option("spacing", "waypoint spacing along the path in m (default: 1.5 for td3, else 0.5)")
       .option("switch-radius",
               "a waypoint this close counts as reached, m (default: 0.6 for td3, else 0.4)")
-      .option("margin", "planned paths keep the robot radius plus this free, m", "0.15")
+      .option("margin", "planned paths keep the robot radius plus this free, m",
+              fmt::format("{}", compose::MethodSpec{}.margin))
       .option("runs", "runs per scene (generated scenes: a new layout per run)", "1")
       .option("seed", "seed of the first run", "1")
       .flag("require-success",
@@ -188,13 +193,13 @@ int runNavigate(int argc, char** argv) {
   std::shared_ptr<const world::OccupancyGrid> prior_map;
   if (map_mode != "known" && map_mode != "unknown") {
     if (!std::filesystem::is_regular_file(map_mode))
-      throw UsageError("--map must be known, unknown or a map file, got " + world::quote(map_mode) +
+      throw UsageError("--map must be known, unknown or a map file, got " + core::quote(map_mode) +
                        " (no such file)");
     prior_map = std::make_shared<const world::OccupancyGrid>(mapping::loadMapFile(map_mode));
   }
   const std::uint64_t seed = args.getSeed("seed");
   const auto jobs = static_cast<std::size_t>(
-      args.getInt("jobs", 1, static_cast<long>(bench::kMaxNavigationJobs)));
+      args.getInt("jobs", 1, static_cast<long>(compose::kMaxNavigationJobs)));
   const double margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
   std::optional<double> spacing, switch_radius;
   if (args.has("spacing")) spacing = args.getPositive("spacing", kMaxWaypointSpacing);
@@ -202,7 +207,7 @@ int runNavigate(int argc, char** argv) {
     switch_radius = args.getPositive("switch-radius", kMaxWaypointSpacing);
   const std::vector<RunScene> scenes = runScenes(args, runs, seed);
 
-  bench::MethodSpec method;
+  compose::MethodSpec method;
   method.planner = args.get("planner");
   method.controller = args.get("controller");
   method.policy = args.get("policy");
@@ -216,19 +221,20 @@ int runNavigate(int argc, char** argv) {
   method.track_obstacles = !args.has("no-tracking");
   if (spacing || switch_radius) {
     planning::WaypointConfig w =
-        bench::makeController(method, bench::prepareScene(scenes.front().scene, method)).waypoints;
+        compose::makeController(method, compose::prepareScene(scenes.front().scene, method))
+            .waypoints;
     if (spacing) w.spacing = *spacing;
     if (switch_radius) w.switch_radius = *switch_radius;
     method.waypoints = w;
   }
   method.validate();
-  const std::optional<bench::PolicyProvenance> provenance = bench::policyProvenance(method);
+  const std::optional<compose::PolicyProvenance> provenance = compose::policyProvenance(method);
   Progress progress("navigate", static_cast<long>(scenes.size()), "runs");
   long finished = 0;
-  const std::vector<bench::RunRow> rows = bench::runNavigation(
+  const std::vector<compose::RunRow> rows = compose::runNavigation(
       scenes, method,
       [&](std::size_t k, const Scene& scene, const planning::NavigationResult& result,
-          const bench::RunRow& row) {
+          const compose::RunRow& row) {
         if (k == 0 && args.has("png")) {
           bench::SceneCanvas canvas(scene);
           bench::drawRun(canvas, scene, result, row);
@@ -240,7 +246,7 @@ int runNavigate(int argc, char** argv) {
       },
       jobs);
   if (scenes.size() > 1) progress.finish();
-  const bench::RunSummary summary = bench::summarize(rows);
+  const compose::RunSummary summary = compose::summarize(rows);
   if (args.has("json")) {
     Json list = Json::array();
     for (const auto& r : rows) list.push(rowJson(r));
@@ -260,7 +266,7 @@ int runNavigate(int argc, char** argv) {
                      .set("tracking", method.track_obstacles)
                      .set("runs", list)
                      .set("summary", summaryJson(summary))
-                     .dump()
+                     .report()
               << '\n';
   } else {
     if (provenance)
@@ -271,9 +277,9 @@ int runNavigate(int argc, char** argv) {
     printRows(rows, summary);
     if (args.has("png")) std::cout << "picture: " << args.get("png") << '\n';
   }
-  // Exit code 1: the runs happened but the task failed (README, "Exit codes").
+  // Exit code 1: the runs happened but the task failed (docs/cli.md, exit codes).
   const bool any_failed = std::any_of(rows.begin(), rows.end(),
-                                      [](const bench::RunRow& r) { return !r.score.success; });
+                                      [](const compose::RunRow& r) { return !r.score.success; });
   return any_failed && (rows.size() == 1 || args.has("require-success")) ? 1 : 0;
 }
 
@@ -299,16 +305,16 @@ int runScore(int argc, char** argv) {
   if (args.has("reference")) {
     reference = args.getPositive("reference", kMaxDistance);
   } else {
-    reference = bench::referenceLength(scene);
+    reference = compose::referenceLength(scene);
   }
-  bench::RunRow row;
+  compose::RunRow row;
   row.scene = scene.name;
   row.score = world::scoreTrajectory(scene, trajectory, reference, {}, {},
-                                     bench::splReferenceLength(scene));
+                                     compose::splReferenceLength(scene));
   if (args.has("json")) {
-    std::cout << rowJson(row).dump() << '\n';
+    std::cout << rowJson(row).report() << '\n';
   } else {
-    printRows({row}, bench::summarize({row}));
+    printRows({row}, compose::summarize({row}));
   }
   return 0;
 }

@@ -16,12 +16,12 @@
 #include "hybridnav/bench/plan_benchmark.hpp"
 #include "hybridnav/bench/plan_mpi.hpp"
 #include "hybridnav/bench/plan_plots.hpp"
-#include "hybridnav/learning/mpi_rollouts.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/buffers/mpi_rollouts.hpp"
 #include "hybridnav/mapping/map_files.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
 #include "hybridnav/world/barn.hpp"
 #include "hybridnav/world/collision.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "json.hpp"
@@ -38,7 +38,7 @@ std::vector<std::string> splitList(const std::string& text, const std::string& o
     const std::size_t comma = std::min(text.find(',', start), text.size());
     out.push_back(text.substr(start, comma - start));
     if (out.back().empty())
-      throw UsageError("option --" + option + ": empty item in " + world::quote(text));
+      throw UsageError("option --" + option + ": empty item in " + core::quote(text));
     start = comma + 1;
   }
   return out;
@@ -48,7 +48,7 @@ std::vector<std::string> splitList(const std::string& text, const std::string& o
 world::Pose2D parsePose(const std::string& text, const std::string& option) {
   const auto bad = [&]() {
     return UsageError("option --" + option + ": expected x,y[,yaw] with finite numbers, got " +
-                      world::quote(text));
+                      core::quote(text));
   };
   std::vector<double> v;
   std::size_t start = 0;
@@ -212,7 +212,7 @@ int runPlanBench(int argc, char** argv) {
       sel.limit = static_cast<std::size_t>(args.getInt("limit", 1, kMaxScenarios));
     const std::string sample = args.get("sample");
     if (sample != "spread" && sample != "top")
-      throw UsageError("option --sample: expected spread or top, got " + world::quote(sample));
+      throw UsageError("option --sample: expected spread or top, got " + core::quote(sample));
     sel.sampling = sample == "top" ? bench::Sampling::Top : bench::Sampling::Spread;
     const std::string map = args.get("movingai");
     set =
@@ -268,7 +268,7 @@ int runPlanBench(int argc, char** argv) {
     if (args.has("db")) out.set("db", args.get("db"));
     if (args.has("log")) out.set("log", args.get("log"));
     if (args.has("png")) out.set("png", args.get("png"));
-    std::cout << out.dump() << '\n';
+    std::cout << out.report() << '\n';
     return 0;
   }
   std::cout << "experiment " << result.experiment << ": " << result.scenarios.size()
@@ -309,7 +309,8 @@ int runPlan(int argc, char** argv) {
       .option("world", "BARN world index (with --barn)", "0")
       .option("start", "start x,y[,yaw] (m, rad)")
       .option("goal", "goal x,y[,yaw] (m, rad)")
-      .option("planner", "planner name", "astar")
+      .option("planner", "planner name (astar and thetastar for the grid searches)",
+              planning::kDefaultPlanner)
       .option("radius", "robot radius (m; default: the scene robot's bounding radius, 0 on a map)")
       .option("margin", "clearance margin beyond the radius (m)", "0")
       .option("time-limit", "wall-clock cap of the query (s); hitting it gives status time_cap",
@@ -441,7 +442,7 @@ int runPlan(int argc, char** argv) {
     if (scene.reference_length) out.set("reference_length", *scene.reference_length);
     if (args.has("png")) out.set("png", args.get("png"));
     out.set("path", path);
-    std::cout << out.dump() << '\n';
+    std::cout << out.report() << '\n';
     return exit_code;
   }
   std::cout << "scene      " << scene.name << '\n'

@@ -6,8 +6,8 @@
 
 #include "commands.hpp"
 #include "hybridnav/bench/plot.hpp"
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 #include "json.hpp"
 
 namespace hybridnav::cli {
@@ -26,11 +26,11 @@ std::vector<std::string> splitList(const std::string& spec) {
 double rate(const nlohmann::json& summary, const char* key, const std::string& file) {
   const auto it = summary.find(key);
   if (it == summary.end() || !it->is_number())
-    throw world::InputError(file + ": field 'summary." + key + "' missing or not a number");
+    throw core::InputError(file + ": field 'summary." + key + "' missing or not a number");
   const double v = it->get<double>();
   if (!(v >= 0.0 && v <= 1.0))
-    throw world::InputError(file + ": field 'summary." + key + "' must be in [0, 1], got " +
-                            std::to_string(v));
+    throw core::InputError(file + ": field 'summary." + key + "' must be in [0, 1], got " +
+                           std::to_string(v));
   return v;
 }
 
@@ -38,12 +38,12 @@ double rate(const nlohmann::json& summary, const char* key, const std::string& f
 bench::MethodRates readSummary(const std::string& file, const std::string& label) {
   nlohmann::json doc;
   try {
-    doc = nlohmann::json::parse(world::readFile(file));
+    doc = nlohmann::json::parse(core::readFile(file));
   } catch (const nlohmann::json::parse_error& e) {
-    throw world::InputError(file + ": not JSON (" + e.what() + ")");
+    throw core::InputError(file + ": not JSON (" + e.what() + ")");
   }
   if (!doc.is_object() || !doc.contains("summary") || !doc["summary"].is_object())
-    throw world::InputError(file + ": no 'summary' object (write it with navigate --json)");
+    throw core::InputError(file + ": no 'summary' object (write it with navigate --json)");
   bench::MethodRates m;
   m.label = label;
   if (m.label.empty()) {

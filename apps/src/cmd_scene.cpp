@@ -6,10 +6,10 @@
 
 #include "commands.hpp"
 #include "hybridnav/bench/canvas.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/map_files.hpp"
 #include "hybridnav/world/collision.hpp"
 #include "hybridnav/world/corruption.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/generators.hpp"
 #include "hybridnav/world/lidar.hpp"
 #include "hybridnav/world/scene_io.hpp"
@@ -81,7 +81,7 @@ int describeScene(const Scene& s, bool json) {
                    .set("connected", connected)
                    .set("collision_boxes", collision.obstacleCount());
     if (s.reference_length) out.set("reference_length", *s.reference_length);
-    std::cout << out.dump() << '\n';
+    std::cout << out.report() << '\n';
     return 0;
   }
   std::cout << "scene       " << s.name << '\n';
@@ -126,7 +126,7 @@ int runScene(int argc, char** argv) {
     return describeScene(*scene, args.has("json"));
   const auto& grid = std::get<OccupancyGrid>(loaded);
   if (args.has("json")) {
-    std::cout << gridJson(grid).dump() << '\n';
+    std::cout << gridJson(grid).report() << '\n';
   } else {
     printGrid(grid);
   }

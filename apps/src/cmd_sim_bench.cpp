@@ -6,9 +6,9 @@
 #include <variant>
 
 #include "commands.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/mapping/lidar_bench.hpp"
-#include "hybridnav/world/error.hpp"
-#include "hybridnav/world/random.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "hybridnav/world/simulator.hpp"
 #include "json.hpp"
@@ -23,7 +23,7 @@ namespace {
 double benchSimulator(const world::Scene& scene, const std::string& corruption, long steps,
                       std::uint64_t seed) {
   world::Simulator sim(scene, {.corruption = corruption});
-  world::Rng rng(seed);
+  core::Rng rng(seed);
   std::uint64_t episode = seed;
   sim.reset(episode);
   double w = 0.0;
@@ -97,7 +97,7 @@ int runSimBench(int argc, char** argv) {
                      .set("octomap_scans_per_s", lidar.octomap_scans_per_s)
                      .set("ratio", lidar.ratio)
                      .set("sim_steps_per_s", sim_rate)
-                     .dump()
+                     .report()
               << '\n';
     return 0;
   }

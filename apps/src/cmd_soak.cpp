@@ -10,10 +10,10 @@
 #include <variant>
 
 #include "commands.hpp"
-#include "hybridnav/bench/navigation_method.hpp"
+#include "hybridnav/compose/navigation_method.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/planning/navigator.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
-#include "hybridnav/world/random.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "hybridnav/world/simulator.hpp"
 #include "json.hpp"
@@ -72,7 +72,7 @@ SimSoak soakSimulator(const world::Scene& scene, const std::string& corruption, 
   world::Simulator sim(scene, {.collision_mode = world::CollisionMode::StopAndCount,
                                .corruption = corruption,
                                .end_at_goal = false});
-  world::Rng rng(seed);
+  core::Rng rng(seed);
   std::uint64_t episode = seed;
   sim.reset(episode);
   out.memory.sample(0, steps);
@@ -107,7 +107,7 @@ struct LegSoak {
 };
 
 /// A goal the robot fits at: a random free pose with clearance beyond the footprint.
-world::Pose2D freeGoal(const world::Simulator& sim, world::Rng& rng) {
+world::Pose2D freeGoal(const world::Simulator& sim, core::Rng& rng) {
   const world::OccupancyGrid& g = *sim.scene().grid;
   for (int attempt = 0; attempt < 1000; ++attempt) {
     const world::Vec2 c =
@@ -121,7 +121,7 @@ world::Pose2D freeGoal(const world::Simulator& sim, world::Rng& rng) {
 /// Navigation legs: sessions of `per_session` legs each, one goal after another (global plan,
 /// waypoints, local controller, replanning), every session a new simulator episode.
 LegSoak soakLegs(world::Scene scene, const std::string& corruption, long legs,
-                 const bench::MethodSpec& method, std::uint64_t seed) {
+                 const compose::MethodSpec& method, std::uint64_t seed) {
   constexpr long kLegsPerSession = 25;
   constexpr double kLegTimeLimit = 40.0;  // simulated seconds
   LegSoak out;
@@ -130,11 +130,11 @@ LegSoak soakLegs(world::Scene scene, const std::string& corruption, long legs,
                                .corruption = corruption,
                                .end_at_goal = false});
   auto planner = planning::makePlanner(method.planner, scene.grid, {.seed = 1});
-  bench::ControllerChoice choice = bench::makeController(method, scene);
+  compose::ControllerChoice choice = compose::makeController(method, scene);
   planning::LocalController* controller = choice.controller.get();
   planning::NavigatorConfig config;
   config.waypoints = choice.waypoints;
-  world::Rng rng(seed);
+  core::Rng rng(seed);
   out.memory.sample(0, legs);
   Progress progress("soak: navigation", legs, "legs");
   const auto t0 = std::chrono::steady_clock::now();
@@ -190,7 +190,7 @@ void printJson(const SoakReport& r) {
                                           .set("sessions", r.nav.sessions)
                                           .set("collisions", r.nav.collisions)
                                           .set("seconds", r.nav.seconds))
-                   .dump()
+                   .report()
             << '\n';
 }
 
@@ -225,8 +225,8 @@ int runSoak(int argc, char** argv) {
       .option("controller", "local controller of the legs: " + joinedControllerNames(),
               "pure-pursuit")
       .option("policy", "policy file for the learned controllers",
-              std::string(bench::kShippedPolicy))
-      .option("planner", "global planner of the legs", "thetastar")
+              std::string(compose::kShippedPolicy))
+      .option("planner", "global planner of the legs", compose::MethodSpec{}.planner)
       .option("bound-mib", "allowed growth of resident memory after the warm-up (MiB)", "16")
       .option("seed", "seed of commands, goals and episodes", "1")
       .flag("json", "print one JSON object")
@@ -250,7 +250,7 @@ int runSoak(int argc, char** argv) {
   auto loaded = world::loadSceneOrMap(args.get("scene"));
   auto* scene = std::get_if<world::Scene>(&loaded);
   if (!scene) throw UsageError("--scene must be a scene YAML (got a bare map)");
-  bench::MethodSpec method;
+  compose::MethodSpec method;
   method.controller = args.get("controller");
   method.policy = args.get("policy");
   method.planner = args.get("planner");

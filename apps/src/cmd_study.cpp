@@ -4,10 +4,12 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "hybridnav/bench/laser_study.hpp"
-#include "hybridnav/bench/studies.hpp"
+#include "hybridnav/bench/study_plots.hpp"
+#include "hybridnav/compose/laser_study.hpp"
+#include "hybridnav/compose/studies.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/learning/limits.hpp"
-#include "hybridnav/world/error.hpp"
+#include "json.hpp"
 #include "table.hpp"
 
 namespace hybridnav::cli {
@@ -32,14 +34,14 @@ std::vector<int> percentList(const std::string& s) {
       used = 0;
     }
     if (used != item.size() || v < 0 || v > 90)
-      throw UsageError("--fractions: " + world::quote(item) + " is not a percentage in [0, 90]");
+      throw UsageError("--fractions: " + core::quote(item) + " is not a percentage in [0, 90]");
     out.push_back(v);
   }
   if (out.empty()) throw UsageError("--fractions needs at least one percentage");
   return out;
 }
 
-nlohmann::json lineJson(const bench::RobustnessLine& l) {
+nlohmann::json lineJson(const compose::RobustnessLine& l) {
   return {{"scenes", l.scenes},
           {"controller", l.controller},
           {"repaired", l.repaired},
@@ -63,6 +65,7 @@ int runRobustness(int argc, char** argv) {
       .option("runs", "runs per scene file (generated scenes: a new layout each)", "10")
       .option("seed", "seed of the first run", "1")
       .option("robot", "robot profile (default: the scenes' own robot)")
+      .option("planner", "global planner of every method", compose::MethodSpec{}.planner)
       .option("png", "the study's picture")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
@@ -78,7 +81,7 @@ int runRobustness(int argc, char** argv) {
     return 0;
   }
   args.requireOutputFolders({"png"});
-  bench::RobustnessConfig c;
+  compose::RobustnessConfig c;
   // The twins of one training setup: the disc's TD3 pair, or the Jackal's PPO pair.
   const bool jackal = args.get("robot") == "jackal";
   c.clean_policy = args.has("clean") ? args.get("clean")
@@ -93,15 +96,16 @@ int runRobustness(int argc, char** argv) {
   c.runs = static_cast<int>(args.getInt("runs", 1, 1000));
   c.seed = args.getSeed("seed");
   c.robot = args.get("robot");
+  c.planner = args.get("planner");
   Progress progress("study robustness", 1, "runs");
-  const std::vector<bench::RobustnessLine> lines =
-      bench::runRobustnessStudy(c, [&](long done, long total) { progress.update(done, total); });
+  const std::vector<compose::RobustnessLine> lines =
+      compose::runRobustnessStudy(c, [&](long done, long total) { progress.update(done, total); });
   progress.finish();
   if (args.has("png")) bench::drawRobustness(args.get("png"), c, lines);
   if (args.has("json")) {
     nlohmann::json out = {{"dead_percent", c.dead_percent}, {"lines", nlohmann::json::array()}};
     for (const auto& l : lines) out["lines"].push_back(lineJson(l));
-    std::cout << out.dump() << '\n';
+    std::cout << Json::report(out) << '\n';
     return 0;
   }
   std::vector<std::string> header{"scenes", "controller", "dead beams"};
@@ -119,7 +123,7 @@ int runRobustness(int argc, char** argv) {
   return 0;
 }
 
-nlohmann::json tasksJson(const std::vector<bench::MethodTasks>& methods) {
+nlohmann::json tasksJson(const std::vector<compose::MethodTasks>& methods) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& m : methods) {
     nlohmann::json tasks = nlohmann::json::array();
@@ -138,7 +142,7 @@ nlohmann::json tasksJson(const std::vector<bench::MethodTasks>& methods) {
   return out;
 }
 
-void printTasks(const std::vector<bench::MethodTasks>& methods, int episodes) {
+void printTasks(const std::vector<compose::MethodTasks>& methods, int episodes) {
   std::vector<std::string> header{"method"};
   for (const auto& t : methods.front().tasks) header.push_back(t.task);
   header.push_back("mean");
@@ -184,7 +188,7 @@ int runLaser(const std::string& name, int argc, char** argv) {
     return 0;
   }
   args.requireOutputFolders({"png"});
-  bench::LaserStudyConfig c;
+  compose::LaserStudyConfig c;
   c.config_dir = args.get("configs");
   c.out_dir = args.get("out");
   c.episodes = static_cast<int>(args.getInt("episodes", 1, 10'000));
@@ -192,18 +196,19 @@ int runLaser(const std::string& name, int argc, char** argv) {
   c.retrain = args.has("retrain");
   Progress progress("study " + name, 1, "methods");
   const auto report = [&](long done, long total) { progress.update(done, total); };
-  std::vector<bench::MethodTasks> methods;
+  std::vector<compose::MethodTasks> methods;
   if (name == "transfer") {
-    methods = bench::laserTransferStudy(c, args.get("png"), report);
+    methods = compose::laserTransferStudy(c, report);
+    if (args.has("png")) bench::drawLaserTransfer(args.get("png"), c, methods);
   } else {
     const std::string overrides = name == "hard-mode"          ? "goals: {hard_starts: true}"
                                   : name == "unseen-obstacles" ? "unseen_obstacles: {count: 3}"
                                                                : "";
-    methods = bench::laserTasksStudy(c, overrides, report);
+    methods = compose::laserTasksStudy(c, overrides, report);
   }
   progress.finish();
   if (args.has("json")) {
-    std::cout << nlohmann::json{{"study", name}, {"methods", tasksJson(methods)}}.dump() << '\n';
+    std::cout << Json::report({{"study", name}, {"methods", tasksJson(methods)}}) << '\n';
     return 0;
   }
   printTasks(methods, c.episodes);
@@ -231,7 +236,7 @@ int runStudy(int argc, char** argv) {
   if (name == "robustness") return runRobustness(argc, argv);
   if (name == "tasks" || name == "hard-mode" || name == "unseen-obstacles" || name == "transfer")
     return runLaser(name, argc, argv);
-  throw UsageError("unknown study " + world::quote(name) + " (studies: " + names + ")");
+  throw UsageError("unknown study " + core::quote(name) + " (studies: " + names + ")");
 }
 
 }  // namespace hybridnav::cli

@@ -10,17 +10,17 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "hybridnav/learning/blas.hpp"
-#include "hybridnav/learning/env_registry.hpp"
-#include "hybridnav/learning/evaluation.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/buffers/mpi_rollouts.hpp"
+#include "hybridnav/learning/envs/env_registry.hpp"
 #include "hybridnav/learning/limits.hpp"
-#include "hybridnav/learning/mpi_rollouts.hpp"
 #include "hybridnav/learning/policy.hpp"
-#include "hybridnav/learning/ppo_trainer.hpp"
 #include "hybridnav/learning/sector_predictor.hpp"
-#include "hybridnav/learning/train_config.hpp"
-#include "hybridnav/learning/trainer.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/learning/training/evaluation.hpp"
+#include "hybridnav/learning/training/ppo_trainer.hpp"
+#include "hybridnav/learning/training/td3_trainer.hpp"
+#include "hybridnav/learning/training/train_config.hpp"
+#include "hybridnav/nn/blas.hpp"
 #include "json.hpp"
 #include "limits.hpp"
 #include "table.hpp"
@@ -81,7 +81,7 @@ void requireConfigOutput(const std::filesystem::path& file, const std::string& f
                          const std::string& source) {
   if (file.empty()) return;
   if (const auto problem = outputFileProblem(file))
-    throw world::InputError(source + ": " + field + ": " + *problem);
+    throw core::InputError(source + ": " + field + ": " + *problem);
 }
 
 }  // namespace
@@ -134,7 +134,7 @@ int runTrain(int argc, char** argv) {
   if (args.has("algo")) {
     try {
       algo = learning::parseAlgorithm(args.get("algo"), "--algo");
-    } catch (const world::InputError& e) {
+    } catch (const core::InputError& e) {
       throw UsageError(e.what());
     }
   }
@@ -146,7 +146,7 @@ int runTrain(int argc, char** argv) {
                        learning::algorithmName(config.algorithm));
   } else {
     if (args.get("env") != "pendulum")
-      throw UsageError("--env: unknown built-in environment " + world::quote(args.get("env")) +
+      throw UsageError("--env: unknown built-in environment " + core::quote(args.get("env")) +
                        " (built-in: pendulum; other environments need --config)");
     config = algo && *algo != learning::Algorithm::Td3 ? learning::pendulumPpoTrainingConfig()
                                                        : learning::pendulumTrainingConfig();
@@ -217,7 +217,7 @@ int runTrain(int argc, char** argv) {
                      .set("std_return", e.std_return)
                      .set("eval_episodes", e.episodes)
                      .set("final_eval", evaluationJson(e))
-                     .dump()
+                     .report()
               << '\n';
     return 0;
   }
@@ -272,8 +272,8 @@ int runEval(int argc, char** argv) {
     if (args.has("fill"))
       env_yaml = learning::withDeadBeamFill(env_yaml, args.get("fill"), args.get("predictor"));
     env = learning::makeEnvironment(env_yaml, config.base_dir);
-  } catch (const world::InputError& e) {
-    throw world::InputError(config.source + ": " + e.what());
+  } catch (const core::InputError& e) {
+    throw core::InputError(config.source + ": " + e.what());
   }
   learning::LoadedPolicy policy = learning::loadPolicy(policy_path);
   learning::requireSpec(policy, env.spec_json);
@@ -289,7 +289,7 @@ int runEval(int argc, char** argv) {
                      .set("seed", static_cast<unsigned long long>(seed))
                      .set("corruption", args.has("corruption") ? args.get("corruption") : "config")
                      .set("fill", args.has("fill") ? args.get("fill") : "config")
-                     .dump()
+                     .report()
               << '\n';
     return 0;
   }
@@ -334,13 +334,12 @@ int runTrainPredictor(int argc, char** argv) {
       args.getSeed("seed"), &report);
   p.save(out);
   if (args.has("json")) {
-    std::cout << nlohmann::json{{"predictor", out},
-                                {"train_samples", report.train_samples},
-                                {"test_samples", report.test_samples},
-                                {"live_only_mse", report.live_only_mse},
-                                {"memory_mse", report.memory_mse},
-                                {"predictor_mse", report.predictor_mse}}
-                     .dump()
+    std::cout << Json::report(nlohmann::json{{"predictor", out},
+                                             {"train_samples", report.train_samples},
+                                             {"test_samples", report.test_samples},
+                                             {"live_only_mse", report.live_only_mse},
+                                             {"memory_mse", report.memory_mse},
+                                             {"predictor_mse", report.predictor_mse}})
               << '\n';
     return 0;
   }

@@ -1,12 +1,12 @@
 #include "commands.hpp"
 
-#include "hybridnav/bench/navigation_method.hpp"
+#include "hybridnav/compose/navigation_method.hpp"
 
 namespace hybridnav::cli {
 
 std::string joinedControllerNames() {
   std::string list;
-  for (const std::string& n : bench::controllerNames()) list += (list.empty() ? "" : ", ") + n;
+  for (const std::string& n : compose::controllerNames()) list += (list.empty() ? "" : ", ") + n;
   return list;
 }
 

@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "hybridnav/cli/version.hpp"
+
 namespace hybridnav::cli {
 
 /// \brief The CLI's `--json` output: a thin builder over nlohmann::ordered_json (objects keep
@@ -54,6 +56,22 @@ class Json {
   Json& push(Json value) {
     value_.push_back(std::move(value.value_));
     return *this;
+  }
+
+  /// \brief A command's whole `--json` output: dump() of the object with
+  /// "hybridnav": {"version", "revision"} added last (the revision "" when unknown).
+  std::string report() const {
+    Json out = *this;
+    if (out.value_.is_object())
+      out.set("hybridnav", Json::object().set("version", version()).set("revision", gitRevision()));
+    return out.dump();
+  }
+
+  /// \brief report() for an nlohmann::json object a command built directly.
+  static std::string report(const nlohmann::json& j) {
+    Json out;
+    out.value_ = j;
+    return out.report();
   }
 
   std::string dump() const {

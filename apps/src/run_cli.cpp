@@ -10,14 +10,16 @@
 #include <string>
 
 #include "commands.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/cli/version.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace {
 
-using hybridnav::world::escaped;
+using hybridnav::core::escaped;
 
 void printUsage(const std::vector<hybridnav::cli::Command>& commands) {
   std::cout << "usage: hybridnav <command> [options]   (hybridnav <command> --help for options)\n"
+               "       hybridnav --version\n"
                "\nHeadless planning-plus-learning robot navigation.\n\ncommands:\n";
   for (const auto& c : commands) {
     std::string name = "  " + c.name;
@@ -37,6 +39,10 @@ int runCli(int argc, char** argv) {
     printUsage(commands);
     return argc < 2 ? 2 : 0;
   }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::cout << versionLine() << '\n';
+    return 0;
+  }
   const std::string name = argv[1];
   for (const auto& c : commands) {
     if (c.name != name) continue;
@@ -46,7 +52,7 @@ int runCli(int argc, char** argv) {
       std::cerr << "hybridnav " << name << ": " << escaped(e.what()) << " (see hybridnav " << name
                 << " --help)\n";
       return 2;
-    } catch (const hybridnav::world::InputError& e) {
+    } catch (const hybridnav::core::InputError& e) {
       std::cerr << "hybridnav " << name << ": " << escaped(e.what()) << '\n';
       return 2;
     } catch (const std::bad_alloc&) {
@@ -58,7 +64,7 @@ int runCli(int argc, char** argv) {
       return 1;
     }
   }
-  std::cerr << "hybridnav: unknown command " << hybridnav::world::quote(name)
+  std::cerr << "hybridnav: unknown command " << hybridnav::core::quote(name)
             << " (hybridnav --help lists them)\n";
   return 2;
 }

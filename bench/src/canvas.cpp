@@ -10,8 +10,8 @@
 #include <variant>
 
 #include "chart_support.hpp"
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::bench {
 namespace {
@@ -79,7 +79,7 @@ struct SceneCanvas::Impl {
 SceneCanvas::SceneCanvas(const world::Scene& scene, double pixels_per_metre, int max_pixels)
     : impl_(std::make_unique<Impl>()) {
   if (!scene.grid)
-    throw world::InputError("cannot draw scene " + world::quote(scene.name) + ": no map");
+    throw core::InputError("cannot draw scene " + core::quote(scene.name) + ": no map");
   Impl& m = *impl_;
   m.scene = scene;
   m.origin = scene.grid->origin();
@@ -123,10 +123,10 @@ void SceneCanvas::drawGrid(const world::OccupancyGrid& grid) {
   Impl& m = *impl_;
   const world::OccupancyGrid& window = *m.scene.grid;
   if (grid.width() != window.width() || grid.height() != window.height())
-    throw world::InputError("canvas: the grid to draw is " + std::to_string(grid.width()) + " x " +
-                            std::to_string(grid.height()) + " cells, the scene's " +
-                            std::to_string(window.width()) + " x " +
-                            std::to_string(window.height()));
+    throw core::InputError("canvas: the grid to draw is " + std::to_string(grid.width()) + " x " +
+                           std::to_string(grid.height()) + " cells, the scene's " +
+                           std::to_string(window.width()) + " x " +
+                           std::to_string(window.height()));
   // One pixel per cell, image row 0 = top = grid row height - 1.
   cairo_surface_t* cells =
       cairo_image_surface_create(CAIRO_FORMAT_RGB24, grid.width(), grid.height());
@@ -447,9 +447,9 @@ void SceneCanvas::writePng(const std::filesystem::path& path) const {
       cairo_surface_write_to_png_stream(image, detail::appendBytes, &bytes);
   cairo_surface_destroy(image);
   if (status != CAIRO_STATUS_SUCCESS)
-    throw world::InputError(path.string() +
-                            ": cannot encode PNG: " + cairo_status_to_string(status));
-  world::writeFileAtomic(path, bytes);
+    throw core::InputError(path.string() +
+                           ": cannot encode PNG: " + cairo_status_to_string(status));
+  core::writeFileAtomic(path, bytes);
 }
 
 void SceneCanvas::writeSvg(const std::filesystem::path& path) const {
@@ -461,9 +461,9 @@ void SceneCanvas::writeSvg(const std::filesystem::path& path) const {
   const cairo_status_t status = cairo_surface_status(svg);
   cairo_surface_destroy(svg);
   if (status != CAIRO_STATUS_SUCCESS)
-    throw world::InputError(path.string() +
-                            ": cannot encode SVG: " + cairo_status_to_string(status));
-  world::writeFileAtomic(path, bytes);
+    throw core::InputError(path.string() +
+                           ": cannot encode SVG: " + cairo_status_to_string(status));
+  core::writeFileAtomic(path, bytes);
 }
 
 }  // namespace hybridnav::bench

@@ -10,8 +10,8 @@
 #include <string>
 #include <system_error>
 
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 
 #ifndef HYBRIDNAV_VERSION
 #define HYBRIDNAV_VERSION "0.0.0"
@@ -20,7 +20,7 @@
 namespace hybridnav::bench {
 namespace {
 
-using world::InputError;
+using core::InputError;
 
 constexpr const char* kLibrary = "hybridnav";
 constexpr const char* kVersion = HYBRIDNAV_VERSION;
@@ -327,12 +327,12 @@ std::string formatOmplLog(const PlanBenchResult& r) {
 }
 
 void writeOmplLog(const PlanBenchResult& result, const std::filesystem::path& file) {
-  world::writeFileAtomic(file, formatOmplLog(result));
+  core::writeFileAtomic(file, formatOmplLog(result));
 }
 
 void writeOmplDatabase(const PlanBenchResult& result, const std::filesystem::path& file) {
-  world::removeStaleTemporaries(file);
-  const std::filesystem::path tmp = world::temporaryPath(file);
+  core::removeStaleTemporaries(file);
+  const std::filesystem::path tmp = core::temporaryPath(file);
   std::error_code ec;
   std::filesystem::remove(tmp, ec);
   try {

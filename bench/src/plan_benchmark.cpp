@@ -15,14 +15,14 @@
 #include <string>
 #include <thread>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/limits.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::bench {
 namespace {
 
-using world::InputError;
+using core::InputError;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -87,10 +87,10 @@ void PlanBenchConfig::validate() const {
   std::set<std::string> seen;
   for (const auto& p : planners) {
     if (!planning::hasPlanner(p))
-      throw InputError("planners: unknown planner " + world::quote(p) +
+      throw InputError("planners: unknown planner " + core::quote(p) +
                        " (valid planners: " + validNames() + ")");
     if (!seen.insert(p).second)
-      throw InputError("planners: " + world::quote(p) + " is listed twice");
+      throw InputError("planners: " + core::quote(p) + " is listed twice");
   }
   if (!(time_limit > 0.0) || !(time_limit <= planning::kMaxPlanTimeLimit))
     throw InputError("time_limit: must be in (0, " + std::to_string(planning::kMaxPlanTimeLimit) +

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 #ifdef HYBRIDNAV_HAVE_MPI
 #include <mpi.h>
@@ -17,7 +17,7 @@
 
 namespace hybridnav::bench {
 
-using world::InputError;
+using core::InputError;
 
 int mpiLaunchSize() {
   for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {

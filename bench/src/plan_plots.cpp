@@ -14,8 +14,8 @@
 
 #include "chart_support.hpp"
 #include "hybridnav/bench/plot.hpp"
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::bench {
 namespace {
@@ -244,9 +244,9 @@ void writePlanBenchPicture(const PlanBenchResult& result, const std::filesystem:
   const std::size_t n = result.scenarios.size(), planners = result.config.planners.size();
   if (n == 0 || planners == 0 || result.runs.size() != n * planners ||
       result.summaries.size() != planners)
-    throw world::InputError(path.string() +
-                            ": a benchmark picture needs the runs of every "
-                            "planner on every scenario");
+    throw core::InputError(path.string() +
+                           ": a benchmark picture needs the runs of every "
+                           "planner on every scenario");
   std::vector<std::vector<double>> ratios(planners), times(planners);
   for (const PlanRun& r : result.runs) {
     times[r.planner].push_back(r.time_s);
@@ -270,9 +270,9 @@ void writePlanBenchPicture(const PlanBenchResult& result, const std::filesystem:
   const cairo_status_t status = cairo_surface_write_to_png_stream(surface, appendBytes, &bytes);
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS)
-    throw world::InputError(path.string() +
-                            ": cannot encode the picture: " + cairo_status_to_string(status));
-  world::writeFileAtomic(path, bytes);
+    throw core::InputError(path.string() +
+                           ": cannot encode the picture: " + cairo_status_to_string(status));
+  core::writeFileAtomic(path, bytes);
 }
 
 }  // namespace hybridnav::bench

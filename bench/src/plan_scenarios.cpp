@@ -6,15 +6,15 @@
 #include <utility>
 
 #include "hybridnav/bench/plan_benchmark.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/limits.hpp"
 #include "hybridnav/world/barn.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/map_io.hpp"
 
 namespace hybridnav::bench {
 namespace {
 
-using world::InputError;
+using core::InputError;
 using world::OccupancyGrid;
 using world::Vec2;
 
@@ -69,7 +69,7 @@ int parseNonNegative(std::string_view text, std::string_view field, std::string_
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < 0)
     throw InputError(std::string(field) + ": expected a non-negative integer, got " +
-                     world::quote(text) + " in " + world::quote(spec));
+                     core::quote(text) + " in " + core::quote(spec));
   return v;
 }
 
@@ -135,7 +135,7 @@ BucketRange parseBucketRange(std::string_view spec, std::string_view field) {
   BucketRange range;
   const auto dash = spec.find('-');
   if (spec.empty() || (dash != std::string_view::npos && spec.size() == 1))
-    throw InputError(std::string(field) + ": expected A-B, A-, -B or A, got " + world::quote(spec));
+    throw InputError(std::string(field) + ": expected A-B, A-, -B or A, got " + core::quote(spec));
   if (dash == std::string_view::npos) {
     range.min = range.max = parseNonNegative(spec, field, spec);
     return range;
@@ -144,7 +144,7 @@ BucketRange parseBucketRange(std::string_view spec, std::string_view field) {
   if (!left.empty()) range.min = parseNonNegative(left, field, spec);
   if (!right.empty()) range.max = parseNonNegative(right, field, spec);
   if (range.min && range.max && *range.min > *range.max)
-    throw InputError(std::string(field) + ": empty range " + world::quote(spec));
+    throw InputError(std::string(field) + ": empty range " + core::quote(spec));
   return range;
 }
 

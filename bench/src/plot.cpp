@@ -10,8 +10,8 @@
 #include <limits>
 
 #include "chart_support.hpp"
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::bench {
 namespace {
@@ -20,7 +20,7 @@ using detail::appendBytes;
 using detail::text;
 using detail::tickStep;
 
-using world::InputError;
+using core::InputError;
 
 constexpr double kLeft = 62.0, kRight = 16.0, kTop = 34.0, kBottom = 48.0;
 
@@ -214,7 +214,7 @@ void writeChart(const std::filesystem::path& path, const std::vector<Panel>& pan
   if (status != CAIRO_STATUS_SUCCESS)
     throw InputError(path.string() +
                      ": cannot encode the chart: " + cairo_status_to_string(status));
-  world::writeFileAtomic(path, bytes);
+  core::writeFileAtomic(path, bytes);
 }
 
 }  // namespace hybridnav::bench

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "hybridnav/bench/plot.hpp"
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::bench {
 namespace {
@@ -29,7 +29,7 @@ double parseCell(const std::string& cell, const std::string& where) {
   double v = 0.0;
   const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
   if (r.ec != std::errc() || r.ptr != cell.data() + cell.size() || !std::isfinite(v))
-    throw world::InputError(where + ": " + world::quote(cell) + " is not a finite number");
+    throw core::InputError(where + ": " + core::quote(cell) + " is not a finite number");
   return v;
 }
 
@@ -73,31 +73,31 @@ std::optional<std::size_t> NumericCsv::column(const std::string& name) const {
 }
 
 NumericCsv readNumericCsv(const std::filesystem::path& path) {
-  std::stringstream in(world::readFile(path));
+  std::stringstream in(core::readFile(path));
   NumericCsv csv;
   std::string line;
   if (!std::getline(in, line) || line.empty())
-    throw world::InputError(path.string() + ": empty file, expected a header row");
+    throw core::InputError(path.string() + ": empty file, expected a header row");
   if (!line.empty() && line.back() == '\r') line.pop_back();
   csv.columns = splitLine(line);
   if (csv.columns.size() > kMaxColumns)
-    throw world::InputError(path.string() + ": more than " + std::to_string(kMaxColumns) +
-                            " columns");
+    throw core::InputError(path.string() + ": more than " + std::to_string(kMaxColumns) +
+                           " columns");
   std::size_t number = 1;
   while (std::getline(in, line)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     if (csv.rows.size() == kMaxRows)
-      throw world::InputError(path.string() + ": more than " + std::to_string(kMaxRows) + " rows");
+      throw core::InputError(path.string() + ": more than " + std::to_string(kMaxRows) + " rows");
     const std::vector<std::string> cells = splitLine(line);
     const std::string where = path.string() + ":" + std::to_string(number);
     if (cells.size() != csv.columns.size())
-      throw world::InputError(where + ": " + std::to_string(cells.size()) +
-                              " cells, the header has " + std::to_string(csv.columns.size()));
+      throw core::InputError(where + ": " + std::to_string(cells.size()) +
+                             " cells, the header has " + std::to_string(csv.columns.size()));
     std::vector<double> row;
     for (std::size_t k = 0; k < cells.size(); ++k)
-      row.push_back(parseCell(cells[k], where + ": column " + world::quote(csv.columns[k])));
+      row.push_back(parseCell(cells[k], where + ": column " + core::quote(csv.columns[k])));
     csv.rows.push_back(std::move(row));
   }
   return csv;
@@ -105,7 +105,7 @@ NumericCsv readNumericCsv(const std::filesystem::path& path) {
 
 std::vector<Panel> trainingCurvePanels(const NumericCsv& log, const std::string& title) {
   const std::optional<std::size_t> step = log.column("step");
-  if (!step) throw world::InputError(title + ": the log has no 'step' column");
+  if (!step) throw core::InputError(title + ": the log has no 'step' column");
   std::vector<Panel> panels;
   addPanel(panels, log, *step, "return", "mean episode return", {"episode_return", "eval_return"});
   addPanel(panels, log, *step, "outcomes", "fraction of episodes",
@@ -115,14 +115,14 @@ std::vector<Panel> trainingCurvePanels(const NumericCsv& log, const std::string&
     if (c.size() > 5 && c.compare(c.size() - 5, 5, "_loss") == 0) losses.push_back(c);
   addPanel(panels, log, *step, "losses", "loss", losses);
   if (panels.empty())
-    throw world::InputError(title + ": no return, success or loss column with values to draw");
+    throw core::InputError(title + ": no return, success or loss column with values to draw");
   for (Panel& p : panels) p.title = title + ": " + p.title;
   if (panels.size() > 1) panels[1].y_range = {{0.0, 1.0}};
   return panels;
 }
 
 Panel navigationSummaryPanel(const std::vector<MethodRates>& methods, const std::string& title) {
-  if (methods.empty()) throw world::InputError(title + ": no navigation summary to draw");
+  if (methods.empty()) throw core::InputError(title + ": no navigation summary to draw");
   Panel p;
   p.title = title;
   p.y_label = "fraction of runs";

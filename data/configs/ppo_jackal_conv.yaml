@@ -2,7 +2,7 @@
 # BARN training worlds and caves, damage in half of the episodes, budget, seed) with a Conv1d
 # encoder over the 60 scan bins and their validity channel (16 channels, kernel 5, stride 2;
 # then 16, kernel 3, stride 2) in front of each network. Chosen over the plain MLP and two
-# stacked frames on BARN's training worlds and held-out episodes (README).
+# stacked frames on BARN's training worlds and held-out episodes (docs/learning.md).
 algorithm: ppo
 ppo:
   actor_hidden: [256, 256]

@@ -6,7 +6,7 @@
 # layouts, and training-only scenes with pedestrians and patrols (data/scenes/train/; the crowd
 # benchmark scenes are never trained on). Damage in three quarters of the episodes (half gave
 # 82 % on BARN's test split with a quarter of the view dead, three quarters 86 %). 400,000 steps:
-# the same run's policy at 600,000 steps was worse under damage (40 %; README). Four
+# the same run's policy at 600,000 steps was worse under damage (40 %; docs/learning.md). Four
 # environments in lock step; one gradient step per two environment steps; both cores with
 # --workers 2 (bit-identical for any worker count).
 algorithm: td3

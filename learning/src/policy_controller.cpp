@@ -2,17 +2,17 @@
 
 #include <string>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::learning {
 
-PolicyController::PolicyController(Mlp actor, NavSpec spec, std::string name)
+PolicyController::PolicyController(nn::Mlp actor, NavSpec spec, std::string name)
     : actor_(std::move(actor)), builder_(spec), name_(std::move(name)) {
   if (actor_.inputDim() != spec.observationDim() || actor_.outputDim() != spec.actionDim())
-    throw world::InputError("policy network takes " + std::to_string(actor_.inputDim()) +
-                            " inputs and gives " + std::to_string(actor_.outputDim()) +
-                            " outputs, but its observation spec needs " +
-                            std::to_string(spec.observationDim()) + " and 2");
+    throw core::InputError("policy network takes " + std::to_string(actor_.inputDim()) +
+                           " inputs and gives " + std::to_string(actor_.outputDim()) +
+                           " outputs, but its observation spec needs " +
+                           std::to_string(spec.observationDim()) + " and 2");
 }
 
 void PolicyController::reset() {

@@ -6,16 +6,16 @@
 #include <limits>
 #include <numeric>
 
-#include "hybridnav/learning/env_registry.hpp"
-#include "hybridnav/learning/evaluation.hpp"
-#include "hybridnav/learning/nav_env.hpp"
-#include "hybridnav/learning/safetensors.hpp"
-#include "hybridnav/world/error.hpp"
-#include "network_io.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/envs/env_registry.hpp"
+#include "hybridnav/learning/envs/nav_env.hpp"
+#include "hybridnav/learning/training/evaluation.hpp"
+#include "hybridnav/nn/network_io.hpp"
+#include "hybridnav/nn/safetensors.hpp"
 
 namespace hybridnav::learning {
 
-using world::InputError;
+using core::InputError;
 
 namespace {
 
@@ -77,18 +77,18 @@ SectorPredictor::SectorPredictor(const NavSpec& spec, const SectorPredictorConfi
     : spec_(spec), config_(config) {
   spec_.validate();
   config_.validate();
-  world::Rng rng(seed);
-  net_ = Mlp(3 * spec_.bins, mlpLayers(config_.hidden, spec_.bins), rng);
-  adam_ = Adam(net_.numParams(), AdamConfig{config_.learning_rate});
+  core::Rng rng(seed);
+  net_ = nn::Mlp(3 * spec_.bins, nn::mlpLayers(config_.hidden, spec_.bins), rng);
+  adam_ = nn::Adam(net_.numParams(), nn::AdamConfig{config_.learning_rate});
 }
 
-SectorPredictor::SectorPredictor(const NavSpec& spec, Mlp network)
+SectorPredictor::SectorPredictor(const NavSpec& spec, nn::Mlp network)
     : spec_(spec), net_(std::move(network)) {
   if (net_.inputDim() != 3 * spec_.bins || net_.outputDim() != spec_.bins)
     throw InputError("sector predictor: the network maps " + std::to_string(net_.inputDim()) +
                      " -> " + std::to_string(net_.outputDim()) + ", the spec needs " +
                      std::to_string(3 * spec_.bins) + " -> " + std::to_string(spec_.bins));
-  adam_ = Adam(net_.numParams(), AdamConfig{config_.learning_rate});
+  adam_ = nn::Adam(net_.numParams(), nn::AdamConfig{config_.learning_rate});
 }
 
 Eigen::VectorXf SectorPredictor::predict(const Eigen::VectorXf& input) {
@@ -114,7 +114,7 @@ double SectorPredictor::loss(const Eigen::MatrixXf& inputs, const Eigen::MatrixX
 }
 
 double SectorPredictor::trainEpoch(const Eigen::MatrixXf& inputs, const Eigen::MatrixXf& targets,
-                                   world::Rng& rng) {
+                                   core::Rng& rng) {
   const Eigen::Index total = inputs.cols();
   const int n = spec_.bins;
   std::vector<Eigen::Index> order(static_cast<std::size_t>(total));
@@ -171,17 +171,17 @@ void SectorPredictor::fill(std::span<float> scan, const Eigen::VectorXf& predict
 }
 
 void SectorPredictor::save(const std::filesystem::path& path) const {
-  SafeTensors st;
-  detail::addNetwork(st, "predictor", net_);
+  nn::SafeTensors st;
+  nn::addNetwork(st, "predictor", net_);
   st.setMetadata("format", "pt");
   st.setMetadata("kind", "sector_predictor");
-  st.setMetadata("architecture", detail::architectureJson(net_));
+  st.setMetadata("architecture", nn::architectureJson(net_));
   st.setMetadata("spec", spec_.toJson());
   st.save(path);
 }
 
 SectorPredictor SectorPredictor::load(const std::filesystem::path& path, const NavSpec& spec) {
-  const SafeTensors st = SafeTensors::load(path);
+  const nn::SafeTensors st = nn::SafeTensors::load(path);
   const std::string where = path.string();
   if (st.metadataValue("kind") != "sector_predictor")
     throw InputError(where + ": not a sector predictor (metadata 'kind')");
@@ -191,17 +191,17 @@ SectorPredictor SectorPredictor::load(const std::filesystem::path& path, const N
     throw InputError(where + ": a predictor for " + std::to_string(saved.bins) + " bins of " +
                      std::to_string(saved.lidar_beams) + " beams, the policy has " +
                      std::to_string(spec.bins) + " of " + std::to_string(spec.lidar_beams));
-  Mlp net = detail::networkFromArchitecture(st.requireMetadata("architecture"),
+  nn::Mlp net = nn::networkFromArchitecture(st.requireMetadata("architecture"),
                                             where + ": metadata 'architecture'");
-  detail::readNetwork(st, "predictor", net);
+  nn::readNetwork(st, "predictor", net);
   return SectorPredictor(spec, std::move(net));
 }
 
 namespace {
 
 /// Drives `policy` in `env` until `steps` damaged scans are collected (episodes from `seed`).
-std::pair<Eigen::MatrixXf, Eigen::MatrixXf> collect(Mlp& policy, NavEnv& env, std::int64_t steps,
-                                                    std::uint64_t seed) {
+std::pair<Eigen::MatrixXf, Eigen::MatrixXf> collect(nn::Mlp& policy, NavEnv& env,
+                                                    std::int64_t steps, std::uint64_t seed) {
   env.collectPredictorSamples(true);
   std::vector<std::pair<Eigen::MatrixXf, Eigen::MatrixXf>> parts;
   std::int64_t have = 0, taken = 0;
@@ -236,7 +236,7 @@ std::pair<Eigen::MatrixXf, Eigen::MatrixXf> collect(Mlp& policy, NavEnv& env, st
 
 }  // namespace
 
-SectorPredictor trainSectorPredictor(Mlp policy, const std::string& env_yaml,
+SectorPredictor trainSectorPredictor(nn::Mlp policy, const std::string& env_yaml,
                                      const std::filesystem::path& base_dir, std::int64_t steps,
                                      const SectorPredictorConfig& config, std::uint64_t seed,
                                      PredictorReport* report) {
@@ -249,7 +249,7 @@ SectorPredictor trainSectorPredictor(Mlp policy, const std::string& env_yaml,
   if (policy.inputDim() != train->observationDim())
     throw InputError("sector predictor: the policy takes " + std::to_string(policy.inputDim()) +
                      " inputs, the environment gives " + std::to_string(train->observationDim()));
-  world::Rng rng(seed);
+  core::Rng rng(seed);
   const auto [x, y] = collect(policy, *train, steps, rng.uniformIndex(kFirstHeldOutSeed / 2));
   const auto [tx, ty] =
       collect(policy, *eval, steps, kFirstHeldOutSeed + rng.uniformIndex(1 << 20));

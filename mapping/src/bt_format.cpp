@@ -8,7 +8,7 @@
 #include <optional>
 #include <vector>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::mapping::bt {
 namespace {
@@ -44,11 +44,11 @@ struct Header {
 /// read as the same header.
 Header readHeader(std::string_view bytes, const std::string& source) {
   const auto fail = [&](const std::string& what) {
-    throw world::InputError(source + ": .bt header: " + what);
+    throw core::InputError(source + ": .bt header: " + what);
   };
   if (bytes.substr(0, kFirstLine.size()) != kFirstLine)
-    throw world::InputError(source + ": not an OctoMap binary (.bt) file (the first line is not '" +
-                            std::string(kFirstLine) + "')");
+    throw core::InputError(source + ": not an OctoMap binary (.bt) file (the first line is not '" +
+                           std::string(kFirstLine) + "')");
   Header h;
   std::size_t pos = bytes.find('\n');
   int line_no = 1;
@@ -86,8 +86,8 @@ std::uint64_t parseSize(std::string_view s, const std::string& source) {
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || ptr != s.data() + s.size() ||
       v > std::numeric_limits<std::uint32_t>::max())
-    throw world::InputError(
-        source + ": .bt header: 'size' must be a node count in [0, 2^32), got " + shown(s));
+    throw core::InputError(source + ": .bt header: 'size' must be a node count in [0, 2^32), got " +
+                           shown(s));
   return v;
 }
 
@@ -95,14 +95,13 @@ double parseResolution(std::string_view s, const std::string& source) {
   double v = 0.0;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v))
-    throw world::InputError(source + ": .bt header: 'res' must be a finite number, got " +
-                            shown(s));
+    throw core::InputError(source + ": .bt header: 'res' must be a finite number, got " + shown(s));
   if (!(v >= kMinResolution && v <= kMaxResolution)) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%g", v);
-    throw world::InputError(source + ": .bt header: 'res' " + buf + " m is outside [" +
-                            std::to_string(kMinResolution) + ", " + std::to_string(kMaxResolution) +
-                            "] m");
+    throw core::InputError(source + ": .bt header: 'res' " + buf + " m is outside [" +
+                           std::to_string(kMinResolution) + ", " + std::to_string(kMaxResolution) +
+                           "] m");
   }
   return v;
 }
@@ -125,8 +124,8 @@ Children children(unsigned char low, unsigned char high) {
 /// Walks the pre-order stream without recursion; returns the number of nodes.
 std::uint64_t walk(std::string_view data, std::uint64_t declared, const std::string& source) {
   const auto fail = [&](std::size_t offset, const std::string& what) {
-    throw world::InputError(source + ": .bt data: " + what + " (node stream byte " +
-                            std::to_string(offset) + " of " + std::to_string(data.size()) + ")");
+    throw core::InputError(source + ": .bt data: " + what + " (node stream byte " +
+                           std::to_string(offset) + " of " + std::to_string(data.size()) + ")");
   };
   struct Open {
     int depth;          // of the node whose bitfield was read
@@ -166,12 +165,12 @@ std::uint64_t walk(std::string_view data, std::uint64_t declared, const std::str
 
 Checked check(std::string_view bytes, const std::string& source) {
   const Header h = readHeader(bytes, source);
-  if (!h.id) throw world::InputError(source + ": .bt header: missing 'id'");
-  if (!h.size) throw world::InputError(source + ": .bt header: missing 'size'");
-  if (!h.res) throw world::InputError(source + ": .bt header: missing 'res'");
+  if (!h.id) throw core::InputError(source + ": .bt header: missing 'id'");
+  if (!h.size) throw core::InputError(source + ": .bt header: missing 'size'");
+  if (!h.res) throw core::InputError(source + ": .bt header: missing 'res'");
   if (*h.id != "OcTree")
-    throw world::InputError(source + ": .bt header: tree type " + shown(*h.id) +
-                            " is not supported (expected 'OcTree')");
+    throw core::InputError(source + ": .bt header: tree type " + shown(*h.id) +
+                           " is not supported (expected 'OcTree')");
   Checked out;
   out.nodes = parseSize(*h.size, source);
   out.resolution = parseResolution(*h.res, source);
@@ -180,17 +179,17 @@ Checked check(std::string_view bytes, const std::string& source) {
   const std::uint64_t most = 1 + 4 * static_cast<std::uint64_t>(out.data.size());
   if (out.nodes == 0) {
     if (!out.data.empty())
-      throw world::InputError(source + ": .bt data: " + std::to_string(out.data.size()) +
-                              " bytes after an empty tree (size 0)");
+      throw core::InputError(source + ": .bt data: " + std::to_string(out.data.size()) +
+                             " bytes after an empty tree (size 0)");
   } else if (out.nodes > most) {
-    throw world::InputError(source + ": .bt header: 'size' " + std::to_string(out.nodes) +
-                            " nodes cannot fit in " + std::to_string(out.data.size()) +
-                            " bytes of node stream (at most " + std::to_string(most) + ")");
+    throw core::InputError(source + ": .bt header: 'size' " + std::to_string(out.nodes) +
+                           " nodes cannot fit in " + std::to_string(out.data.size()) +
+                           " bytes of node stream (at most " + std::to_string(most) + ")");
   } else {
     const std::uint64_t counted = walk(out.data, out.nodes, source);
     if (counted != out.nodes)
-      throw world::InputError(source + ": .bt data: the stream holds " + std::to_string(counted) +
-                              " nodes, the header's size says " + std::to_string(out.nodes));
+      throw core::InputError(source + ": .bt data: the stream holds " + std::to_string(counted) +
+                             " nodes, the header's size says " + std::to_string(out.nodes));
   }
   return out;
 }

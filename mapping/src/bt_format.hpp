@@ -39,7 +39,7 @@ struct Checked {
 
 /// \brief Checks the header and walks the node stream iteratively (depth at most kTreeDepth,
 /// at most `size` nodes, every byte consumed, inner nodes with at least one child). Throws
-/// world::InputError naming `source` and what is wrong.
+/// core::InputError naming `source` and what is wrong.
 Checked check(std::string_view bytes, const std::string& source);
 
 }  // namespace hybridnav::mapping::bt

@@ -5,8 +5,8 @@
 #include <limits>
 #include <string>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/distance_transform.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::mapping {
 namespace {
@@ -17,8 +17,8 @@ constexpr double kFar = 1e20;  // "no obstacle" in the transform (finite: see Lo
 
 void DistanceMapConfig::validate() const {
   if (!(max_distance > 0.0) || !std::isfinite(max_distance))
-    throw world::InputError("distance_map.max_distance must be positive, got " +
-                            std::to_string(max_distance));
+    throw core::InputError("distance_map.max_distance must be positive, got " +
+                           std::to_string(max_distance));
 }
 
 DistanceMap::DistanceMap(const world::OccupancyGrid& grid, DistanceMapConfig config)
@@ -72,9 +72,9 @@ std::size_t DistanceMap::update(const world::OccupancyGrid& grid) {
 std::size_t DistanceMap::update(const world::OccupancyGrid& grid, int ci0, int cj0, int ci1,
                                 int cj1) {
   if (grid.width() != width_ || grid.height() != height_)
-    throw world::InputError("DistanceMap::update: grid size changed from " +
-                            std::to_string(width_) + " x " + std::to_string(height_) + " to " +
-                            std::to_string(grid.width()) + " x " + std::to_string(grid.height()));
+    throw core::InputError("DistanceMap::update: grid size changed from " + std::to_string(width_) +
+                           " x " + std::to_string(height_) + " to " + std::to_string(grid.width()) +
+                           " x " + std::to_string(grid.height()));
   int i0 = width_, j0 = height_, i1 = -1, j1 = -1;
   std::size_t changed = 0;
   for (int j = std::max(0, cj0); j <= std::min(height_ - 1, cj1); ++j)

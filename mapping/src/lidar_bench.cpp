@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/lidar.hpp"
-#include "hybridnav/world/random.hpp"
 
 namespace hybridnav::mapping {
 namespace {
@@ -35,12 +35,12 @@ bool blocks(world::CellState s) {
 
 std::vector<world::Pose2D> randomFreePoses(const world::OccupancyGrid& grid, int n,
                                            std::uint64_t seed) {
-  world::Rng rng(seed);
+  core::Rng rng(seed);
   const world::Vec2 lo = grid.origin(), hi = grid.maxCorner();
   std::vector<world::Pose2D> poses;
   poses.reserve(static_cast<std::size_t>(n));
   for (int draws = 0; static_cast<int>(poses.size()) < n; ++draws) {
-    if (draws > kMaxPoseDraws) throw world::InputError("sim-bench: the map has no free cell");
+    if (draws > kMaxPoseDraws) throw core::InputError("sim-bench: the map has no free cell");
     const world::Pose2D p{rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y),
                           rng.uniform(-world::kPi, world::kPi)};
     const auto cell = grid.cellAt(p.position());
@@ -76,7 +76,7 @@ double timeOctomap(const world::OccupancyGrid& grid, const world::LidarSpec& spe
     }
   }
   const double seconds = secondsSince(start);
-  if (!(checksum >= 0.0)) throw world::InputError("sim-bench: octomap returned a NaN range");
+  if (!(checksum >= 0.0)) throw core::InputError("sim-bench: octomap returned a NaN range");
   return static_cast<double>(poses.size()) / seconds;
 }
 
@@ -85,7 +85,7 @@ double timeOctomap(const world::OccupancyGrid& grid, const world::LidarSpec& spe
 LidarBenchResult benchLidar(const world::OccupancyGrid& grid, const world::LidarSpec& spec,
                             int scans, std::uint64_t seed, bool with_octomap) {
   if (scans < 1)
-    throw world::InputError("sim-bench: scans must be >= 1, got " + std::to_string(scans));
+    throw core::InputError("sim-bench: scans must be >= 1, got " + std::to_string(scans));
   const std::vector<world::Pose2D> poses = randomFreePoses(grid, scans, seed);
   const world::Lidar lidar(spec, std::make_shared<const world::OccupancyGrid>(grid));
 
@@ -116,7 +116,7 @@ world::OccupancyGrid makeBenchMap(std::uint64_t seed) {
       if (std::min({i, j, kBenchCells - 1 - i, kBenchCells - 1 - j}) < kBenchBorderCells)
         grid.set(i, j, world::CellState::Occupied);
 
-  world::Rng rng(seed);
+  core::Rng rng(seed);
   const double size = kBenchCells * kBenchResolution;
   for (int n = 0; n < kBenchObstacles; ++n) {
     const world::Vec2 c{rng.uniform(1.0, size - 1.0), rng.uniform(1.0, size - 1.0)};

@@ -5,8 +5,8 @@
 #include <cctype>
 #include <string>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "hybridnav/world/scene_io.hpp"
 
@@ -30,9 +30,9 @@ world::OccupancyGrid loadMapFile(const std::filesystem::path& path) {
   if (isOctoMap(path)) return OccupancyMap::load(path).toGrid();
   const std::string ext = extension(path);
   if (ext != ".yaml" && ext != ".yml" && ext != ".map" && ext != ".npy")
-    throw world::InputError(path.string() + ": unknown map extension '" + ext +
-                            "' (supported: .yaml, .yml (ROS map_server), .map (MovingAI), .npy "
-                            "(BARN grid), .bt (OctoMap))");
+    throw core::InputError(path.string() + ": unknown map extension '" + ext +
+                           "' (supported: .yaml, .yml (ROS map_server), .map (MovingAI), .npy "
+                           "(BARN grid), .bt (OctoMap))");
   return world::loadMap(path);
 }
 

@@ -5,15 +5,15 @@
 #include <string>
 #include <tuple>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/tracking.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::mapping {
 namespace {
 
 void requirePositive(double v, const std::string& field) {
   if (!(v > 0.0) || !std::isfinite(v))
-    throw world::InputError(field + " must be positive, got " + std::to_string(v));
+    throw core::InputError(field + " must be positive, got " + std::to_string(v));
 }
 
 Eigen::Vector4d stateOf(const Track& t) {
@@ -37,20 +37,20 @@ void TrackerConfig::validate() const {
   requirePositive(acceleration_std, "tracker.acceleration_std");
   requirePositive(measurement_std, "tracker.measurement_std");
   if (!(spacing_noise >= 0.0) || !std::isfinite(spacing_noise))
-    throw world::InputError("tracker.spacing_noise must be >= 0, got " +
-                            std::to_string(spacing_noise));
+    throw core::InputError("tracker.spacing_noise must be >= 0, got " +
+                           std::to_string(spacing_noise));
   requirePositive(occluded_std, "tracker.occluded_std");
   requirePositive(initial_velocity_std, "tracker.initial_velocity_std");
   requirePositive(gate, "tracker.gate");
   requirePositive(max_coast_time, "tracker.max_coast_time");
   if (confirm_hits < 1)
-    throw world::InputError("tracker.confirm_hits must be >= 1, got " +
-                            std::to_string(confirm_hits));
+    throw core::InputError("tracker.confirm_hits must be >= 1, got " +
+                           std::to_string(confirm_hits));
   if (max_misses < 1)
-    throw world::InputError("tracker.max_misses must be >= 1, got " + std::to_string(max_misses));
+    throw core::InputError("tracker.max_misses must be >= 1, got " + std::to_string(max_misses));
   if (!(radius_smoothing > 0.0 && radius_smoothing <= 1.0))
-    throw world::InputError("tracker.radius_smoothing must be in (0, 1], got " +
-                            std::to_string(radius_smoothing));
+    throw core::InputError("tracker.radius_smoothing must be in (0, 1], got " +
+                           std::to_string(radius_smoothing));
 }
 
 ObstacleTracker::ObstacleTracker(TrackerConfig config) : config_(config) {
@@ -145,9 +145,8 @@ Track ObstacleTracker::startTrack(double time, const Cluster& cluster, std::size
 void ObstacleTracker::update(double time, std::span<const Cluster> clusters,
                              const std::function<bool(const Track&)>& observable) {
   if (!std::isfinite(time) || (time_ && time < *time_))
-    throw world::InputError("tracker: update time " + std::to_string(time) +
-                            " is before the last one (" + std::to_string(time_.value_or(0.0)) +
-                            ")");
+    throw core::InputError("tracker: update time " + std::to_string(time) +
+                           " is before the last one (" + std::to_string(time_.value_or(0.0)) + ")");
   time_ = time;
   for (Track& t : tracks_) predictTrack(t, time - t.time, config_.acceleration_std);
   const std::vector<std::optional<std::size_t>> match = associate(clusters);
@@ -185,8 +184,8 @@ std::vector<Track> ObstacleTracker::confirmed() const {
 
 std::vector<Track> ObstacleTracker::predict(double time) const {
   if (!std::isfinite(time) || (time_ && time < *time_))
-    throw world::InputError("tracker: cannot predict back to " + std::to_string(time) +
-                            " s, before the last update");
+    throw core::InputError("tracker: cannot predict back to " + std::to_string(time) +
+                           " s, before the last update");
   std::vector<Track> out = confirmed();
   for (Track& t : out) predictTrack(t, time - t.time, config_.acceleration_std);
   return out;

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "bt_format.hpp"
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::mapping {
 namespace {
@@ -21,23 +21,23 @@ using world::CellState;
 
 void requireProbability(double p, const char* field) {
   if (!(p > 0.0 && p < 1.0))
-    throw world::InputError(std::string("mapping.") + field + " must be in (0, 1), got " +
-                            std::to_string(p));
+    throw core::InputError(std::string("mapping.") + field + " must be in (0, 1), got " +
+                           std::to_string(p));
 }
 
 }  // namespace
 
 void OccupancyMapConfig::validate() const {
   if (!(resolution > 0.0) || !std::isfinite(resolution))
-    throw world::InputError("mapping.resolution must be positive, got " +
-                            std::to_string(resolution));
+    throw core::InputError("mapping.resolution must be positive, got " +
+                           std::to_string(resolution));
   requireProbability(prob_hit, "prob_hit");
   requireProbability(prob_miss, "prob_miss");
   requireProbability(clamp_min, "clamp_min");
   requireProbability(clamp_max, "clamp_max");
   requireProbability(occupied_threshold, "occupied_threshold");
   if (prob_hit <= 0.5 || prob_miss >= 0.5)
-    throw world::InputError("mapping: prob_hit must exceed 0.5 and prob_miss be below 0.5");
+    throw core::InputError("mapping: prob_hit must exceed 0.5 and prob_miss be below 0.5");
 }
 
 struct OccupancyMap::Impl {
@@ -216,12 +216,12 @@ std::size_t OccupancyMap::leafCount() const {
 void OccupancyMap::save(const std::filesystem::path& path) const {
   std::ostringstream out(std::ios::binary);
   if (!impl_->tree.writeBinaryConst(out))
-    throw world::InputError(path.string() + ": cannot serialise the OcTree");
-  world::writeFileAtomic(path, out.str());
+    throw core::InputError(path.string() + ": cannot serialise the OcTree");
+  core::writeFileAtomic(path, out.str());
 }
 
 OccupancyMap OccupancyMap::load(const std::filesystem::path& path) {
-  return fromBinary(world::readFile(path), path.string());
+  return fromBinary(core::readFile(path), path.string());
 }
 
 OccupancyMap OccupancyMap::fromBinary(std::string_view bytes, const std::string& source) {
@@ -234,8 +234,8 @@ OccupancyMap OccupancyMap::fromBinary(std::string_view bytes, const std::string&
     tree.readBinaryData(in);
   }
   if (tree.size() != checked.nodes)
-    throw world::InputError(source + ": OctoMap read " + std::to_string(tree.size()) +
-                            " nodes of the checked " + std::to_string(checked.nodes));
+    throw core::InputError(source + ": OctoMap read " + std::to_string(tree.size()) +
+                           " nodes of the checked " + std::to_string(checked.nodes));
   // The window: the tree's bounding box in the slab's plane, on the voxel lattice.
   double x0, y0, z0, x1, y1, z1;
   tree.getMetricMin(x0, y0, z0);
@@ -244,9 +244,9 @@ OccupancyMap OccupancyMap::fromBinary(std::string_view bytes, const std::string&
   const double w = std::max(1.0, std::round((x1 - x0) / res));
   const double h = std::max(1.0, std::round((y1 - y0) / res));
   if (w * h > static_cast<double>(kMaxWindowCells))
-    throw world::InputError(source + ": the tree's extent is " + std::to_string(std::lround(w)) +
-                            " x " + std::to_string(std::lround(h)) + " voxels, more than the " +
-                            std::to_string(kMaxWindowCells) + " cells a map window may have");
+    throw core::InputError(source + ": the tree's extent is " + std::to_string(std::lround(w)) +
+                           " x " + std::to_string(std::lround(h)) + " voxels, more than the " +
+                           std::to_string(kMaxWindowCells) + " cells a map window may have");
   OccupancyMap map;
   map.impl_ = std::make_unique<Impl>(res);
   map.impl_->tree.swapContent(tree);

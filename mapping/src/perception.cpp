@@ -2,8 +2,8 @@
 #include <cmath>
 #include <string>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/tracking.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::mapping {
 
@@ -12,8 +12,8 @@ void PerceptionConfig::validate() const {
   clustering.validate();
   tracker.validate();
   if (!(moving_speed >= 0.0) || !std::isfinite(moving_speed))
-    throw world::InputError("perception.moving_speed must be >= 0, got " +
-                            std::to_string(moving_speed));
+    throw core::InputError("perception.moving_speed must be >= 0, got " +
+                           std::to_string(moving_speed));
 }
 
 Perception::Perception(const world::OccupancyGrid& map, PerceptionConfig config)
@@ -62,8 +62,8 @@ bool Perception::observable(const Track& track, std::span<const float> ranges) c
 
 std::size_t Perception::maskMovingReturns(std::span<float> ranges) const {
   if (ranges.size() != classes_.size())
-    throw world::InputError("maskMovingReturns: " + std::to_string(ranges.size()) +
-                            " ranges for a scan of " + std::to_string(classes_.size()) + " beams");
+    throw core::InputError("maskMovingReturns: " + std::to_string(ranges.size()) +
+                           " ranges for a scan of " + std::to_string(classes_.size()) + " beams");
   std::size_t masked = 0;
   const int n = static_cast<int>(ranges.size());
   for (const Track& t : tracker_.tracks()) {

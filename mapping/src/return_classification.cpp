@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/tracking.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::mapping {
 namespace {
@@ -14,13 +14,13 @@ constexpr double kMaxSine = 0.99;  // a run wider than this encloses the sensor:
 
 void requirePositive(double v, const std::string& field) {
   if (!(v > 0.0) || !std::isfinite(v))
-    throw world::InputError(field + " must be positive, got " + std::to_string(v));
+    throw core::InputError(field + " must be positive, got " + std::to_string(v));
 }
 
 void requireBeams(std::size_t n, const world::LidarSpec& spec, const char* what) {
   if (n != static_cast<std::size_t>(spec.beams))
-    throw world::InputError(std::string(what) + ": " + std::to_string(n) + " values for a " +
-                            std::to_string(spec.beams) + "-beam LiDAR");
+    throw core::InputError(std::string(what) + ": " + std::to_string(n) + " values for a " +
+                           std::to_string(spec.beams) + "-beam LiDAR");
 }
 
 /// A live return short of max_range by more than `margin` (m): a noisy sensor reads a little
@@ -82,8 +82,7 @@ void ClusterConfig::validate() const {
   requirePositive(max_gap, "clustering.max_gap");
   requirePositive(max_radius, "clustering.max_radius");
   if (min_points < 1)
-    throw world::InputError("clustering.min_points must be >= 1, got " +
-                            std::to_string(min_points));
+    throw core::InputError("clustering.min_points must be >= 1, got " + std::to_string(min_points));
 }
 
 ReturnClassifier::ReturnClassifier(const world::OccupancyGrid& map, ClassifierConfig config)

@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::mapping {
 namespace {
@@ -67,8 +67,8 @@ std::size_t fillDeadBeams(const world::OccupancyGrid& map, std::span<const Track
                           double time, const world::Pose2D& robot_pose,
                           const world::LidarSpec& spec, std::span<float> ranges) {
   if (static_cast<int>(ranges.size()) != spec.beams)
-    throw world::InputError("fillDeadBeams: " + std::to_string(ranges.size()) + " ranges for a " +
-                            std::to_string(spec.beams) + "-beam LiDAR");
+    throw core::InputError("fillDeadBeams: " + std::to_string(ranges.size()) + " ranges for a " +
+                           std::to_string(spec.beams) + "-beam LiDAR");
   const world::Vec2 origin = robot_pose.transform(spec.mount.position());
   const double heading = robot_pose.theta + spec.mount.theta;
   std::vector<world::Vec2> centers;

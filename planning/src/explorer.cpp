@@ -7,10 +7,10 @@
 #include <queue>
 #include <string>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/distance_map.hpp"
 #include "hybridnav/mapping/frontiers.hpp"
 #include "hybridnav/planning/limits.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
 namespace {
@@ -95,24 +95,24 @@ void ExplorationConfig::validate() const {
   navigator.validate();
   auto positive = [](double v, const char* field) {
     if (!(v > 0.0) || !std::isfinite(v))
-      throw world::InputError(std::string("exploration.") + field + " must be positive, got " +
-                              std::to_string(v));
+      throw core::InputError(std::string("exploration.") + field + " must be positive, got " +
+                             std::to_string(v));
   };
   positive(seen_radius, "seen_radius");
   positive(leg_time_limit, "leg_time_limit");
   positive(revisit_radius, "revisit_radius");
   positive(approach_radius, "approach_radius");
   if (!(goal_clearance_margin >= 0.0 && goal_clearance_margin <= kMaxClearanceMargin))
-    throw world::InputError("exploration.goal_clearance_margin must be in [0, " +
-                            std::to_string(kMaxClearanceMargin) + "] m, got " +
-                            std::to_string(goal_clearance_margin));
+    throw core::InputError("exploration.goal_clearance_margin must be in [0, " +
+                           std::to_string(kMaxClearanceMargin) + "] m, got " +
+                           std::to_string(goal_clearance_margin));
   if (max_goals < 1)
-    throw world::InputError("exploration.max_goals must be >= 1, got " + std::to_string(max_goals));
+    throw core::InputError("exploration.max_goals must be >= 1, got " + std::to_string(max_goals));
 }
 
 double exploredFraction(const OccupancyGrid& belief, const OccupancyGrid& truth, Vec2 start) {
   if (belief.width() != truth.width() || belief.height() != truth.height())
-    throw world::InputError("explored fraction: the belief and the true grid differ in size");
+    throw core::InputError("explored fraction: the belief and the true grid differ in size");
   const auto s = truth.cellAt(start);
   if (!s || truth.at(s->i, s->j) != CellState::Free) return 0.0;
   std::vector<std::uint8_t> seen(truth.cells().size(), 0);

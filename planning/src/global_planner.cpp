@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/limits.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
 
@@ -35,20 +35,20 @@ std::string_view toString(PlanStatus status) {
 void PlanRequest::validate() const {
   auto check = [](double v, const char* field, bool allow_zero, double limit) {
     if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0))
-      throw world::InputError(std::string("plan request: ") + field + " must be " +
-                              (allow_zero ? "non-negative" : "positive") + ", got " +
-                              std::to_string(v));
+      throw core::InputError(std::string("plan request: ") + field + " must be " +
+                             (allow_zero ? "non-negative" : "positive") + ", got " +
+                             std::to_string(v));
     if (v > limit)
-      throw world::InputError(std::string("plan request: ") + field + " must be at most " +
-                              std::to_string(limit) + " (the limit), got " + std::to_string(v));
+      throw core::InputError(std::string("plan request: ") + field + " must be at most " +
+                             std::to_string(limit) + " (the limit), got " + std::to_string(v));
   };
   check(time_limit, "time_limit", false, kMaxPlanTimeLimit);
   check(robot_radius, "robot_radius", true, kMaxPlanRadius);
   check(clearance_margin, "clearance_margin", true, kMaxClearanceMargin);
   if (iterations > kMaxPlanIterations)
-    throw world::InputError("plan request: iterations must be at most " +
-                            std::to_string(kMaxPlanIterations) + " (the limit), got " +
-                            std::to_string(iterations));
+    throw core::InputError("plan request: iterations must be at most " +
+                           std::to_string(kMaxPlanIterations) + " (the limit), got " +
+                           std::to_string(iterations));
 }
 
 double pathLength(const std::vector<world::Pose2D>& path) {

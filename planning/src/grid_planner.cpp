@@ -8,8 +8,8 @@
 #include <queue>
 #include <string>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/distance_transform.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
 namespace {
@@ -191,7 +191,7 @@ struct GridPlanner::Impl {
 
 GridPlanner::GridPlanner(std::shared_ptr<const OccupancyGrid> grid, GridPlannerConfig config)
     : impl_(std::make_unique<Impl>()) {
-  if (!grid) throw world::InputError("GridPlanner: no grid given");
+  if (!grid) throw core::InputError("GridPlanner: no grid given");
   config.validate();
   impl_->grid = std::move(grid);
   impl_->config = config;
@@ -207,7 +207,7 @@ bool GridPlanner::updateMap(const OccupancyGrid& belief) {
   Impl& m = *impl_;
   if (belief.width() != m.grid->width() || belief.height() != m.grid->height() ||
       belief.resolution() != m.grid->resolution() || !(belief.origin() == m.grid->origin()))
-    throw world::InputError(
+    throw core::InputError(
         "GridPlanner::updateMap: the belief's size or origin differs from the map's");
   m.grid = std::make_shared<const OccupancyGrid>(belief);
   m.blocked_by_radius.clear();
@@ -234,7 +234,7 @@ PlanResult GridPlanner::plan(const world::Pose2D& start, const world::Pose2D& go
                              const PlanRequest& request) {
   request.validate();
   if (!world::isFinite(start) || !world::isFinite(goal))
-    throw world::InputError("GridPlanner: start and goal must be finite");
+    throw core::InputError("GridPlanner: start and goal must be finite");
   const auto t0 = Clock::now();
   Impl& m = *impl_;
   PlanResult result;

@@ -5,9 +5,9 @@
 #include <utility>
 #include <vector>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/local_controller.hpp"
 #include "hybridnav/world/diff_drive.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
 namespace {
@@ -20,7 +20,7 @@ constexpr double kMaxTrackHorizon = 60.0;  // s: bounds the rollout loop
 
 void requirePositive(double v, const std::string& field) {
   if (!(v > 0.0) || !std::isfinite(v))
-    throw world::InputError(field + " must be positive, got " + std::to_string(v));
+    throw core::InputError(field + " must be positive, got " + std::to_string(v));
 }
 
 /// Scan hits as points in the robot frame (dead and max-range beams dropped), at most n.
@@ -98,7 +98,7 @@ void PurePursuitConfig::validate() const {
   requirePositive(w_max, "pure_pursuit.w_max");
   requirePositive(rotate_threshold, "pure_pursuit.rotate_threshold");
   if (!(slow_radius >= 0.0) || !(stop_distance >= 0.0))
-    throw world::InputError("pure_pursuit: slow_radius and stop_distance must be >= 0");
+    throw core::InputError("pure_pursuit: slow_radius and stop_distance must be >= 0");
 }
 
 PurePursuit::PurePursuit(PurePursuitConfig config) : config_(config) {
@@ -134,15 +134,15 @@ void DwaConfig::validate() const {
   requirePositive(horizon, "dwa.horizon");
   requirePositive(sim_dt, "dwa.sim_dt");
   if (v_samples < 2 || w_samples < 2)
-    throw world::InputError("dwa: v_samples and w_samples must be >= 2");
-  if (!(safety_margin >= 0.0)) throw world::InputError("dwa.safety_margin must be >= 0");
+    throw core::InputError("dwa: v_samples and w_samples must be >= 2");
+  if (!(safety_margin >= 0.0)) throw core::InputError("dwa.safety_margin must be >= 0");
   requirePositive(clearance_cap, "dwa.clearance_cap");
-  if (max_points < 1) throw world::InputError("dwa.max_points must be >= 1");
+  if (max_points < 1) throw core::InputError("dwa.max_points must be >= 1");
   if (!(track_margin >= 0.0) || !std::isfinite(track_margin))
-    throw world::InputError("dwa.track_margin must be >= 0, got " + std::to_string(track_margin));
+    throw core::InputError("dwa.track_margin must be >= 0, got " + std::to_string(track_margin));
   if (!(track_horizon >= 0.0) || !(track_horizon <= kMaxTrackHorizon))
-    throw world::InputError("dwa.track_horizon must be in [0, " + std::to_string(kMaxTrackHorizon) +
-                            "] s, got " + std::to_string(track_horizon));
+    throw core::InputError("dwa.track_horizon must be in [0, " + std::to_string(kMaxTrackHorizon) +
+                           "] s, got " + std::to_string(track_horizon));
 }
 
 Dwa::Dwa(DwaConfig config) : config_(config) {

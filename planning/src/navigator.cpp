@@ -7,13 +7,13 @@
 #include <functional>
 #include <string>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/distance_map.hpp"
 #include "hybridnav/mapping/map_files.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
 #include "hybridnav/mapping/scan_repair.hpp"
 #include "hybridnav/mapping/tracking.hpp"
 #include "hybridnav/planning/limits.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
 namespace {
@@ -26,8 +26,8 @@ constexpr double kEscapeRoom = 0.02;   // clearance beyond the radius that count
 
 void requirePositive(double v, const char* field) {
   if (!(v > 0.0) || !std::isfinite(v))
-    throw world::InputError(std::string("navigator.") + field + " must be positive, got " +
-                            std::to_string(v));
+    throw core::InputError(std::string("navigator.") + field + " must be positive, got " +
+                           std::to_string(v));
 }
 
 /// True when every point along the path (sampled at a quarter of a cell) keeps `keep` metres
@@ -49,22 +49,22 @@ void NavigatorConfig::validate() const {
   waypoints.validate();
   requirePositive(plan_time_limit, "plan_time_limit");
   if (plan_time_limit > kMaxPlanTimeLimit)
-    throw world::InputError("navigator.plan_time_limit must be at most " +
-                            std::to_string(kMaxPlanTimeLimit) + " s (the limit), got " +
-                            std::to_string(plan_time_limit));
+    throw core::InputError("navigator.plan_time_limit must be at most " +
+                           std::to_string(kMaxPlanTimeLimit) + " s (the limit), got " +
+                           std::to_string(plan_time_limit));
   requirePositive(replan_deviation, "replan_deviation");
   requirePositive(stuck_distance, "stuck_distance");
   requirePositive(stuck_time, "stuck_time");
   requirePositive(replan_interval, "replan_interval");
   if (!(clearance_margin >= 0.0 && clearance_margin <= kMaxClearanceMargin))
-    throw world::InputError("navigator.clearance_margin must be in [0, " +
-                            std::to_string(kMaxClearanceMargin) + "] m, got " +
-                            std::to_string(clearance_margin));
+    throw core::InputError("navigator.clearance_margin must be in [0, " +
+                           std::to_string(kMaxClearanceMargin) + "] m, got " +
+                           std::to_string(clearance_margin));
   if (mapping_interval < 1)
-    throw world::InputError("navigator.mapping_interval must be >= 1, got " +
-                            std::to_string(mapping_interval));
+    throw core::InputError("navigator.mapping_interval must be >= 1, got " +
+                           std::to_string(mapping_interval));
   if (recovery_backup_time < 0.0 || recovery_rotate_time < 0.0)
-    throw world::InputError("navigator: recovery times must be >= 0");
+    throw core::InputError("navigator: recovery times must be >= 0");
   perception.validate();
 }
 
@@ -344,8 +344,8 @@ NavigationSession::NavigationSession(GlobalPlanner& planner, LocalController& co
   if (m.online) {
     m.integrateScan();
     if (!planner.updateMap(m.belief->grid()))
-      throw world::InputError("planner '" + planner.name() +
-                              "' cannot plan on a map built while driving (unknown-map mode)");
+      throw core::InputError("planner '" + planner.name() +
+                             "' cannot plan on a map built while driving (unknown-map mode)");
   }
   m.distance.emplace(m.online ? m.belief->grid() : *scene.grid);
   m.snapshot_every =
@@ -360,10 +360,10 @@ NavigationSession::~NavigationSession() = default;
 
 LegOutcome NavigationSession::driveTo(const Pose2D& goal, double leg_time_limit,
                                       const std::function<bool()>& stop) {
-  if (!world::isFinite(goal)) throw world::InputError("navigation goal is not finite");
+  if (!world::isFinite(goal)) throw core::InputError("navigation goal is not finite");
   if (!(leg_time_limit > 0.0))
-    throw world::InputError("leg time limit must be positive, got " +
-                            std::to_string(leg_time_limit));
+    throw core::InputError("leg time limit must be positive, got " +
+                           std::to_string(leg_time_limit));
   return impl_->driveTo(goal, leg_time_limit, stop);
 }
 

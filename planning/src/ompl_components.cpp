@@ -33,7 +33,7 @@
 
 #include <mutex>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::planning::detail {
 namespace og = ompl::geometric;
@@ -86,8 +86,8 @@ const PlannerFactory& findPlanner(const std::string& name) {
     if (n == name) return f;
   std::string names;
   for (const auto& [n, f] : plannerTable()) names += (names.empty() ? "" : ", ") + n;
-  throw world::InputError("ompl planner: field 'planner' must be one of " + names + "; got " +
-                          world::quote(name));
+  throw core::InputError("ompl planner: field 'planner' must be one of " + names + "; got " +
+                         core::quote(name));
 }
 
 std::uint64_t defaultIterations(const std::string& name, bool r2, double time_limit) {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/ompl_guidance.hpp"
-#include "hybridnav/world/error.hpp"
 #include "ompl_components.hpp"
 
 namespace hybridnav::planning {
@@ -113,10 +113,10 @@ class GuidedInformedSampler final : public ob::InformedSampler {
 
 Tube::Tube(std::vector<Vec2> path, double radius, Vec2 lo, Vec2 hi)
     : path_(std::move(path)), radius_(radius), lo_(lo), hi_(hi) {
-  if (path_.empty()) throw world::InputError("guidance: the tube's path is empty");
+  if (path_.empty()) throw core::InputError("guidance: the tube's path is empty");
   if (!std::isfinite(radius_) || radius_ <= 0.0)
-    throw world::InputError("guidance: the tube's radius must be positive, got " +
-                            std::to_string(radius_));
+    throw core::InputError("guidance: the tube's radius must be positive, got " +
+                           std::to_string(radius_));
   cumulative_.assign(path_.size(), 0.0);
   for (std::size_t k = 1; k < path_.size(); ++k)
     cumulative_[k] = cumulative_[k - 1] + world::distance(path_[k - 1], path_[k]);
@@ -187,8 +187,8 @@ std::optional<std::vector<Vec2>> gridGuide(GridPlanner& grid, Vec2 start, Vec2 g
 
 void GuidanceConfig::validate() const {
   auto fail = [](const char* field, const char* must, double v) {
-    throw world::InputError(std::string("guidance: field '") + field + "' must be " + must +
-                            ", got " + std::to_string(v));
+    throw core::InputError(std::string("guidance: field '") + field + "' must be " + must +
+                           ", got " + std::to_string(v));
   };
   if (!std::isfinite(tube_radius_cells) || tube_radius_cells <= 0.0)
     fail("tube_radius_cells", "positive", tube_radius_cells);
@@ -200,12 +200,12 @@ std::vector<Vec2> sampleGuidedPositions(const std::vector<Vec2>& guide, double t
                                         Vec2 hi, double tube_fraction, std::size_t count,
                                         std::uint32_t seed) {
   if (!std::isfinite(tube_fraction) || tube_fraction < 0.0 || tube_fraction > 1.0)
-    throw world::InputError("guidance: tube_fraction must be in [0, 1], got " +
-                            std::to_string(tube_fraction));
-  if (!(lo.x < hi.x) || !(lo.y < hi.y)) throw world::InputError("guidance: empty box");
+    throw core::InputError("guidance: tube_fraction must be in [0, 1], got " +
+                           std::to_string(tube_fraction));
+  if (!(lo.x < hi.x) || !(lo.y < hi.y)) throw core::InputError("guidance: empty box");
   if (count > detail::kMaxSamples)
-    throw world::InputError("guidance: at most " + std::to_string(detail::kMaxSamples) +
-                            " samples, got " + std::to_string(count));
+    throw core::InputError("guidance: at most " + std::to_string(detail::kMaxSamples) +
+                           " samples, got " + std::to_string(count));
   detail::initOmplOnce();
   detail::reseedOmpl(seed == 0 ? 1u : seed);
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);

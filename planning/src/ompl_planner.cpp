@@ -20,8 +20,8 @@
 #include <sstream>
 
 #include "clearance_field.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
-#include "hybridnav/world/error.hpp"
 #include "ompl_components.hpp"
 #include "ompl_guidance.hpp"
 #include "path_smoothing.hpp"
@@ -132,7 +132,7 @@ void OmplPlannerConfig::validate() const {
   auto fail = [](const std::string& field, const std::string& must, double value) {
     std::ostringstream os;
     os << "ompl planner: field '" << field << "' must be " << must << ", got " << value;
-    throw world::InputError(os.str());
+    throw core::InputError(os.str());
   };
   auto positive = [&](double v, const char* field) {
     if (!std::isfinite(v) || v <= 0.0) fail(field, "positive", v);
@@ -224,7 +224,7 @@ struct OmplPlanner::Impl {
 OmplPlanner::OmplPlanner(const world::OccupancyGrid& belief, OmplPlannerConfig config) {
   config.validate();
   if (belief.width() <= 0 || belief.height() <= 0)
-    throw world::InputError("ompl planner: the map is empty");
+    throw core::InputError("ompl planner: the map is empty");
   detail::initOmplOnce();
   impl_ = std::make_unique<Impl>(belief, std::move(config));
 }
@@ -251,7 +251,7 @@ bool OmplPlanner::updateMap(const world::OccupancyGrid& belief) {
     if (impl_->grid_search) impl_->grid_search->updateMap(belief);
   } else {
     if (belief.width() <= 0 || belief.height() <= 0)
-      throw world::InputError("ompl planner: the map is empty");
+      throw core::InputError("ompl planner: the map is empty");
     impl_->field =
         ClearanceField(belief, impl_->config.unknown_is_free, impl_->config.max_clearance);
     impl_->resetGridSearch(belief);
@@ -261,8 +261,8 @@ bool OmplPlanner::updateMap(const world::OccupancyGrid& belief) {
 
 bool OmplPlanner::pathValid(const std::vector<world::Pose2D>& path, double radius) const {
   if (!std::isfinite(radius) || radius < 0.0)
-    throw world::InputError("ompl planner: pathValid radius must be non-negative, got " +
-                            std::to_string(radius));
+    throw core::InputError("ompl planner: pathValid radius must be non-negative, got " +
+                           std::to_string(radius));
   std::vector<Vec2> points;
   points.reserve(path.size());
   for (const auto& p : path) points.push_back(p.position());
@@ -285,7 +285,7 @@ PlanResult OmplPlanner::plan(const world::Pose2D& start, const world::Pose2D& go
                              const PlanRequest& request) {
   request.validate();
   if (!world::isFinite(start) || !world::isFinite(goal))
-    throw world::InputError("ompl planner: start and goal must be finite");
+    throw core::InputError("ompl planner: start and goal must be finite");
   return impl_->plan(start, goal, request, nullptr);
 }
 
@@ -293,14 +293,14 @@ PlanResult OmplPlanner::planAlong(const world::Pose2D& start, const world::Pose2
                                   const PlanRequest& request, const std::vector<Vec2>& guide) {
   request.validate();
   if (!world::isFinite(start) || !world::isFinite(goal))
-    throw world::InputError("ompl planner: start and goal must be finite");
-  if (guide.empty()) throw world::InputError("ompl planner: the guide path is empty");
+    throw core::InputError("ompl planner: start and goal must be finite");
+  if (guide.empty()) throw core::InputError("ompl planner: the guide path is empty");
   if (guide.size() > kMaxGuideVertices)
-    throw world::InputError("ompl planner: the guide path has " + std::to_string(guide.size()) +
-                            " vertices, more than " + std::to_string(kMaxGuideVertices));
+    throw core::InputError("ompl planner: the guide path has " + std::to_string(guide.size()) +
+                           " vertices, more than " + std::to_string(kMaxGuideVertices));
   for (const Vec2& p : guide)
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
-      throw world::InputError("ompl planner: the guide path must be finite");
+      throw core::InputError("ompl planner: the guide path must be finite");
   return impl_->plan(start, goal, request, &guide);
 }
 

@@ -4,9 +4,9 @@
 #include <mutex>
 #include <utility>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/grid_planner.hpp"
 #include "hybridnav/planning/ompl_planner.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
 namespace {
@@ -50,20 +50,20 @@ struct Registry {
     // solution) and "+tube" (tube sampling only), serialised like every OMPL planner.
     for (const bool seed_solution : {true, false})
       for (const auto& base : guidedPlannerBases())
-        entries.push_back(
-            {base + (seed_solution ? "+guided" : "+tube"),
-             [base, seed_solution](std::shared_ptr<const world::OccupancyGrid> grid,
-                                   const PlannerOptions& options) {
-               OmplPlannerConfig c;
-               c.planner = base;
-               c.unknown_is_free = options.unknown_is_free;
-               c.seed = options.seed;
-               c.guidance.enabled = true;
-               c.guidance.seed_solution = seed_solution;
-               return std::make_unique<OmplPlanner>(*grid, c);
-             },
-             {false, "OMPL " + base + (seed_solution ? " guided by A* (tube, first solution)"
-                                                     : " sampling in an A* tube")}});
+        entries.push_back({base + (seed_solution ? "+guided" : "+tube"),
+                           [base, seed_solution](std::shared_ptr<const world::OccupancyGrid> grid,
+                                                 const PlannerOptions& options) {
+                             OmplPlannerConfig c;
+                             c.planner = base;
+                             c.unknown_is_free = options.unknown_is_free;
+                             c.seed = options.seed;
+                             c.guidance.enabled = true;
+                             c.guidance.seed_solution = seed_solution;
+                             return std::make_unique<OmplPlanner>(*grid, c);
+                           },
+                           {false, "OMPL " + base +
+                                       (seed_solution ? " guided by A* (tube, first solution)"
+                                                      : " sampling in an A* tube")}});
   }
 };
 
@@ -108,8 +108,8 @@ Entry find(const std::string& name) {
       if (e.name == name) return e;
     for (const Entry& e : r.entries) names.push_back(e.name);
   }
-  throw world::InputError("unknown planner " + world::quote(name) +
-                          " (valid planners: " + joined(names) + ")");
+  throw core::InputError("unknown planner " + core::quote(name) +
+                         " (valid planners: " + joined(names) + ")");
 }
 
 }  // namespace
@@ -122,11 +122,11 @@ const std::vector<std::string>& guidedPlannerBases() {
 
 void registerPlanner(const std::string& name, PlannerFactory factory, PlannerTraits traits) {
   if (name.empty() || name.find_first_of(", \t\n") != std::string::npos)
-    throw world::InputError(
+    throw core::InputError(
         "registerPlanner: the name must be non-empty without commas or "
         "spaces, got " +
-        world::quote(name));
-  if (!factory) throw world::InputError("registerPlanner: no factory for " + world::quote(name));
+        core::quote(name));
+  if (!factory) throw core::InputError("registerPlanner: no factory for " + core::quote(name));
   Registry& r = registry();
   const std::lock_guard lock(r.mutex);
   for (Entry& e : r.entries)
@@ -160,10 +160,10 @@ std::unique_ptr<GlobalPlanner> makePlanner(const std::string& name,
                                            const PlannerOptions& options) {
   options.validate();
   const Entry entry = find(name);
-  if (!grid) throw world::InputError("planner " + world::quote(name) + ": no grid given");
+  if (!grid) throw core::InputError("planner " + core::quote(name) + ": no grid given");
   std::unique_ptr<GlobalPlanner> planner = entry.factory(std::move(grid), options);
   if (!planner)
-    throw world::InputError("planner " + world::quote(name) + ": its factory returned nothing");
+    throw core::InputError("planner " + core::quote(name) + ": its factory returned nothing");
   if (!entry.traits.concurrent) return std::make_unique<SerializedPlanner>(std::move(planner));
   return planner;
 }

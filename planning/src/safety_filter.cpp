@@ -5,12 +5,12 @@
 #include <cmath>
 #include <limits>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/diff_drive.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::planning {
 
-using world::InputError;
+using core::InputError;
 
 void SafetyFilterConfig::validate() const {
   if (!(horizon > 0.0 && horizon <= 10.0))

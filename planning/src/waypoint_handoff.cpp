@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::planning {
 namespace {
@@ -24,10 +24,10 @@ double project(Vec2 a, Vec2 b, Vec2 p) {
 
 void WaypointConfig::validate() const {
   if (!(spacing > 0.0) || !std::isfinite(spacing))
-    throw world::InputError("waypoints.spacing must be positive, got " + std::to_string(spacing));
+    throw core::InputError("waypoints.spacing must be positive, got " + std::to_string(spacing));
   if (!(switch_radius >= 0.0) || !std::isfinite(switch_radius))
-    throw world::InputError("waypoints.switch_radius must be non-negative, got " +
-                            std::to_string(switch_radius));
+    throw core::InputError("waypoints.switch_radius must be non-negative, got " +
+                           std::to_string(switch_radius));
 }
 
 WaypointHandoff::WaypointHandoff(const std::vector<Pose2D>& path, WaypointConfig config)

@@ -132,7 +132,7 @@ class PlanResult:
     def __bool__(self) -> bool: ...
 
 def plan(map: Union[OccupancyGrid, Scene], start: PoseLike, goal: PoseLike,
-         planner: str = "thetastar", robot_radius: Optional[float] = None,
+         planner: str = "RRTConnect+guided", robot_radius: Optional[float] = None,
          clearance_margin: float = 0.0, time_limit: float = 1.0, seed: int = 1,
          unknown_is_free: bool = False) -> PlanResult: ...
 def planner_names() -> list[str]: ...
@@ -154,7 +154,7 @@ class NavigationRun:
     wall_time: float
 
 class Navigator:
-    def __init__(self, planner: str = "thetastar", controller: str = "policy", policy: str = "",
+    def __init__(self, planner: str = "RRTConnect+guided", controller: str = "policy", policy: str = "",
                  corruption: str = "", map: str = "known", fill_dead_beams: bool = True,
                  track_obstacles: bool = True, margin: float = 0.15,
                  safety_filter: bool = False, robot: str = "") -> None: ...

@@ -11,17 +11,17 @@
 
 #include "convert.hpp"
 #include "env_core.hpp"
-#include "hybridnav/learning/evaluation.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/learning/limits.hpp"
 #include "hybridnav/learning/policy.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/learning/training/evaluation.hpp"
 #include "hybridnav/world/simulator.hpp"
 
 namespace hybridnav::python {
 namespace {
 
 using namespace pybind11::literals;
-using world::InputError;
+using core::InputError;
 using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
 /// The env: block of a config file path or a dict (a training config with an `env` key, or the
@@ -85,7 +85,7 @@ py::tuple resetEnv(PyNavEnv& e, std::optional<std::uint64_t> seed, const py::obj
     for (auto item : options.cast<py::dict>()) {
       const std::string key = py::str(item.first);
       if (key != "task")
-        throw InputError("NavEnv.reset: unknown option " + world::quote(key) + " (valid: task)");
+        throw InputError("NavEnv.reset: unknown option " + core::quote(key) + " (valid: task)");
       e.core.env().selectTask(item.second.cast<int>());
     }
   }

@@ -9,14 +9,14 @@
 #include <vector>
 
 #include "convert.hpp"
-#include "hybridnav/bench/navigation_method.hpp"
+#include "hybridnav/compose/navigation_method.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::python {
 namespace {
 
-using world::InputError;
+using core::InputError;
 
 struct PlanOutput {
   std::string status;
@@ -63,14 +63,14 @@ PlanOutput plan(const py::object& map, const py::handle& start, const py::handle
 
 struct NavigationRun {
   planning::NavigationResult result;
-  bench::RunRow row;
+  compose::RunRow row;
 };
 
-bench::MethodSpec methodSpec(const std::string& planner, const std::string& controller,
-                             const std::string& policy, const std::string& corruption,
-                             const std::string& map, bool fill_dead_beams, bool track_obstacles,
-                             double margin, bool safety_filter, const std::string& robot) {
-  bench::MethodSpec spec;
+compose::MethodSpec methodSpec(const std::string& planner, const std::string& controller,
+                               const std::string& policy, const std::string& corruption,
+                               const std::string& map, bool fill_dead_beams, bool track_obstacles,
+                               double margin, bool safety_filter, const std::string& robot) {
+  compose::MethodSpec spec;
   spec.planner = planner;
   spec.controller = controller;
   spec.policy = policy;
@@ -80,7 +80,7 @@ bench::MethodSpec methodSpec(const std::string& planner, const std::string& cont
   else if (map == "unknown")
     spec.map = planning::MapMode::Unknown;
   else
-    throw InputError("Navigator: map " + world::quote(map) + " (valid: known, unknown)");
+    throw InputError("Navigator: map " + core::quote(map) + " (valid: known, unknown)");
   spec.fill_dead_beams = fill_dead_beams;
   spec.track_obstacles = track_obstacles;
   spec.margin = margin;
@@ -93,6 +93,8 @@ bench::MethodSpec methodSpec(const std::string& planner, const std::string& cont
 }  // namespace
 
 void bindPlanning(py::module_& m) {
+  // The keyword defaults of Navigator: the one table of method defaults (compose::MethodSpec).
+  const compose::MethodSpec kMethod;
   py::class_<PlanOutput>(m, "PlanResult", "A planned path and how it was found.")
       .def_readonly("status", &PlanOutput::status,
                     "exact, approximate, start_occupied, goal_occupied, out_of_bounds, no_path, "
@@ -109,7 +111,7 @@ void bindPlanning(py::module_& m) {
                " poses, cost " + std::to_string(p.cost) + " m>";
       });
   m.def("plan", &plan, py::arg("map"), py::arg("start"), py::arg("goal"),
-        py::arg("planner") = "thetastar", py::arg("robot_radius") = py::none(),
+        py::arg("planner") = planning::kDefaultPlanner, py::arg("robot_radius") = py::none(),
         py::arg("clearance_margin") = 0.0, py::arg("time_limit") = 1.0, py::arg("seed") = 1,
         py::arg("unknown_is_free") = false,
         "Plans from start to goal ((x, y[, theta]), m) on an OccupancyGrid or a Scene with a "
@@ -117,7 +119,7 @@ void bindPlanning(py::module_& m) {
         "scene's robot, 0 on a bare grid) plus clearance_margin free. Expected failures are "
         "statuses; an unknown planner name raises InputError.");
   m.def("planner_names", &planning::plannerNames, "Every name plan() accepts.");
-  m.def("controller_names", &bench::controllerNames, "Every local controller Navigator accepts.");
+  m.def("controller_names", &compose::controllerNames, "Every local controller Navigator accepts.");
 
   py::class_<NavigationRun>(m, "NavigationRun", "One navigation run and its FCL score.")
       .def_property_readonly("reached_goal",
@@ -157,31 +159,32 @@ void bindPlanning(py::module_& m) {
       .def_property_readonly("score", [](const NavigationRun& r) { return r.row.score; })
       .def_property_readonly("wall_time", [](const NavigationRun& r) { return r.row.wall_time_s; });
 
-  py::class_<bench::MethodSpec>(m, "Navigator",
-                                "A navigation method: global planner, local controller (with "
-                                "its policy), sensor damage, map mode, dead-beam repair. "
-                                "run(scene, seed) drives the scene as `hybridnav navigate` does.")
-      .def(py::init(&methodSpec), py::arg("planner") = "thetastar",
-           py::arg("controller") = "policy", py::arg("policy") = "", py::arg("corruption") = "",
-           py::arg("map") = "known", py::arg("fill_dead_beams") = true,
-           py::arg("track_obstacles") = true, py::arg("margin") = 0.15,
-           py::arg("safety_filter") = false, py::arg("robot") = "",
+  py::class_<compose::MethodSpec>(m, "Navigator",
+                                  "A navigation method: global planner, local controller (with "
+                                  "its policy), sensor damage, map mode, dead-beam repair. "
+                                  "run(scene, seed) drives the scene as `hybridnav navigate` does.")
+      .def(py::init(&methodSpec), py::arg("planner") = kMethod.planner,
+           py::arg("controller") = kMethod.controller, py::arg("policy") = "",
+           py::arg("corruption") = kMethod.corruption, py::arg("map") = "known",
+           py::arg("fill_dead_beams") = kMethod.fill_dead_beams,
+           py::arg("track_obstacles") = kMethod.track_obstacles, py::arg("margin") = kMethod.margin,
+           py::arg("safety_filter") = kMethod.safety_filter, py::arg("robot") = kMethod.robot,
            "controller 'policy' runs the learned policy in the file whatever trained it; 'td3' "
            "and 'ppo' refuse a file of the other algorithm. policy '' takes the robot's shipped "
            "default (data/policies/td3_clean.safetensors; with robot 'jackal' "
            "td3_jackal, or ppo_jackal_conv for 'ppo'); map 'known' or 'unknown'.")
-      .def_readonly("planner", &bench::MethodSpec::planner)
-      .def_readonly("controller", &bench::MethodSpec::controller)
-      .def_readonly("corruption", &bench::MethodSpec::corruption)
+      .def_readonly("planner", &compose::MethodSpec::planner)
+      .def_readonly("controller", &compose::MethodSpec::controller)
+      .def_readonly("corruption", &compose::MethodSpec::corruption)
       .def(
           "run",
-          [](const bench::MethodSpec& spec, const world::Scene& scene, std::uint64_t seed) {
+          [](const compose::MethodSpec& spec, const world::Scene& scene, std::uint64_t seed) {
             NavigationRun run;
             py::gil_scoped_release release;
-            bench::runNavigation(
+            compose::runNavigation(
                 {{scene, seed}}, spec,
                 [&](std::size_t, const world::Scene&, const planning::NavigationResult& result,
-                    const bench::RunRow& row) {
+                    const compose::RunRow& row) {
                   run.result = result;
                   run.row = row;
                 });

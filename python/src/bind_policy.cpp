@@ -4,28 +4,28 @@
 #include <string>
 
 #include "convert.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/learning/policy.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::python {
 namespace {
 
-using world::InputError;
+using core::InputError;
 
 /// Actions for one observation (dim,) or a batch (batch, dim): the C-ordered batch is the
 /// column-major (dim, batch) matrix the network reads, so no copy is made on the way in.
 py::array_t<float> act(learning::LoadedPolicy& policy,
                        const py::array_t<float, py::array::c_style | py::array::forcecast>& obs) {
-  learning::Mlp& actor = policy.actor;
+  nn::Mlp& actor = policy.actor;
   const int dim = actor.inputDim();
   if (obs.ndim() < 1 || obs.ndim() > 2 || obs.shape(obs.ndim() - 1) != dim)
     throw InputError(policy.source + ": the policy takes observations of shape (" +
                      std::to_string(dim) + ",) or (batch, " + std::to_string(dim) + ")");
   const py::ssize_t batch = obs.ndim() == 2 ? obs.shape(0) : 1;
   if (batch < 1) throw InputError(policy.source + ": an empty batch of observations");
-  const Eigen::Map<const learning::Mlp::Matrix> x(obs.data(), dim, batch);
+  const Eigen::Map<const nn::Mlp::Matrix> x(obs.data(), dim, batch);
   if (!x.allFinite()) throw InputError(policy.source + ": an observation is not finite");
-  const learning::Mlp::Matrix& y = actor.forward(x);
+  const nn::Mlp::Matrix& y = actor.forward(x);
   const py::ssize_t out_dim = actor.outputDim();
   py::array_t<float> out =
       obs.ndim() == 2 ? py::array_t<float>({batch, out_dim}) : py::array_t<float>(out_dim);

@@ -9,9 +9,9 @@
 #include <utility>
 
 #include "convert.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/barn.hpp"
 #include "hybridnav/world/corruption.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/lidar.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "hybridnav/world/scene_io.hpp"
@@ -21,7 +21,7 @@
 namespace hybridnav::python {
 namespace {
 
-using world::InputError;
+using core::InputError;
 using world::OccupancyGrid;
 using world::Scene;
 
@@ -170,7 +170,7 @@ void bindScene(py::module_& m) {
       .def("__repr__", [](const Scene& s) { return "<hybridnav.Scene '" + s.name + "'>"; });
 
   m.def("load_scene", &world::loadScene, py::arg("path"),
-        "Reads a scene YAML file (see the README's scene format).");
+        "Reads a scene YAML file (docs/cli.md: the scene format).");
   m.def(
       "parse_scene",
       [](const std::string& text, const std::string& origin) {
@@ -284,7 +284,7 @@ void bindSimulator(py::module_& m) {
              else if (collision_mode == "stop_and_count")
                c.collision_mode = world::CollisionMode::StopAndCount;
              else
-               throw InputError("Simulator: collision_mode " + world::quote(collision_mode) +
+               throw InputError("Simulator: collision_mode " + core::quote(collision_mode) +
                                 " (valid: end_episode, stop_and_count)");
              c.validate();
              return std::make_unique<world::Simulator>(scene, c);

@@ -5,13 +5,13 @@
 #include <stdexcept>
 #include <utility>
 
-#include "hybridnav/learning/env_registry.hpp"
-#include "hybridnav/learning/train_config.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/envs/env_registry.hpp"
+#include "hybridnav/learning/training/train_config.hpp"
 
 namespace hybridnav::python {
 
-using world::InputError;
+using core::InputError;
 
 namespace {
 
@@ -36,8 +36,7 @@ learning::NavEnvConfig navConfig(const EnvSource& source, bool eval) {
   try {
     const std::string type = learning::environmentType(source.env_yaml);
     if (type != "navigation")
-      throw InputError("env.type: NavEnv needs a navigation environment, got " +
-                       world::quote(type));
+      throw InputError("env.type: NavEnv needs a navigation environment, got " + core::quote(type));
     learning::NavEnvConfig config = learning::parseNavEnvConfig(source.env_yaml, source.base_dir);
     config.validate();
     return eval ? learning::evaluationConfig(std::move(config)) : config;
@@ -95,9 +94,9 @@ VecCore::VecCore(const learning::NavEnvConfig& config, int n, std::uint64_t seed
                      std::to_string(n));
   if (threads < 1 || threads > 256)
     throw InputError("VecNavEnv: threads must be in [1, 256], got " + std::to_string(threads));
-  if (threads > 1) pool_ = std::make_unique<learning::WorkerPool>(std::min(threads, n));
+  if (threads > 1) pool_ = std::make_unique<nn::WorkerPool>(std::min(threads, n));
   envs_.resize(static_cast<std::size_t>(n));
-  learning::parallelFor(pool_.get(), n, [&](int i) {
+  nn::parallelFor(pool_.get(), n, [&](int i) {
     envs_[static_cast<std::size_t>(i)] = std::make_unique<EnvCore>(
         config, seed + static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(n));
   });
@@ -106,7 +105,7 @@ VecCore::VecCore(const learning::NavEnvConfig& config, int n, std::uint64_t seed
 }
 
 void VecCore::reset(std::optional<std::uint64_t> seed, float* obs) {
-  learning::parallelFor(pool_.get(), size(), [&](int i) {
+  nn::parallelFor(pool_.get(), size(), [&](int i) {
     std::optional<std::uint64_t> s;
     if (seed) s = *seed + static_cast<std::uint64_t>(i);
     const Eigen::VectorXf& o = envs_[static_cast<std::size_t>(i)]->reset(s);
@@ -126,7 +125,7 @@ VecStep VecCore::step(const float* actions, float* obs, std::vector<float>& fina
   std::vector<std::uint8_t> ended(static_cast<std::size_t>(n), 0);
   std::vector<std::uint64_t> seeds(static_cast<std::size_t>(n), 0);
   std::vector<Eigen::VectorXf> finals(static_cast<std::size_t>(n));
-  learning::parallelFor(pool_.get(), n, [&](int i) {
+  nn::parallelFor(pool_.get(), n, [&](int i) {
     const auto k = static_cast<std::size_t>(i);
     EnvCore& env = *envs_[k];
     const Eigen::Map<const Eigen::VectorXf> a(actions + 2 * static_cast<std::ptrdiff_t>(i), 2);

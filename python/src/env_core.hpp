@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "hybridnav/learning/nav_env.hpp"
-#include "hybridnav/learning/worker_pool.hpp"
+#include "hybridnav/learning/envs/nav_env.hpp"
+#include "hybridnav/nn/worker_pool.hpp"
 
 namespace hybridnav::python {
 
@@ -108,7 +108,7 @@ class VecCore {
 
  private:
   std::vector<std::unique_ptr<EnvCore>> envs_;
-  std::unique_ptr<learning::WorkerPool> pool_;
+  std::unique_ptr<nn::WorkerPool> pool_;
   int obs_dim_ = 0;
   std::vector<EpisodeStep> steps_;  // per environment, for the ended ones
 };

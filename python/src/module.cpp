@@ -6,7 +6,7 @@
 #include <string>
 
 #include "convert.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::python {
 
@@ -27,13 +27,13 @@ world::Pose2D poseFrom(const py::handle& value, const std::string& what) {
   try {
     v = value.cast<std::vector<double>>();
   } catch (const py::cast_error&) {
-    throw world::InputError(what + ": expected a sequence (x, y) or (x, y, theta) of numbers");
+    throw core::InputError(what + ": expected a sequence (x, y) or (x, y, theta) of numbers");
   }
   if (v.size() != 2 && v.size() != 3)
-    throw world::InputError(what + ": expected 2 or 3 numbers (x, y[, theta]), got " +
-                            std::to_string(v.size()));
+    throw core::InputError(what + ": expected 2 or 3 numbers (x, y[, theta]), got " +
+                           std::to_string(v.size()));
   const world::Pose2D p{v[0], v[1], v.size() == 3 ? world::wrapAngle(v[2]) : 0.0};
-  if (!world::isFinite(p)) throw world::InputError(what + ": every coordinate must be finite");
+  if (!world::isFinite(p)) throw core::InputError(what + ": every coordinate must be finite");
   return p;
 }
 
@@ -44,9 +44,9 @@ py::tuple poseTuple(const world::Pose2D& pose) {
 std::vector<world::TimedPose> trajectoryFrom(const py::array_t<double, py::array::forcecast>& a,
                                              const std::string& what) {
   if (a.ndim() != 2 || (a.shape(1) != 3 && a.shape(1) != 4))
-    throw world::InputError(what +
-                            ": expected an array of shape (n, 3) [t, x, y] or (n, 4) "
-                            "[t, x, y, theta]");
+    throw core::InputError(what +
+                           ": expected an array of shape (n, 3) [t, x, y] or (n, 4) "
+                           "[t, x, y, theta]");
   const auto v = a.unchecked<2>();
   std::vector<world::TimedPose> out(static_cast<std::size_t>(a.shape(0)));
   for (py::ssize_t k = 0; k < a.shape(0); ++k)
@@ -89,12 +89,12 @@ PYBIND11_MODULE(_core, m) {
   m.attr("SOURCE_DATA_DIR") = HYBRIDNAV_SOURCE_DATA_DIR;
   // Bad input (a file, field or value) raises InputError, a ValueError, with the one-line
   // message the command line prints after "hybridnav <command>: ".
-  static py::exception<hybridnav::world::InputError> input_error(m, "InputError", PyExc_ValueError);
+  static py::exception<hybridnav::core::InputError> input_error(m, "InputError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const hybridnav::world::InputError& e) {
-      input_error(hybridnav::world::escaped(e.what()).c_str());
+    } catch (const hybridnav::core::InputError& e) {
+      input_error(hybridnav::core::escaped(e.what()).c_str());
     }
   });
   hp::bindWorld(m);

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "hybridnav/bench/ompl_results.hpp"
-#include "hybridnav/world/atomic_file.hpp"
+#include "hybridnav/core/atomic_file.hpp"
 #include "world/loader_fixtures.hpp"
 
 using namespace hybridnav;
@@ -380,7 +380,7 @@ TEST(OmplResults, FilesAreReplacedAtomicallyAndBadFoldersAreErrors) {
   bench::writeOmplDatabase(result, db_file);
   bench::writeOmplLog(result, log_file);
   EXPECT_EQ(Sqlite(db_file).scalar("SELECT count(*) FROM runs"), "6");
-  EXPECT_EQ(world::readFile(log_file), bench::formatOmplLog(result));
+  EXPECT_EQ(core::readFile(log_file), bench::formatOmplLog(result));
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     names.push_back(e.path().filename().string());

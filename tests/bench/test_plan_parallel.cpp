@@ -238,5 +238,5 @@ TEST(PlanBenchmarkPicture, BoxesBarsAndStripShowTheRuns) {
   cairo_surface_destroy(png);
   std::filesystem::remove(path);
   bench::PlanBenchResult empty;
-  EXPECT_THROW(bench::writePlanBenchPicture(empty, path, false), world::InputError);
+  EXPECT_THROW(bench::writePlanBenchPicture(empty, path, false), core::InputError);
 }

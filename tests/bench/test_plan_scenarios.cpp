@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "hybridnav/bench/plan_benchmark.hpp"
-#include "hybridnav/world/random.hpp"
+#include "hybridnav/core/random.hpp"
 #include "world/loader_fixtures.hpp"
 
 using namespace hybridnav;
@@ -82,7 +82,7 @@ TEST(PathChecks, PointOnGridSeparatesCrossingFromTouching) {
 }
 
 TEST(PathChecks, PointOnGridAgreesWithDenseSamplingOnRandomSegments) {
-  world::Rng rng(42);
+  core::Rng rng(42);
   auto g = std::make_shared<OccupancyGrid>(20, 20, 1.0);
   for (int k = 0; k < 60; ++k)
     g->set(rng.uniformInt(0, 19), rng.uniformInt(0, 19), CellState::Occupied);

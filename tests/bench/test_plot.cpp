@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "hybridnav/bench/plot.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 using namespace hybridnav;
 
@@ -40,7 +40,7 @@ TEST(Chart, DrawsTheSeriesWhereItsValuesAre) {
   EXPECT_EQ(pixel(200, row - 40), (std::array<int, 3>{255, 255, 255}));  // background
   cairo_surface_destroy(png);
   std::filesystem::remove(path);
-  EXPECT_THROW(bench::writeChart(path, {}), world::InputError);
+  EXPECT_THROW(bench::writeChart(path, {}), core::InputError);
 }
 
 namespace {
@@ -97,16 +97,16 @@ TEST(TrainingCurve, BadLogsAreNamedByFileLineAndColumn) {
       {
         try {
           bench::readNumericCsv(ragged);
-        } catch (const world::InputError& e) {
+        } catch (const core::InputError& e) {
           EXPECT_NE(std::string(e.what()).find("hybridnav_ragged.csv:3"), std::string::npos);
           throw;
         }
       },
-      world::InputError);
+      core::InputError);
   const auto word = writeText("hybridnav_word.csv", "step,episode_return\n1,many\n");
-  EXPECT_THROW(bench::readNumericCsv(word), world::InputError);
+  EXPECT_THROW(bench::readNumericCsv(word), core::InputError);
   const auto no_step = writeText("hybridnav_nostep.csv", "t,episode_return\n1,2\n");
-  EXPECT_THROW(bench::trainingCurvePanels(bench::readNumericCsv(no_step), "x"), world::InputError);
+  EXPECT_THROW(bench::trainingCurvePanels(bench::readNumericCsv(no_step), "x"), core::InputError);
   for (const auto& p : {ragged, word, no_step}) std::filesystem::remove(p);
 }
 

@@ -44,6 +44,15 @@ expect_bad_input positional-argument scene stray
 expect_bad_input exclusive-options train --env pendulum --out "$tmp/p.safetensors" --resume a --init b
 "$hn" scene --scene="$src/data/scenes/office_01.yaml" --json >"$tmp/out" 2>&1 \
   && ok || bad "--name=value: $(cat "$tmp/out")"
+# --version: the project's version (CMakeLists.txt) and, from a git checkout, the revision;
+# every --json output carries both.
+version=$(sed -n 's/^project(hybridnav VERSION \([0-9.]*\).*/\1/p' "$src/CMakeLists.txt")
+"$hn" --version >"$tmp/version" 2>&1 && ok || bad "--version exit code"
+expect_contains version "$tmp/version" "^hybridnav $version"
+if git -C "$src" rev-parse --short=12 HEAD >"$tmp/head" 2>/dev/null; then
+  expect_contains version-revision "$tmp/version" "(git $(cat "$tmp/head")"
+fi
+expect_contains json-version "$tmp/out" "\"hybridnav\":{\"version\":\"$version\",\"revision\":"
 expect_bad_input repeated-option navigate --scene "$src/data/scenes/office_01.yaml" --runs 1 --runs 2
 expect_contains repeated-option-message "$tmp/err" "option --runs is given 2 times; give it once"
 expect_bad_input predictor-without-fill eval --policy "$src/data/policies/td3_clean.safetensors" \
@@ -383,7 +392,7 @@ arena="$data/movingai/arena/arena.map"
 if [ -f "$arena" ]; then
   # Scenario (44, 30) -> (43, 28) of arena.map.scen (optimal 2.41421356): cells (44, 18) and
   # (43, 20) of the 49-row grid, centres in metres at 1 m per cell.
-  "$hn" plan --map "$arena" --start 44.5,18.5 --goal 43.5,20.5,0.5 --json \
+  "$hn" plan --map "$arena" --start 44.5,18.5 --goal 43.5,20.5,0.5 --planner astar --json \
     >"$tmp/plan.json" 2>"$tmp/err" || bad "plan --map: $(cat "$tmp/err")"
   expect_contains plan-map "$tmp/plan.json" '"status":"exact"'
   expect_contains plan-map "$tmp/plan.json" '"valid":true'

@@ -20,10 +20,10 @@
 #include <vector>
 
 #include "cli/child_process.hpp"
+#include "hybridnav/core/atomic_file.hpp"
 #include "hybridnav/learning/policy.hpp"
-#include "hybridnav/learning/safetensors.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
-#include "hybridnav/world/atomic_file.hpp"
+#include "hybridnav/nn/safetensors.hpp"
 #include "world/loader_fixtures.hpp"
 
 using namespace hybridnav;
@@ -87,7 +87,7 @@ bool killSomewhere(ChildProcess& p, std::mt19937_64& rng, int k, double referenc
 }
 
 std::vector<std::string> csvRows(const fs::path& p) {
-  std::istringstream in(world::readFile(p));
+  std::istringstream in(core::readFile(p));
   std::vector<std::string> rows;
   for (std::string line; std::getline(in, line);) rows.push_back(line);
   return rows;
@@ -139,7 +139,7 @@ TEST(KillNine, TrainResumedAfterEveryKillEndsWithTheSameBytes) {
     ++kills;
     // Whatever is there is whole: a checkpoint that loads, a policy that loads.
     if (fs::exists(killed / "ckpt.safetensors")) {
-      const auto ckpt = learning::SafeTensors::load(killed / "ckpt.safetensors");
+      const auto ckpt = nn::SafeTensors::load(killed / "ckpt.safetensors");
       EXPECT_EQ(ckpt.metadataValue("kind"), "checkpoint");
     }
     if (fs::exists(killed / "policy.safetensors")) {
@@ -152,7 +152,7 @@ TEST(KillNine, TrainResumedAfterEveryKillEndsWithTheSameBytes) {
   runToEnd(args(fs::exists(killed / "ckpt.safetensors")), killed, log);
 
   for (const char* name : {"policy.safetensors", "ckpt.safetensors"})
-    EXPECT_TRUE(world::readFile(straight / name) == world::readFile(killed / name)) << name;
+    EXPECT_TRUE(core::readFile(straight / name) == core::readFile(killed / name)) << name;
   // Log rows equal but for steps_per_s (column 8), the one wall-clock column.
   const auto a = csvRows(straight / "log.csv"), b = csvRows(killed / "log.csv");
   ASSERT_EQ(a.size(), b.size());
@@ -176,7 +176,7 @@ void writeMovingAiTask(const fs::path& map) {
       if (u(rng) < 0.06) c = '@';
   std::string text = "type octile\nheight 200\nwidth 200\nmap\n";
   for (const auto& row : rows) text += row + "\n";
-  world::writeFileAtomic(map, text);
+  core::writeFileAtomic(map, text);
   std::string scen = "version 1\n";
   std::uniform_int_distribution<int> cell(0, n - 1);
   for (int k = 0; k < 300;) {
@@ -186,7 +186,7 @@ void writeMovingAiTask(const fs::path& map) {
             std::to_string(sy) + "\t" + std::to_string(gx) + "\t" + std::to_string(gy) + "\t1.0\n";
     ++k;
   }
-  world::writeFileAtomic(map.string() + ".scen", scen);
+  core::writeFileAtomic(map.string() + ".scen", scen);
 }
 
 /// A benchmark database is complete when SQLite finds it intact and it holds every run.
@@ -234,14 +234,14 @@ TEST(KillNine, PlanBenchDatabaseIsOldAbsentOrComplete) {
   }
   // An old database: after a kill it is the old one, byte for byte, or a complete new one.
   runToEnd(args, dir.path(), log);
-  const std::string old = world::readFile(db);
+  const std::string old = core::readFile(db);
   for (int k = 0; k < 6; ++k) {
     ChildProcess p(kBinary, args, dir.path(), log);
     kills += killSomewhere(p, rng, k, reference_s, db);
     ASSERT_TRUE(fs::exists(db)) << "kill " << k;
-    const std::string now = world::readFile(db);
+    const std::string now = core::readFile(db);
     EXPECT_TRUE(now == old || completeDatabase(db)) << "kill " << k;
-    if (now != old) world::writeFileAtomic(db, old);
+    if (now != old) core::writeFileAtomic(db, old);
   }
   EXPECT_GE(kills, 3);
   plantStaleTemporary(db);
@@ -264,8 +264,8 @@ TEST(KillNine, ExploreMapIsOldAbsentOrComplete) {
   // The complete result (explore is deterministic) and an older, smaller map.
   const double reference_s = runToEnd(args("40", "complete.bt"), dir.path(), log);
   runToEnd(args("5", "old.bt"), dir.path(), log);
-  const std::string complete = world::readFile(dir.path() / "complete.bt");
-  const std::string old = world::readFile(dir.path() / "old.bt");
+  const std::string complete = core::readFile(dir.path() / "complete.bt");
+  const std::string old = core::readFile(dir.path() / "old.bt");
   ASSERT_NE(complete, old);
   std::mt19937_64 rng(5);
   int kills = 0;
@@ -274,21 +274,21 @@ TEST(KillNine, ExploreMapIsOldAbsentOrComplete) {
     if (absent)
       fs::remove(map);
     else
-      world::writeFileAtomic(map, old);
+      core::writeFileAtomic(map, old);
     ChildProcess p(kBinary, args("40", "map.bt"), dir.path(), log);
     kills += killSomewhere(p, rng, k, reference_s, map);
     if (!fs::exists(map)) {
       EXPECT_TRUE(absent) << "kill " << k << " removed the old map";
       continue;
     }
-    const std::string now = world::readFile(map);
+    const std::string now = core::readFile(map);
     EXPECT_TRUE(now == complete || (!absent && now == old)) << "kill " << k << ": partial map";
     EXPECT_NO_THROW(mapping::OccupancyMap::load(map));
   }
   EXPECT_GE(kills, 2);
   plantStaleTemporary(map);
   runToEnd(args("40", "map.bt"), dir.path(), log);
-  EXPECT_EQ(world::readFile(map), complete);
+  EXPECT_EQ(core::readFile(map), complete);
   EXPECT_EQ(filesIn(dir.path()),
             (std::set<std::string>{"complete.bt", "map.bt", "old.bt", "stderr.log"}));
 }

@@ -48,7 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   world::NpyArray a;
   try {
     a = world::parseNpy(bytes, "fuzz.npy");
-  } catch (const world::InputError&) {
+  } catch (const core::InputError&) {
     return 0;
   }
   fuzz::rejectingInputErrors([&] { loadWorld(a, oneCellPath()); });

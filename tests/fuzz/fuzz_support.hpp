@@ -1,7 +1,7 @@
 #pragma once
 
 // Shared by the libFuzzer harnesses: each feeds the fuzzer's bytes to one parser's in-memory
-// entry point. world::InputError is the parser's normal answer to bad input; any other
+// entry point. core::InputError is the parser's normal answer to bad input; any other
 // exception escapes to libFuzzer (reported as a finding), as do crashes, hangs, leaks and
 // sanitizer reports.
 
@@ -10,7 +10,7 @@
 #include <string_view>
 #include <utility>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::fuzz {
 
@@ -24,7 +24,7 @@ template <class F>
 int rejectingInputErrors(F&& parse) {
   try {
     parse();
-  } catch (const world::InputError&) {
+  } catch (const core::InputError&) {
   }
   return 0;
 }

@@ -2,7 +2,7 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "hybridnav/learning/train_config.hpp"
+#include "hybridnav/learning/training/train_config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace hybridnav;

@@ -32,6 +32,25 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/consumer -B ${WORK_DIR}/buil
     -DCMAKE_CXX_COMPILER=${CXX_COMPILER})
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/consumer)
+run(${WORK_DIR}/build/nn_consumer)
+# The README's quick start drives office_01 (the installed policy found from the prefix).
+run(${WORK_DIR}/build/compose_consumer ${SOURCE_DIR}/data/scenes/office_01.yaml)
+if(NOT out MATCHES "^success [01], [0-9]+\\.[0-9][0-9] m driven\n$")
+  message(FATAL_ERROR "compose_consumer printed: ${out}")
+endif()
+# The link line of the program on hybridnav::nn alone names no navigation library.
+file(REMOVE ${WORK_DIR}/build/nn_consumer)
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/build --target nn_consumer --verbose)
+string(REGEX MATCH "[^\n]*-o nn_consumer[^\n]*" nn_link "${out}")
+if(nn_link STREQUAL "")
+  message(FATAL_ERROR "no link line of nn_consumer in the verbose build:\n${out}")
+endif()
+foreach(lib ompl fcl octomap nlopt hybridnav_world hybridnav_planning)
+  string(FIND "${nn_link}" "${lib}" at)
+  if(NOT at EQUAL -1)
+    message(FATAL_ERROR "nn_consumer links ${lib}: ${nn_link}")
+  endif()
+endforeach()
 set(cli ${WORK_DIR}/build/consumer_cli)
 
 # A 10 x 6 MovingAI map (y down) with a wall at x = 5, rows 2-4. Scenario 0 runs along the

@@ -6,13 +6,13 @@
 #include <chrono>
 #include <thread>
 
-#include "hybridnav/learning/appo_trainer.hpp"
-#include "hybridnav/learning/pendulum.hpp"
-#include "hybridnav/learning/train_config.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/envs/pendulum.hpp"
+#include "hybridnav/learning/training/appo_trainer.hpp"
+#include "hybridnav/learning/training/train_config.hpp"
 
 using namespace hybridnav::learning;
-using hybridnav::world::InputError;
+using hybridnav::core::InputError;
 
 namespace {
 

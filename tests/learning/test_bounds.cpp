@@ -5,18 +5,20 @@
 #include <string>
 #include <vector>
 
-#include "hybridnav/learning/env_registry.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
+#include "hybridnav/learning/algorithms/td3_bench.hpp"
+#include "hybridnav/learning/buffers/replay_buffer.hpp"
+#include "hybridnav/learning/envs/env_registry.hpp"
+#include "hybridnav/learning/envs/nav_env.hpp"
 #include "hybridnav/learning/limits.hpp"
-#include "hybridnav/learning/nav_env.hpp"
-#include "hybridnav/learning/network.hpp"
-#include "hybridnav/learning/replay_buffer.hpp"
-#include "hybridnav/learning/td3_bench.hpp"
-#include "hybridnav/learning/train_config.hpp"
-#include "hybridnav/world/error.hpp"
-#include "hybridnav/world/random.hpp"
+#include "hybridnav/learning/training/budget.hpp"
+#include "hybridnav/learning/training/train_config.hpp"
+#include "hybridnav/nn/network.hpp"
 
 using namespace hybridnav::learning;
-using hybridnav::world::InputError;
+namespace nn = hybridnav::nn;
+using hybridnav::core::InputError;
 
 namespace {
 
@@ -48,12 +50,12 @@ std::string navEnv(const std::string& observation, const std::string& extra = ""
 TEST(TrainingBudget, LayerWidthsParametersAndReplayAreBoundedWhenParsed) {
   const std::string pendulum = "env: {type: pendulum}\n";
   expectMessage(configError("td3: {actor_hidden: [1048576, 300]}\n" + pendulum),
-                {"cfg.yaml", "td3.actor_hidden[0]", std::to_string(kMaxLayerWidth)});
+                {"cfg.yaml", "td3.actor_hidden[0]", std::to_string(nn::kMaxLayerWidth)});
   expectMessage(configError("td3: {critic_hidden: [100000, 100000]}\n" + pendulum),
-                {"td3.critic_hidden[0]", std::to_string(kMaxLayerWidth)});
+                {"td3.critic_hidden[0]", std::to_string(nn::kMaxLayerWidth)});
   // Every width allowed, the product not: 16384^2 weights per critic.
   expectMessage(configError("td3: {actor_hidden: [16384, 16384]}\n" + pendulum),
-                {"parameters", std::to_string(kMaxNetworkParameters)});
+                {"parameters", std::to_string(nn::kMaxNetworkParameters)});
   // 10^9 transitions of 3 + 3 + 1 + 1 floats: 32 GB.
   expectMessage(configError("td3: {buffer_size: 1000000000}\n" + pendulum),
                 {"td3.buffer_size", "GiB"});
@@ -122,12 +124,12 @@ TEST(TrainingBudget, EchoedConfigValuesStayOnOneLine) {
 }
 
 TEST(TrainingBudget, ParameterCountMatchesTheBuiltNetwork) {
-  hybridnav::world::Rng rng(1);
-  std::vector<Layer> layers = convEncoderLayers({2, 36, {{8, 5, 2}, {4, 3, 1}}}, 5);
-  for (const Layer& l : mlpLayers({64, 32}, 2, Relu{}, Tanh{})) layers.push_back(l);
-  const Mlp net(2 * 36 + 5, layers, rng);
+  hybridnav::core::Rng rng(1);
+  std::vector<nn::Layer> layers = nn::convEncoderLayers({2, 36, {{8, 5, 2}, {4, 3, 1}}}, 5);
+  for (const nn::Layer& l : nn::mlpLayers({64, 32}, 2, nn::Relu{}, nn::Tanh{})) layers.push_back(l);
+  const nn::Mlp net(2 * 36 + 5, layers, rng);
   EXPECT_EQ(networkParameters(2 * 36 + 5, layers), static_cast<std::int64_t>(net.numParams()));
-  const std::vector<Layer> mlp = mlpLayers({400, 300}, 1);
+  const std::vector<nn::Layer> mlp = nn::mlpLayers({400, 300}, 1);
   EXPECT_EQ(networkParameters(26, mlp), 26 * 400 + 400 + 400 * 300 + 300 + 300 + 1);
 }
 

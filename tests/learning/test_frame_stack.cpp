@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "hybridnav/learning/frame_stack.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/envs/frame_stack.hpp"
 
 using namespace hybridnav::learning;
 
@@ -24,7 +24,7 @@ TEST(FrameStack, SingleFrameIsTheFrame) {
 }
 
 TEST(FrameStack, RejectsWrongSizes) {
-  EXPECT_THROW(FrameStack(0, 2), hybridnav::world::InputError);
+  EXPECT_THROW(FrameStack(0, 2), hybridnav::core::InputError);
   FrameStack stack(2, 2);
-  EXPECT_THROW(stack.push(Eigen::Vector3f(1, 2, 3)), hybridnav::world::InputError);
+  EXPECT_THROW(stack.push(Eigen::Vector3f(1, 2, 3)), hybridnav::core::InputError);
 }

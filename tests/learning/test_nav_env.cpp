@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <memory>
 
-#include "hybridnav/learning/env_registry.hpp"
-#include "hybridnav/learning/nav_env.hpp"
-#include "hybridnav/learning/observation.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/envs/env_registry.hpp"
+#include "hybridnav/learning/envs/nav_env.hpp"
+#include "hybridnav/learning/envs/observation.hpp"
 #include "hybridnav/learning/policy_controller.hpp"
-#include "hybridnav/world/error.hpp"
 #include "test_support.hpp"
 
 using namespace hybridnav;
@@ -123,10 +123,10 @@ TEST(NavSpec, JsonRoundTripAndSensorCheck) {
   try {
     s.requireSensor(lidar);
     FAIL() << "no error";
-  } catch (const world::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("lidar.beams"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(NavSpec::fromJson("{\"bins\": 3}"), world::InputError);
+  EXPECT_THROW(NavSpec::fromJson("{\"bins\": 3}"), core::InputError);
 }
 
 TEST(NavEnv, ResetIsSeededAndDrivingAtTheGoalSucceeds) {
@@ -179,7 +179,7 @@ TEST(NavEnv, PathFractionTracksWaypointsInTrainingAndLocalGoalsInEvaluation) {
     EXPECT_NEAR(eval_waypoint, eval_goal, 1e-4);  // held out: the goal itself
   }
   EXPECT_THROW(learning::makeEnvironment(roomEnvYaml() + "goals: {path_fraction: 1.5}\n", "."),
-               world::InputError);
+               core::InputError);
 }
 
 TEST(NavEnv, MemoryFillHandsThePolicyNoDeadBeams) {
@@ -195,7 +195,7 @@ TEST(NavEnv, MemoryFillHandsThePolicyNoDeadBeams) {
   EXPECT_LT(validity(*raw.train).minCoeff(), 1.0f);  // dead sectors show
   auto filled = learning::makeEnvironment(learning::withDeadBeamFill(damaged, "memory"), ".");
   EXPECT_EQ(validity(*filled.train).minCoeff(), 1.0f);
-  EXPECT_THROW(learning::withDeadBeamFill(damaged, "magic"), world::InputError);
+  EXPECT_THROW(learning::withDeadBeamFill(damaged, "magic"), core::InputError);
 }
 
 TEST(NavEnv, CollisionEndsTheEpisodeWithThePenalty) {
@@ -219,19 +219,18 @@ TEST(NavEnv, BadConfigNamesTheField) {
   try {
     learning::makeEnvironment("type: navigation\nobservation: {binz: 3}\nstages: []\n", ".");
     FAIL() << "no error";
-  } catch (const world::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("binz"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(learning::makeEnvironment("type: navigation\nstages: []\n", "."), world::InputError);
-  EXPECT_THROW(learning::makeEnvironment("type: teleport\n", "."), world::InputError);
+  EXPECT_THROW(learning::makeEnvironment("type: navigation\nstages: []\n", "."), core::InputError);
+  EXPECT_THROW(learning::makeEnvironment("type: teleport\n", "."), core::InputError);
 }
 
 TEST(PolicyController, RejectsAnActorOfTheWrongSize) {
-  world::Rng rng(1);
+  core::Rng rng(1);
   NavSpec spec = smallSpec(DamagedBeams::Zero);
-  learning::Mlp wrong(spec.observationDim() + 1,
-                      learning::mlpLayers({8}, 2, learning::Relu{}, learning::Tanh{}), rng);
-  EXPECT_THROW(learning::PolicyController(wrong, spec), world::InputError);
+  nn::Mlp wrong(spec.observationDim() + 1, nn::mlpLayers({8}, 2, nn::Relu{}, nn::Tanh{}), rng);
+  EXPECT_THROW(learning::PolicyController(wrong, spec), core::InputError);
 }
 
 TEST(NavEnv, CurriculumAdvancesOnTheRunningSuccessRate) {
@@ -275,7 +274,7 @@ TEST(NavEnv, CurriculumStateRoundTripsForExactResume) {
   nav.restorePersistentState("");  // checkpoints without a curriculum state: the start
   EXPECT_EQ(nav.stage(), 0);
   for (const char* bad : {"2:", "x:1", "0:012", "0:111111", "1"})
-    EXPECT_THROW(nav.restorePersistentState(bad), world::InputError) << bad;
+    EXPECT_THROW(nav.restorePersistentState(bad), core::InputError) << bad;
 }
 
 TEST(NavEnv, BarnWorldsAsTrainingScenes) {
@@ -298,5 +297,5 @@ stages:
   env.train->reset(1);
   EXPECT_THROW(
       learning::makeEnvironment(std::string(yaml).replace(yaml.find("1-3,7"), 5, "299-300"), "."),
-      world::InputError);
+      core::InputError);
 }

@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "hybridnav/learning/env_registry.hpp"
-#include "hybridnav/learning/nav_env.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/envs/env_registry.hpp"
+#include "hybridnav/learning/envs/nav_env.hpp"
 #include "hybridnav/world/generators.hpp"
 #include "hybridnav/world/simulator.hpp"
 
@@ -61,7 +61,7 @@ TEST(NavTasks, EpisodesFollowTheSelectedTaskWithinTheJitter) {
   }
   EXPECT_GT(seen[0], 5);
   EXPECT_GT(seen[1], 5);
-  EXPECT_THROW(env.selectTask(2), world::InputError);
+  EXPECT_THROW(env.selectTask(2), core::InputError);
 }
 
 TEST(NavTasks, HardStartsAndEndToEndTargets) {
@@ -120,11 +120,11 @@ stages:
   try {
     makeEnv(bad);
     FAIL() << "no error";
-  } catch (const world::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("env.goals.tasks[1] (outside): the goal"),
               std::string::npos)
         << e.what();
   }
   std::string no_tasks = bad.substr(0, bad.find("  tasks:")) + bad.substr(bad.find("stages:"));
-  EXPECT_THROW(makeEnv(no_tasks), world::InputError);
+  EXPECT_THROW(makeEnv(no_tasks), core::InputError);
 }

@@ -8,19 +8,20 @@
 #include <stdexcept>
 #include <vector>
 
-#include "hybridnav/learning/pendulum.hpp"
-#include "hybridnav/learning/replay_buffer.hpp"
-#include "hybridnav/learning/rollouts.hpp"
-#include "hybridnav/learning/safetensors.hpp"
-#include "hybridnav/learning/td3.hpp"
-#include "hybridnav/learning/train_config.hpp"
-#include "hybridnav/learning/trainer.hpp"
-#include "hybridnav/learning/worker_pool.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/algorithms/td3.hpp"
+#include "hybridnav/learning/buffers/replay_buffer.hpp"
+#include "hybridnav/learning/buffers/rollouts.hpp"
+#include "hybridnav/learning/envs/pendulum.hpp"
+#include "hybridnav/learning/training/td3_trainer.hpp"
+#include "hybridnav/learning/training/train_config.hpp"
+#include "hybridnav/nn/safetensors.hpp"
+#include "hybridnav/nn/worker_pool.hpp"
 
 using namespace hybridnav::learning;
-using hybridnav::world::InputError;
-using hybridnav::world::Rng;
+namespace nn = hybridnav::nn;
+using hybridnav::core::InputError;
+using hybridnav::core::Rng;
 
 namespace {
 
@@ -82,7 +83,7 @@ Batch randomBatch(int obs, int act, int n, Rng& rng) {
 
 TEST(WorkerPool, RunsEveryTaskExactlyOnceOnAnyNumberOfThreads) {
   for (int threads : {1, 2, 3, 5}) {
-    WorkerPool pool(threads);
+    nn::WorkerPool pool(threads);
     EXPECT_EQ(pool.threads(), threads);
     for (int tasks : {0, 1, 2, 7, 64}) {
       std::vector<std::atomic<int>> hits(static_cast<std::size_t>(tasks));
@@ -91,11 +92,11 @@ TEST(WorkerPool, RunsEveryTaskExactlyOnceOnAnyNumberOfThreads) {
       for (int t = 0; t < tasks; ++t) EXPECT_EQ(hits[t].load(), 20) << threads << " " << t;
     }
   }
-  EXPECT_THROW(WorkerPool(0), InputError);
+  EXPECT_THROW(nn::WorkerPool(0), InputError);
 }
 
 TEST(WorkerPool, RethrowsTheFirstErrorAfterTheStepAndStaysUsable) {
-  WorkerPool pool(3);
+  nn::WorkerPool pool(3);
   std::atomic<int> done{0};
   EXPECT_THROW(pool.run(8,
                         [&](int t) {
@@ -124,7 +125,7 @@ TEST(GradientChunks, SumToTheWholeBatchGradientAndIgnoreTheThreadCount) {
     config.gradient_chunks = chunks;
     agents.emplace_back(6, 2, config, 17);
   }
-  WorkerPool pool(3);
+  nn::WorkerPool pool(3);
   for (int u = 0; u < 3; ++u) {
     agents[0].update(b);
     agents[1].update(b, &pool);
@@ -146,7 +147,8 @@ TEST(GradientChunks, SumToTheWholeBatchGradientAndIgnoreTheThreadCount) {
 }
 
 TEST(LockStepTraining, OneTwoAndThreeWorkersGiveTheSameRun) {
-  Trainer one(lockStepConfig(620, 1)), two(lockStepConfig(620, 2)), three(lockStepConfig(620, 3));
+  Td3Trainer one(lockStepConfig(620, 1)), two(lockStepConfig(620, 2)),
+      three(lockStepConfig(620, 3));
   const TrainerResult a = one.run(), b = two.run(), c = three.run();
   expectSameNetworks(one.agent(), two.agent());
   expectSameNetworks(one.agent(), three.agent());
@@ -159,7 +161,7 @@ TEST(LockStepTraining, OneTwoAndThreeWorkersGiveTheSameRun) {
 }
 
 TEST(LockStepTraining, StepsThatAreNoMultipleOfTheCopiesEndOnTheExactStep) {
-  Trainer t(lockStepConfig(251, 2));
+  Td3Trainer t(lockStepConfig(251, 2));
   const TrainerResult r = t.run();
   EXPECT_EQ(r.steps, 251);
   EXPECT_EQ(t.buffer().size(), 251);
@@ -170,17 +172,17 @@ TEST(LockStepTraining, ResumeContinuesBitForBitWithEveryCopyMidEpisode) {
   const auto dir = std::filesystem::temp_directory_path() / "hybridnav_lockstep_resume";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  Trainer straight(lockStepConfig(450, 2));
+  Td3Trainer straight(lockStepConfig(450, 2));
   straight.run();
 
   TrainingConfig first = lockStepConfig(225, 1);  // each copy 75 steps into its second episode
   first.trainer.checkpoint = dir / "run.ckpt";
-  Trainer(first).run();
-  const SafeTensors st = SafeTensors::load(dir / "run.ckpt");
+  Td3Trainer(first).run();
+  const nn::SafeTensors st = nn::SafeTensors::load(dir / "run.ckpt");
   EXPECT_EQ(st.read<std::int64_t>("trainer.envs", {})[0], 3);
   EXPECT_EQ(st.require("slot2.episode_actions").shape, (std::vector<std::int64_t>{75, 1}));
 
-  Trainer resumed(lockStepConfig(450, 3));
+  Td3Trainer resumed(lockStepConfig(450, 3));
   resumed.resume(dir / "run.ckpt");
   resumed.run();
   expectSameNetworks(straight.agent(), resumed.agent());
@@ -188,7 +190,7 @@ TEST(LockStepTraining, ResumeContinuesBitForBitWithEveryCopyMidEpisode) {
 
   TrainingConfig fewer = lockStepConfig(450, 1);
   fewer.trainer.envs = 2;
-  Trainer other(fewer);
+  Td3Trainer other(fewer);
   try {
     other.resume(dir / "run.ckpt");
     FAIL() << "resumed with another number of environment copies";
@@ -205,7 +207,7 @@ TEST(LockStepTraining, OneCopyIsTheClassicLoopAndRefusesUncopyableEnvironments) 
   c.td3.gradient_chunks = 1;
   TrainingConfig d = c;
   d.trainer.workers = 2;
-  Trainer a(c), b(d);
+  Td3Trainer a(c), b(d);
   a.run();
   b.run();
   expectSameNetworks(a.agent(), b.agent());
@@ -214,14 +216,14 @@ TEST(LockStepTraining, OneCopyIsTheClassicLoopAndRefusesUncopyableEnvironments) 
   h.train = std::make_unique<PendulumEnv>();
   h.eval = std::make_unique<PendulumEnv>();
   h.spec_json = R"({"env":"pendulum","observation_dim":3,"action_dim":1})";
-  EXPECT_THROW(Trainer(lockStepConfig(300, 1), std::move(h)), InputError);  // no make_train
+  EXPECT_THROW(Td3Trainer(lockStepConfig(300, 1), std::move(h)), InputError);  // no make_train
 }
 
 TEST(Rollouts, StepRepliesCarryTheNextEpisodeWhenOneEnds) {
   std::vector<std::unique_ptr<Environment>> envs;
   envs.push_back(std::make_unique<PendulumEnv>());
   envs.push_back(std::make_unique<PendulumEnv>());
-  WorkerPool pool(2);
+  nn::WorkerPool pool(2);
   LocalRollouts rollouts(std::move(envs), &pool);
   const std::vector<SlotStarted> started = rollouts.start({{false, "", 7, {}}, {false, "", 8, {}}});
   PendulumEnv reference;

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "hybridnav/learning/pendulum.hpp"
+#include "hybridnav/learning/envs/pendulum.hpp"
 
 using namespace hybridnav::learning;
 using std::numbers::pi;

@@ -5,15 +5,16 @@
 #include <limits>
 #include <string>
 
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/learning/policy.hpp"
-#include "hybridnav/learning/safetensors.hpp"
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
-#include "hybridnav/world/random.hpp"
+#include "hybridnav/nn/safetensors.hpp"
 
 using namespace hybridnav::learning;
-using hybridnav::world::InputError;
-using hybridnav::world::Rng;
+namespace nn = hybridnav::nn;
+using hybridnav::core::InputError;
+using hybridnav::core::Rng;
 
 namespace {
 
@@ -42,11 +43,11 @@ class PolicyFile : public ::testing::Test {
   }
 
   /// A copy of `from` in which tensor `name` is replaced (or dropped when values is empty).
-  static SafeTensors withTensor(const SafeTensors& from, const std::string& name,
-                                std::vector<std::int64_t> shape, std::vector<float> values) {
-    SafeTensors out;
+  static nn::SafeTensors withTensor(const nn::SafeTensors& from, const std::string& name,
+                                    std::vector<std::int64_t> shape, std::vector<float> values) {
+    nn::SafeTensors out;
     for (const auto& [k, v] : from.metadata()) out.setMetadata(k, v);
-    for (const TensorData& t : from.tensors()) {
+    for (const nn::TensorData& t : from.tensors()) {
       if (t.name != name) {
         out.add<float>(t.name, t.shape, from.read<float>(t.name, t.shape));
       } else if (!values.empty()) {
@@ -59,20 +60,20 @@ class PolicyFile : public ::testing::Test {
   std::filesystem::path dir_;
 };
 
-Mlp smallActor(std::uint64_t seed) {
+nn::Mlp smallActor(std::uint64_t seed) {
   Rng rng(seed);
-  return Mlp(5, mlpLayers({8, 6}, 2, Relu{}, Tanh{}), rng);
+  return nn::Mlp(5, nn::mlpLayers({8, 6}, 2, nn::Relu{}, nn::Tanh{}), rng);
 }
 
 }  // namespace
 
 TEST_F(PolicyFile, RoundTripsParametersBitForBitWithPyTorchNames) {
-  const Mlp actor = smallActor(3);
+  const nn::Mlp actor = smallActor(3);
   savePolicy(path("p.safetensors"), actor, kSpec, R"({"td3":{"gamma":0.98}})");
 
   // The state_dict of nn.Sequential(Linear(5, 8), ReLU(), Linear(8, 6), ReLU(), Linear(6, 2),
   // Tanh()) under "actor.".
-  const SafeTensors st = SafeTensors::load(path("p.safetensors"));
+  const nn::SafeTensors st = nn::SafeTensors::load(path("p.safetensors"));
   const std::vector<std::pair<std::string, std::vector<std::int64_t>>> names = {
       {"actor.0.weight", {8, 5}}, {"actor.0.bias", {8}},      {"actor.2.weight", {6, 8}},
       {"actor.2.bias", {6}},      {"actor.4.weight", {2, 6}}, {"actor.4.bias", {2}}};
@@ -93,36 +94,37 @@ TEST_F(PolicyFile, RoundTripsParametersBitForBitWithPyTorchNames) {
   EXPECT_EQ(p.config_json, R"({"td3":{"gamma":0.98}})");
   EXPECT_EQ(p.source, path("p.safetensors").string());
 
-  Mlp copy = actor;
+  nn::Mlp copy = actor;
   Eigen::MatrixXf x = Eigen::MatrixXf::Random(5, 4);
   EXPECT_TRUE((p.actor.forward(x).array() == copy.forward(x).array()).all());
 }
 
 TEST_F(PolicyFile, RoundTripsConvEncodersAndLeakyRelu) {
-  ConvEncoder enc;
+  nn::ConvEncoder enc;
   enc.channels = 2;
   enc.bins = 12;
   enc.stages = {{4, 3, 2}, {3, 2, 1}};
-  enc.activation = Activation::LeakyRelu;
-  std::vector<Layer> layers = convEncoderLayers(enc, 3);
-  for (const Layer& l : mlpLayers({7}, 2, LeakyRelu{0.2f}, Tanh{})) layers.push_back(l);
+  enc.activation = nn::Activation::LeakyRelu;
+  std::vector<nn::Layer> layers = nn::convEncoderLayers(enc, 3);
+  for (const nn::Layer& l : nn::mlpLayers({7}, 2, nn::LeakyRelu{0.2f}, nn::Tanh{}))
+    layers.push_back(l);
   Rng rng(5);
-  const Mlp actor(2 * 12 + 3, layers, rng);
+  const nn::Mlp actor(2 * 12 + 3, layers, rng);
   savePolicy(path("conv.safetensors"), actor, kSpec, "");
   LoadedPolicy p = loadPolicy(path("conv.safetensors"));
   EXPECT_EQ(p.config_json, "{}");
   ASSERT_EQ(p.actor.numParams(), actor.numParams());
   EXPECT_TRUE((p.actor.params().array() == actor.params().array()).all());
-  Mlp copy = actor;
+  nn::Mlp copy = actor;
   Eigen::MatrixXf x = Eigen::MatrixXf::Random(27, 3);
   EXPECT_TRUE((p.actor.forward(x).array() == copy.forward(x).array()).all());
-  const SafeTensors st = SafeTensors::load(path("conv.safetensors"));
+  const nn::SafeTensors st = nn::SafeTensors::load(path("conv.safetensors"));
   EXPECT_EQ(st.require("actor.0.weight").shape, (std::vector<std::int64_t>{4, 2, 3}));
 }
 
 TEST_F(PolicyFile, RefusesTensorsThatDoNotMatchTheArchitecture) {
   savePolicy(path("p.safetensors"), smallActor(1), kSpec, "{}");
-  const SafeTensors good = SafeTensors::load(path("p.safetensors"));
+  const nn::SafeTensors good = nn::SafeTensors::load(path("p.safetensors"));
 
   withTensor(good, "actor.2.weight", {6, 9}, std::vector<float>(54, 0.0f)).save(path("a"));
   EXPECT_EQ(loadError(path("a")), path("a").string() +
@@ -132,7 +134,7 @@ TEST_F(PolicyFile, RefusesTensorsThatDoNotMatchTheArchitecture) {
   withTensor(good, "actor.4.bias", {}, {}).save(path("b"));
   EXPECT_NE(loadError(path("b")).find("missing tensor 'actor.4.bias'"), std::string::npos);
 
-  SafeTensors extra = good;
+  nn::SafeTensors extra = good;
   extra.add<float>("critic.0.weight", {1}, std::vector<float>{1.0f});
   extra.save(path("c"));
   EXPECT_NE(loadError(path("c")).find("unexpected tensor 'critic.0.weight'"), std::string::npos);
@@ -146,9 +148,9 @@ TEST_F(PolicyFile, RefusesTensorsThatDoNotMatchTheArchitecture) {
 
 TEST_F(PolicyFile, RefusesBadMetadataAndCorruptFiles) {
   savePolicy(path("p.safetensors"), smallActor(1), kSpec, "{}");
-  const SafeTensors good = SafeTensors::load(path("p.safetensors"));
+  const nn::SafeTensors good = nn::SafeTensors::load(path("p.safetensors"));
 
-  SafeTensors bad = good;
+  nn::SafeTensors bad = good;
   bad.setMetadata(
       "architecture",
       R"({"input_dim":5,"layers":[{"type":"Linear","out_features":8},{"type":"GELU"}]})");
@@ -165,10 +167,10 @@ TEST_F(PolicyFile, RefusesBadMetadataAndCorruptFiles) {
   bad.save(path("c"));
   EXPECT_NE(loadError(path("c")).find("metadata 'spec'"), std::string::npos);
 
-  const std::string bytes = hybridnav::world::readFile(path("p.safetensors"));
-  hybridnav::world::writeFileAtomic(path("truncated"), bytes.substr(0, bytes.size() - 5));
+  const std::string bytes = hybridnav::core::readFile(path("p.safetensors"));
+  hybridnav::core::writeFileAtomic(path("truncated"), bytes.substr(0, bytes.size() - 5));
   EXPECT_NE(loadError(path("truncated")).find(path("truncated").string()), std::string::npos);
-  hybridnav::world::writeFileAtomic(path("text"), "this is not a policy file");
+  hybridnav::core::writeFileAtomic(path("text"), "this is not a policy file");
   EXPECT_NE(loadError(path("text")).find("header length"), std::string::npos);
 
   EXPECT_THROW(savePolicy(path("x"), smallActor(1), "[1,2]", "{}"), InputError);

@@ -5,15 +5,16 @@
 #include <cmath>
 #include <numbers>
 
-#include "hybridnav/learning/pendulum.hpp"
-#include "hybridnav/learning/ppo.hpp"
-#include "hybridnav/learning/ppo_trainer.hpp"
-#include "hybridnav/learning/train_config.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/algorithms/ppo.hpp"
+#include "hybridnav/learning/envs/pendulum.hpp"
+#include "hybridnav/learning/training/ppo_trainer.hpp"
+#include "hybridnav/learning/training/train_config.hpp"
 
 using namespace hybridnav::learning;
-using hybridnav::world::InputError;
-using hybridnav::world::Rng;
+namespace nn = hybridnav::nn;
+using hybridnav::core::InputError;
+using hybridnav::core::Rng;
 
 TEST(Gae, MatchesAHandComputationAcrossEpisodeEndsAndCopies) {
   // Two copies, three rounds: copy 0 ends its episode after round 1 (terminated: next value 0),
@@ -37,8 +38,8 @@ TEST(Gae, MatchesAHandComputationAcrossEpisodeEndsAndCopies) {
 TEST(PpoLoss, GradientMatchesFiniteDifferencesWithClippingActive) {
   Rng rng(8);
   const int obs = 4, act = 2, n = 24;
-  BasicMlp<double> actor(obs, mlpLayers({7, 5}, act, Tanh{}));
-  BasicMlp<double> critic(obs, mlpLayers({6}, 1, Tanh{}));
+  nn::BasicMlp<double> actor(obs, nn::mlpLayers({7, 5}, act, nn::Tanh{}));
+  nn::BasicMlp<double> critic(obs, nn::mlpLayers({6}, 1, nn::Tanh{}));
   for (Eigen::Index i = 0; i < actor.numParams(); ++i) actor.params()[i] = rng.normal() * 0.5;
   for (Eigen::Index i = 0; i < critic.numParams(); ++i) critic.params()[i] = rng.normal() * 0.5;
   Eigen::VectorXd log_std(act);
@@ -110,7 +111,7 @@ TEST(PpoLoss, GaussianLogProbIsTheTextbookDensity) {
 
 TEST(OrthogonalInit, RowsOrColumnsAreOrthonormalTimesTheGain) {
   Rng rng(2);
-  Mlp net(5, mlpLayers({9}, 3, Tanh{}), rng);
+  nn::Mlp net(5, nn::mlpLayers({9}, 3, nn::Tanh{}), rng);
   initializeOrthogonal(net, {2.0, 0.5}, rng);
   const auto tensors = net.tensors();
   // Layer 0: 9 x 5 (tall): W^T W = 4 I_5. Layer 1: 3 x 9 (wide): W W^T = 0.25 I_3. Biases 0.
@@ -183,7 +184,7 @@ TEST(PpoConfigFile, ParsesTheBlockAndRefusesMixtures) {
   EXPECT_EQ(c.ppo.actor_hidden, std::vector<int>{32});
   EXPECT_EQ(c.ppo.steps_per_env, 128);
   EXPECT_FLOAT_EQ(c.ppo.clip_range, 0.1f);
-  EXPECT_EQ(c.ppo.activation, Activation::Relu);
+  EXPECT_EQ(c.ppo.activation, nn::Activation::Relu);
   EXPECT_TRUE(c.ppo.anneal_lr);
   EXPECT_THROW(parseTrainingConfig("td3: {}\nppo: {}\nenv: {type: pendulum}\n", "t.yaml", "."),
                InputError);

@@ -2,14 +2,14 @@
 
 #include <string>
 
-#include "hybridnav/learning/pendulum.hpp"
-#include "hybridnav/learning/recurrent_td3.hpp"
-#include "hybridnav/learning/train_loop.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/algorithms/recurrent_td3.hpp"
+#include "hybridnav/learning/envs/pendulum.hpp"
+#include "hybridnav/learning/training/train_loop.hpp"
 
 using namespace hybridnav::learning;
-using hybridnav::world::InputError;
-using hybridnav::world::Rng;
+using hybridnav::core::InputError;
+using hybridnav::core::Rng;
 
 namespace {
 

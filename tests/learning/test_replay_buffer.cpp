@@ -3,11 +3,11 @@
 #include <array>
 #include <cmath>
 
-#include "hybridnav/learning/replay_buffer.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/buffers/replay_buffer.hpp"
 
 using namespace hybridnav::learning;
-using hybridnav::world::Rng;
+using hybridnav::core::Rng;
 
 namespace {
 
@@ -74,7 +74,7 @@ TEST(ReplayBuffer, SameSeedSameBatch) {
 }
 
 TEST(ReplayBuffer, RejectsBadSizes) {
-  using hybridnav::world::InputError;
+  using hybridnav::core::InputError;
   EXPECT_THROW(ReplayBuffer(2, 1, 0), InputError);
   ReplayBuffer buffer(2, 1, 5);
   Rng rng(0);
@@ -100,5 +100,5 @@ TEST(ReplayBuffer, RestoreReproducesContentsAndSampling) {
   EXPECT_EQ(a.rewards(), b.rewards());
   EXPECT_THROW(b.restore(a.observations(), a.actions(), a.rewards(), a.nextObservations(),
                          a.terminatedFlags(), a.truncatedFlags(), 5, 2),
-               hybridnav::world::InputError);  // not full, so position must equal size
+               hybridnav::core::InputError);  // not full, so position must equal size
 }

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/learning/sector_predictor.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hn = hybridnav;
 using hn::learning::NavSpec;
@@ -53,7 +53,7 @@ TEST(SectorPredictor, InputAndTargetByHand) {
   try {
     hn::learning::predictorInput(spec, short_scan, memory);
     FAIL() << "accepted 7 beams";
-  } catch (const hn::world::InputError& e) {
+  } catch (const hn::core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("7 beams"), std::string::npos) << e.what();
   }
 }
@@ -82,7 +82,7 @@ TEST(SectorPredictor, LearnsWhatTheLiveBinsShow) {
   spec.bins = 8;
   spec.lidar_beams = 8;
   spec.range_scale = 4.0;
-  hn::world::Rng rng(7);
+  hn::core::Rng rng(7);
   const int samples = 4000;
   Eigen::MatrixXf in(24, samples), target(8, samples);
   for (int j = 0; j < samples; ++j) {
@@ -123,6 +123,6 @@ TEST(SectorPredictor, SaveLoadRoundTripAndSpecCheck) {
   EXPECT_TRUE(p.predict(x).isApprox(q.predict(x)));
   NavSpec other = spec;
   other.bins = 2;
-  EXPECT_THROW(SectorPredictor::load(path, other), hn::world::InputError);
+  EXPECT_THROW(SectorPredictor::load(path, other), hn::core::InputError);
   std::filesystem::remove(path);
 }

@@ -4,13 +4,13 @@
 #include <set>
 #include <vector>
 
-#include "hybridnav/learning/sequence_replay.hpp"
-#include "hybridnav/world/error.hpp"
-#include "hybridnav/world/random.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
+#include "hybridnav/learning/buffers/sequence_replay.hpp"
 
 using namespace hybridnav::learning;
-using hybridnav::world::InputError;
-using hybridnav::world::Rng;
+using hybridnav::core::InputError;
+using hybridnav::core::Rng;
 
 namespace {
 

@@ -4,13 +4,14 @@
 #include <set>
 #include <string>
 
-#include "hybridnav/learning/replay_buffer.hpp"
-#include "hybridnav/learning/td3.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/algorithms/td3.hpp"
+#include "hybridnav/learning/buffers/replay_buffer.hpp"
 
 using namespace hybridnav::learning;
-using hybridnav::world::InputError;
-using hybridnav::world::Rng;
+namespace nn = hybridnav::nn;
+using hybridnav::core::InputError;
+using hybridnav::core::Rng;
 
 namespace {
 
@@ -196,7 +197,7 @@ TEST(Td3Agent, CriticStepReducesTheTdErrorAndActorStepRaisesQ) {
   Eigen::MatrixXf sa(6, b.size());
   sa << b.obs, b.action;
   const float before = (agent.critic(0).forward(sa) - y).squaredNorm();
-  Mlp actor_before = agent.actor();
+  nn::Mlp actor_before = agent.actor();
   agent.update(b);
   EXPECT_LT((agent.critic(0).forward(sa) - y).squaredNorm(), before);
   // The actor step used the updated critic 1: against it, the new policy scores higher.
@@ -269,16 +270,16 @@ TEST(Td3Agent, ConvEncoderNetworksTakeScansPlusPassthrough) {
   Td3Config config;
   config.actor_hidden = {32};
   config.critic_hidden = {32};
-  ConvEncoder encoder;
+  nn::ConvEncoder encoder;
   encoder.channels = 2;  // two stacked frames
   encoder.bins = 20;
   encoder.stages = {{4, 5, 2}, {4, 3, 1}};
   config.encoder = encoder;
   const int obs_dim = 2 * 20 + 3;  // scans, then goal distance, cos, sin
   Td3Agent agent(obs_dim, 2, config, 14);
-  EXPECT_TRUE(std::holds_alternative<Conv1d>(agent.actor().layers().front()));
-  EXPECT_EQ(std::get<Conv1d>(agent.actor().layers().front()).passthrough, 3);
-  EXPECT_EQ(std::get<Conv1d>(agent.critic(0).layers().front()).passthrough, 3 + 2);
+  EXPECT_TRUE(std::holds_alternative<nn::Conv1d>(agent.actor().layers().front()));
+  EXPECT_EQ(std::get<nn::Conv1d>(agent.actor().layers().front()).passthrough, 3);
+  EXPECT_EQ(std::get<nn::Conv1d>(agent.critic(0).layers().front()).passthrough, 3 + 2);
   Rng rng(15);
   ReplayBuffer buffer = randomBuffer(obs_dim, 2, 100, rng);
   const Td3UpdateInfo info = agent.update(buffer.sample(16, rng));

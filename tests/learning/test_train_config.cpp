@@ -2,13 +2,14 @@
 
 #include <string>
 
-#include "hybridnav/learning/json.hpp"
-#include "hybridnav/learning/pendulum.hpp"
-#include "hybridnav/learning/train_config.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/envs/pendulum.hpp"
+#include "hybridnav/learning/training/train_config.hpp"
+#include "hybridnav/nn/json.hpp"
 
 using namespace hybridnav::learning;
-using hybridnav::world::InputError;
+namespace nn = hybridnav::nn;
+using hybridnav::core::InputError;
 
 namespace {
 
@@ -82,7 +83,7 @@ env:
   EXPECT_EQ(t.encoder->stages[1].out_channels, 4);
   EXPECT_EQ(t.encoder->stages[1].kernel, 3);
   EXPECT_EQ(t.encoder->stages[1].stride, 1);
-  EXPECT_EQ(t.encoder->activation, Activation::LeakyRelu);
+  EXPECT_EQ(t.encoder->activation, nn::Activation::LeakyRelu);
   EXPECT_EQ(t.num_critics, 1);
   EXPECT_EQ(t.gamma, 0.95f);
   EXPECT_EQ(t.tau, 0.01f);
@@ -182,9 +183,9 @@ TEST(TrainConfig, TheShippedPendulumConfigIsTheBuiltInOne) {
 
 TEST(TrainConfig, JsonFormIsValidAndExact) {
   TrainingConfig c = pendulumTrainingConfig();
-  c.td3.encoder = ConvEncoder{};
+  c.td3.encoder = nn::ConvEncoder{};
   c.td3.encoder->bins = 20;
-  const JsonValue v = JsonValue::parse(trainingConfigJson(c), "config json");
+  const nn::JsonValue v = nn::JsonValue::parse(trainingConfigJson(c), "config json");
   EXPECT_EQ(v.find("td3")->find("gamma")->numberText(), "0.98");
   EXPECT_EQ(static_cast<float>(v.find("td3")->find("gamma")->asDouble()), 0.98f);
   EXPECT_EQ(v.find("td3")->find("actor_lr")->numberText(), "0.001");
@@ -196,8 +197,8 @@ TEST(TrainConfig, JsonFormIsValidAndExact) {
 TEST(TrainConfig, ARepeatedKeyIsAnErrorNotASilentlyIgnoredValue) {
   EXPECT_THROW(parseTrainingConfig("td3: {gamma: 0.9}\ntd3: {gamma: 0.5}\nenv: {type: pendulum}\n",
                                    "dup.yaml", "."),
-               hybridnav::world::InputError);
+               hybridnav::core::InputError);
   EXPECT_THROW(parseTrainingConfig("trainer:\n  steps: 10\n  steps: 20\nenv: {type: pendulum}\n",
                                    "dup.yaml", "."),
-               hybridnav::world::InputError);
+               hybridnav::core::InputError);
 }

@@ -7,16 +7,17 @@
 #include <string>
 #include <vector>
 
-#include "hybridnav/learning/pendulum.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/envs/pendulum.hpp"
 #include "hybridnav/learning/policy.hpp"
-#include "hybridnav/learning/safetensors.hpp"
-#include "hybridnav/learning/train_config.hpp"
-#include "hybridnav/learning/trainer.hpp"
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/learning/training/td3_trainer.hpp"
+#include "hybridnav/learning/training/train_config.hpp"
+#include "hybridnav/nn/safetensors.hpp"
 
 using namespace hybridnav::learning;
-using hybridnav::world::InputError;
+namespace nn = hybridnav::nn;
+using hybridnav::core::InputError;
 
 namespace {
 
@@ -64,7 +65,7 @@ bool sameBits(const Eigen::VectorXf& a, const Eigen::VectorXf& b) {
          std::memcmp(a.data(), b.data(), sizeof(float) * static_cast<std::size_t>(a.size())) == 0;
 }
 
-void expectSameState(const Trainer& a, const Trainer& b) {
+void expectSameState(const Td3Trainer& a, const Td3Trainer& b) {
   const Td3Agent& x = a.agent();
   const Td3Agent& y = b.agent();
   EXPECT_TRUE(sameBits(x.actor().params(), y.actor().params()));
@@ -92,7 +93,7 @@ void expectSameState(const Trainer& a, const Trainer& b) {
 
 /// Rows of a CSV file (header included).
 std::vector<std::string> lines(const std::filesystem::path& p) {
-  std::istringstream in(hybridnav::world::readFile(p));
+  std::istringstream in(hybridnav::core::readFile(p));
   std::vector<std::string> out;
   for (std::string line; std::getline(in, line);) out.push_back(line);
   return out;
@@ -157,17 +158,17 @@ EnvironmentHandle handle(Env** train = nullptr, Env** eval = nullptr) {
 
 TEST_F(TrainerTest, ResumeFromAMidEpisodeCheckpointContinuesBitForBit) {
   // 300 = one and a half pendulum episodes; the replay ring (250) has wrapped by then.
-  Trainer straight(tinyConfig(600));
+  Td3Trainer straight(tinyConfig(600));
   const TrainerResult a = straight.run();
 
   TrainingConfig first_half = tinyConfig(300);
   first_half.trainer.checkpoint = path("run.ckpt");
-  Trainer before(first_half);
+  Td3Trainer before(first_half);
   before.run();
   EXPECT_EQ(before.buffer().size(), 250);
   EXPECT_NE(before.buffer().position(), 0);
 
-  Trainer resumed(tinyConfig(600));
+  Td3Trainer resumed(tinyConfig(600));
   resumed.resume(path("run.ckpt"));
   EXPECT_EQ(resumed.step(), 300);
   const TrainerResult b = resumed.run();
@@ -184,24 +185,24 @@ TEST_F(TrainerTest, ResumeRestoresPersistentEnvironmentStateAndRefusesAForgetful
   TrainingConfig c = tinyConfig(130);
   c.td3.warmup_steps = 30;
   c.td3.buffer_size = 1000;
-  Trainer straight(c, handle<CountingEnv>());
+  Td3Trainer straight(c, handle<CountingEnv>());
   straight.run();
 
   c.trainer.steps = 65;  // mid-episode
   c.trainer.checkpoint = path("count.ckpt");
-  Trainer(c, handle<CountingEnv>()).run();
+  Td3Trainer(c, handle<CountingEnv>()).run();
   c.trainer.steps = 130;
   c.trainer.checkpoint.clear();
-  Trainer resumed(c, handle<CountingEnv>());
+  Td3Trainer resumed(c, handle<CountingEnv>());
   resumed.resume(path("count.ckpt"));
   resumed.run();
   expectSameState(straight, resumed);
 
   c.trainer.steps = 65;
   c.trainer.checkpoint = path("forgetful.ckpt");
-  Trainer(c, handle<ForgetfulEnv>()).run();
+  Td3Trainer(c, handle<ForgetfulEnv>()).run();
   c.trainer.steps = 130;
-  Trainer broken(c, handle<ForgetfulEnv>());
+  Td3Trainer broken(c, handle<ForgetfulEnv>());
   try {
     broken.resume(path("forgetful.ckpt"));
     FAIL() << "resumed a non-repeatable environment";
@@ -214,11 +215,11 @@ TEST_F(TrainerTest, ResumeRestoresPersistentEnvironmentStateAndRefusesAForgetful
 TEST_F(TrainerTest, ResumeRefusesAnotherConfigurationOrEnvironment) {
   TrainingConfig c = tinyConfig(120);
   c.trainer.checkpoint = path("run.ckpt");
-  Trainer(c).run();
+  Td3Trainer(c).run();
 
   TrainingConfig other = tinyConfig(200);
   other.td3.gamma = 0.5f;
-  Trainer t(other);
+  Td3Trainer t(other);
   try {
     t.resume(path("run.ckpt"));
     FAIL() << "no error";
@@ -229,7 +230,7 @@ TEST_F(TrainerTest, ResumeRefusesAnotherConfigurationOrEnvironment) {
                   "checkpoint, 0.5 in the config");
   }
   TrainingConfig counting = tinyConfig(200);
-  Trainer u(counting, [] {
+  Td3Trainer u(counting, [] {
     EnvironmentHandle h;
     h.train = std::make_unique<PendulumEnv>();
     h.eval = std::make_unique<PendulumEnv>();
@@ -237,7 +238,7 @@ TEST_F(TrainerTest, ResumeRefusesAnotherConfigurationOrEnvironment) {
     return h;
   }());
   EXPECT_THROW(u.resume(path("run.ckpt")), InputError);
-  Trainer v(tinyConfig(200));
+  Td3Trainer v(tinyConfig(200));
   savePolicy(path("p.safetensors"), v.agent(), v.specJson(), "{}");
   EXPECT_THROW(v.resume(path("p.safetensors")), InputError);  // a policy is not a checkpoint
 }
@@ -247,7 +248,7 @@ TEST_F(TrainerTest, TrainingAndEvaluationSeedsAreDisjoint) {
   c.trainer.eval_every = 100;
   c.trainer.eval_episodes = 3;
   CountingEnv *train = nullptr, *eval = nullptr;
-  Trainer t(c, handle<CountingEnv>(&train, &eval));
+  Td3Trainer t(c, handle<CountingEnv>(&train, &eval));
   t.run();
   ASSERT_GE(train->seeds.size(), 20u);
   for (std::uint64_t s : train->seeds) EXPECT_LT(s, kFirstHeldOutSeed);
@@ -257,10 +258,10 @@ TEST_F(TrainerTest, TrainingAndEvaluationSeedsAreDisjoint) {
 }
 
 TEST_F(TrainerTest, SameSeedSameRunOtherSeedOtherRun) {
-  Trainer a(tinyConfig(250)), b(tinyConfig(250));
+  Td3Trainer a(tinyConfig(250)), b(tinyConfig(250));
   TrainingConfig other = tinyConfig(250);
   other.trainer.seed = 12;
-  Trainer c(other);
+  Td3Trainer c(other);
   a.run();
   b.run();
   c.run();
@@ -272,7 +273,7 @@ TEST_F(TrainerTest, CsvLogAndProgressReports) {
   TrainingConfig c = tinyConfig(420);
   c.trainer.log = path("log.csv");
   std::vector<TrainerStatus> reports;
-  Trainer t(c);
+  Td3Trainer t(c);
   t.run([&](const TrainerStatus& s) { reports.push_back(s); });
 
   const std::vector<std::string> rows = lines(path("log.csv"));
@@ -318,7 +319,7 @@ TEST_F(TrainerTest, ResumedLogKeepsTheRowsUpToTheCheckpoint) {
   c.trainer.log = path("log.csv");
   c.trainer.checkpoint = path("run.ckpt");
   c.trainer.checkpoint_every = 150;
-  Trainer(c).run();  // rows up to 300; the last checkpoint is at 300
+  Td3Trainer(c).run();  // rows up to 300; the last checkpoint is at 300
   std::vector<std::string> rows = lines(path("log.csv"));
   ASSERT_EQ(rows.size(), 1u + 6u);
 
@@ -327,11 +328,11 @@ TEST_F(TrainerTest, ResumedLogKeepsTheRowsUpToTheCheckpoint) {
   half.trainer.steps = 150;
   half.trainer.log = path("half.csv");
   half.trainer.checkpoint = path("half.ckpt");
-  Trainer(half).run();
+  Td3Trainer(half).run();
   TrainingConfig rest = c;
   rest.trainer.steps = 400;
   rest.trainer.checkpoint.clear();
-  Trainer t(rest);
+  Td3Trainer t(rest);
   t.resume(path("half.ckpt"));
   t.run();
   rows = lines(path("log.csv"));
@@ -344,13 +345,13 @@ TEST_F(TrainerTest, ResumingAFinishedRunAddsNoRow) {
   TrainingConfig c = tinyConfig(220);
   c.trainer.log = path("log.csv");
   c.trainer.checkpoint = path("run.ckpt");
-  Trainer(c).run();
+  Td3Trainer(c).run();
   const std::vector<std::string> finished = lines(path("log.csv"));
   ASSERT_EQ(finished.size(), 1u + 4u + 1u);  // 50, 100, 150, 200, then the final 220
   ASSERT_EQ(finished.back().substr(0, 4), "220,");
 
   for (int again = 0; again < 2; ++again) {
-    Trainer t(c);
+    Td3Trainer t(c);
     t.resume(path("run.ckpt"));
     std::vector<TrainerStatus> reports;
     const TrainerResult r = t.run([&](const TrainerStatus& s) { reports.push_back(s); });
@@ -368,19 +369,19 @@ TEST_F(TrainerTest, ResumedLogDropsARowCutOffByAKill) {
   c.trainer.checkpoint_every = 100;
   TrainingConfig half = c;
   half.trainer.steps = 100;
-  Trainer(half).run();
+  Td3Trainer(half).run();
   // A killed writer left the start of a row: "10" would read as step 10 <= 100.
-  std::string text = hybridnav::world::readFile(path("log.csv"));
+  std::string text = hybridnav::core::readFile(path("log.csv"));
   ASSERT_EQ(lines(path("log.csv")).size(), 1u + 2u);
   std::ofstream(path("log.csv"), std::ios::app) << "10";
-  Trainer t(c);
+  Td3Trainer t(c);
   t.resume(path("run.ckpt"));
   t.run();
   std::vector<std::int64_t> steps;
   const std::vector<std::string> rows = lines(path("log.csv"));
   for (std::size_t i = 1; i < rows.size(); ++i) steps.push_back(std::stoll(rows[i]));
   EXPECT_EQ(steps, (std::vector<std::int64_t>{50, 100, 150}));
-  EXPECT_EQ(hybridnav::world::readFile(path("log.csv")).substr(0, text.size()), text);
+  EXPECT_EQ(hybridnav::core::readFile(path("log.csv")).substr(0, text.size()), text);
 }
 
 TEST_F(TrainerTest, StaleTemporariesOfCheckpointAndLogGoAtTheStart) {
@@ -390,7 +391,7 @@ TEST_F(TrainerTest, StaleTemporariesOfCheckpointAndLogGoAtTheStart) {
   const std::string stale = ".tmp4294967296";  // beyond any process id: its writer is gone
   for (const char* name : {".run.ckpt", ".log.csv", ".other.ckpt"})
     std::ofstream(path(std::string(name) + stale)) << "partial";
-  Trainer t(c);
+  Td3Trainer t(c);
   bool checked = false;
   t.run([&](const TrainerStatus&) {
     if (checked) return;
@@ -403,7 +404,7 @@ TEST_F(TrainerTest, StaleTemporariesOfCheckpointAndLogGoAtTheStart) {
 }
 
 TEST_F(TrainerTest, InitFineTunesFromAPolicyWithTheActorFrozenFirst) {
-  Trainer source(tinyConfig(300));
+  Td3Trainer source(tinyConfig(300));
   source.run();
   source.savePolicy(path("p.safetensors"));
   source.saveCheckpoint(path("p.ckpt"));
@@ -412,7 +413,7 @@ TEST_F(TrainerTest, InitFineTunesFromAPolicyWithTheActorFrozenFirst) {
   TrainingConfig c = tinyConfig(160);  // updates: 3 * (160 - 100) / 2 = 90
   c.trainer.seed = 99;
   c.trainer.actor_freeze_updates = 90;
-  Trainer frozen(c);
+  Td3Trainer frozen(c);
   frozen.init(path("p.safetensors"));
   EXPECT_TRUE(sameBits(frozen.agent().actor().params(), actor));
   EXPECT_TRUE(sameBits(frozen.agent().actorTarget().params(), actor));
@@ -423,7 +424,7 @@ TEST_F(TrainerTest, InitFineTunesFromAPolicyWithTheActorFrozenFirst) {
   EXPECT_EQ(frozen.agent().actorOptimizer().steps(), 0);          // reset when the freeze ends
 
   c.trainer.actor_freeze_updates = 30;
-  Trainer tuned(c);
+  Td3Trainer tuned(c);
   tuned.init(path("p.ckpt"));  // a checkpoint also gives the critics
   EXPECT_TRUE(sameBits(tuned.agent().critic(1).params(), source.agent().critic(1).params()));
   EXPECT_TRUE(
@@ -434,11 +435,11 @@ TEST_F(TrainerTest, InitFineTunesFromAPolicyWithTheActorFrozenFirst) {
 }
 
 TEST_F(TrainerTest, InitRefusesAnotherSpecOrArchitecture) {
-  Trainer source(tinyConfig(120));
+  Td3Trainer source(tinyConfig(120));
   source.savePolicy(path("p.safetensors"));
   TrainingConfig wider = tinyConfig(120);
   wider.td3.actor_hidden = {32};
-  Trainer w(wider);
+  Td3Trainer w(wider);
   try {
     w.init(path("p.safetensors"));
     FAIL() << "no error";
@@ -450,7 +451,7 @@ TEST_F(TrainerTest, InitRefusesAnotherSpecOrArchitecture) {
   }
   savePolicy(path("q.safetensors"), source.agent(),
              R"({"env":"pendulum","observation_dim":3,"action_dim":2})", "{}");
-  Trainer t(tinyConfig(120));
+  Td3Trainer t(tinyConfig(120));
   try {
     t.init(path("q.safetensors"));
     FAIL() << "no error";
@@ -466,9 +467,9 @@ TEST_F(TrainerTest, CheckpointsAreSafetensorsWithTheWholeState) {
   TrainingConfig c = tinyConfig(240);
   c.trainer.checkpoint = path("run.ckpt");
   c.trainer.checkpoint_every = 120;
-  Trainer t(c);
+  Td3Trainer t(c);
   t.run();
-  const SafeTensors st = SafeTensors::load(path("run.ckpt"));
+  const nn::SafeTensors st = nn::SafeTensors::load(path("run.ckpt"));
   EXPECT_EQ(st.requireMetadata("kind"), "checkpoint");
   EXPECT_EQ(st.read<std::int64_t>("trainer.step", {})[0], 240);
   EXPECT_EQ(st.read<std::int64_t>("agent.updates", {})[0], t.agent().updates());
@@ -495,7 +496,7 @@ TEST(TrainerSmoke, LearnsToSwingThePendulumUp) {
   c.trainer.eval_every = 0;
   c.trainer.eval_episodes = 10;
   c.trainer.seed = 1;
-  const TrainerResult r = Trainer(c).run();
+  const TrainerResult r = Td3Trainer(c).run();
   EXPECT_GT(r.final_eval.mean_return, -400.0);
   EXPECT_EQ(r.updates, 7000);
   EXPECT_EQ(r.episodes, 40);

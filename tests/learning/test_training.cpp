@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "hybridnav/learning/pendulum.hpp"
-#include "hybridnav/learning/train_loop.hpp"
+#include "hybridnav/learning/envs/pendulum.hpp"
+#include "hybridnav/learning/training/train_loop.hpp"
 
 using namespace hybridnav::learning;
 

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <string>
 
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
-#include "hybridnav/world/random.hpp"
 
 using namespace hybridnav;
 using mapping::OccupancyMap;
@@ -22,7 +22,7 @@ constexpr const char* kSource = "maps/test.bt";
 
 OccupancyGrid randomGrid(int w, int h, double res, world::Vec2 origin, std::uint64_t seed) {
   OccupancyGrid g(w, h, res, origin);
-  world::Rng rng(seed);
+  core::Rng rng(seed);
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) {
       const double u = rng.uniform();
@@ -35,7 +35,7 @@ OccupancyGrid randomGrid(int w, int h, double res, world::Vec2 origin, std::uint
 std::string savedBytes(const OccupancyGrid& g, const std::string& name) {
   const auto path = std::filesystem::temp_directory_path() / ("hybridnav_bt_" + name);
   OccupancyMap::fromGrid(g).save(path);
-  const std::string bytes = world::readFile(path);
+  const std::string bytes = core::readFile(path);
   std::filesystem::remove(path);
   return bytes;
 }
@@ -63,7 +63,7 @@ std::string chain(int levels) {
 std::string rejection(const std::string& bytes) {
   try {
     OccupancyMap::fromBinary(bytes, kSource);
-  } catch (const world::InputError& e) {
+  } catch (const core::InputError& e) {
     return e.what();
   }
   ADD_FAILURE() << "accepted a malformed .bt file";
@@ -174,11 +174,11 @@ TEST(BtReader, RejectsTreesWiderThanAMapWindow) {
 
 TEST(BtReader, LoadNamesTheFile) {
   const auto path = std::filesystem::temp_directory_path() / "hybridnav_bt_ones.bt";
-  world::writeFileAtomic(path, header("1000", "0.05") + std::string(4096, '\xff'));
+  core::writeFileAtomic(path, header("1000", "0.05") + std::string(4096, '\xff'));
   try {
     OccupancyMap::load(path);
     ADD_FAILURE() << "accepted a stream of ones";
-  } catch (const world::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(path.string(), 0), 0u) << e.what();
   }
   std::filesystem::remove(path);

@@ -6,11 +6,11 @@
 #include <string>
 #include <variant>
 
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/mapping/map_files.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/map_io.hpp"
-#include "hybridnav/world/random.hpp"
 
 using namespace hybridnav;
 using world::CellState;
@@ -85,7 +85,7 @@ TEST(MapFiles, OctoMapFileReadsAsABareMapOverItsBoundingBox) {
   ASSERT_TRUE(std::holds_alternative<OccupancyGrid>(loaded));
   EXPECT_EQ(std::get<OccupancyGrid>(loaded).counts().occupied, belief.counts().occupied);
   std::filesystem::remove(bt);
-  EXPECT_THROW(mapping::loadMapFile(tempPrefix("missing.bt")), world::InputError);
+  EXPECT_THROW(mapping::loadMapFile(tempPrefix("missing.bt")), core::InputError);
 }
 
 TEST(MapFiles, ResampleOntoTakesTheStateAtEachCellCentre) {

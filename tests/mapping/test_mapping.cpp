@@ -4,12 +4,12 @@
 #include <filesystem>
 #include <fstream>
 
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/mapping/distance_map.hpp"
 #include "hybridnav/mapping/frontiers.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
-#include "hybridnav/world/random.hpp"
 
 using namespace hybridnav;
 using mapping::DistanceMap;
@@ -21,7 +21,7 @@ namespace {
 
 OccupancyGrid randomGrid(int w, int h, double res, world::Vec2 origin, std::uint64_t seed) {
   OccupancyGrid g(w, h, res, origin);
-  world::Rng rng(seed);
+  core::Rng rng(seed);
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) {
       const double u = rng.uniform();
@@ -55,12 +55,12 @@ TEST(OccupancyMap, SaveLoadKeepsTheTree) {
   for (int j = 0; j < g.height(); ++j)
     for (int i = 0; i < g.width(); ++i) ASSERT_EQ(back.state(g.cellCenter(i, j)), g.at(i, j));
   // A truncated file and a foreign file are clear errors.
-  const std::string bytes = world::readFile(path);
-  world::writeFileAtomic(path, bytes.substr(0, bytes.size() / 2));
-  EXPECT_THROW(OccupancyMap::load(path), world::InputError);
-  world::writeFileAtomic(path, "P5\n2 2\n255\nabcd");
-  EXPECT_THROW(OccupancyMap::load(path), world::InputError);
-  EXPECT_THROW(OccupancyMap::load(tempPath("missing.bt")), world::InputError);
+  const std::string bytes = core::readFile(path);
+  core::writeFileAtomic(path, bytes.substr(0, bytes.size() / 2));
+  EXPECT_THROW(OccupancyMap::load(path), core::InputError);
+  core::writeFileAtomic(path, "P5\n2 2\n255\nabcd");
+  EXPECT_THROW(OccupancyMap::load(path), core::InputError);
+  EXPECT_THROW(OccupancyMap::load(tempPath("missing.bt")), core::InputError);
   std::filesystem::remove(path);
 }
 
@@ -121,7 +121,7 @@ TEST(DistanceMap, ClearanceToAWallAlongAnAxisIsExact) {
 TEST(DistanceMap, IncrementalUpdateEqualsFullRecompute) {
   OccupancyGrid g = randomGrid(120, 90, 0.05, {0, 0}, 21);
   DistanceMap inc(g, {.max_distance = 0.6});
-  world::Rng rng(4);
+  core::Rng rng(4);
   for (int round = 0; round < 5; ++round) {
     const int ci = rng.uniformInt(0, 119), cj = rng.uniformInt(0, 89);
     for (int j = cj; j < std::min(90, cj + 6); ++j)

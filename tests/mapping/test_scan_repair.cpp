@@ -3,8 +3,8 @@
 #include <cmath>
 #include <vector>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/scan_repair.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/lidar.hpp"
 #include "test_support.hpp"
 
@@ -51,7 +51,7 @@ TEST(ScanRepair, DeadBeamsGetTheRangesTheExactLidarMeasuresOnTheSameMap) {
   const world::OccupancyGrid open(20, 20, 0.1);
   EXPECT_EQ(mapping::castGridRay(open, {1.0, 1.0}, 0.3, 6.0), 6.0);
   std::vector<float> wrong(10, 0.0f);
-  EXPECT_THROW(mapping::fillDeadBeams(*grid, pose, spec, wrong), world::InputError);
+  EXPECT_THROW(mapping::fillDeadBeams(*grid, pose, spec, wrong), core::InputError);
 }
 
 TEST(ScanRepair, DeadBeamsAlsoMeetTheTracksAtTheirPredictedPositions) {

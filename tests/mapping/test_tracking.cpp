@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/tracking.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/lidar.hpp"
 #include "test_support.hpp"
 
@@ -87,8 +87,8 @@ TEST(ObstacleTracker, ConvergesToAConstantVelocityAndPredictsAhead) {
   // Uncertainty grows with the prediction time; the tracker itself is unchanged.
   EXPECT_GT(ahead[0].covariance(0, 0), 10.0 * t.covariance(0, 0));
   EXPECT_EQ(tracker.tracks()[0].time, 4.0);
-  EXPECT_THROW(tracker.predict(3.0), world::InputError);
-  EXPECT_THROW(tracker.update(3.9, {}), world::InputError);
+  EXPECT_THROW(tracker.predict(3.0), core::InputError);
+  EXPECT_THROW(tracker.update(3.9, {}), core::InputError);
 }
 
 TEST(ObstacleTracker, GatesByMahalanobisDistance) {
@@ -174,23 +174,23 @@ TEST(ObstacleTracker, RejectsBadSettings) {
     return c;
   };
   EXPECT_THROW(ObstacleTracker(bad([](TrackerConfig& c) { c.acceleration_std = 0; })),
-               world::InputError);
+               core::InputError);
   EXPECT_THROW(ObstacleTracker(bad([](TrackerConfig& c) { c.confirm_hits = 0; })),
-               world::InputError);
+               core::InputError);
   EXPECT_THROW(ObstacleTracker(bad([](TrackerConfig& c) { c.radius_smoothing = 1.5; })),
-               world::InputError);
+               core::InputError);
   try {
     ObstacleTracker(bad([](TrackerConfig& c) { c.gate = -1.0; }));
     FAIL();
-  } catch (const world::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("tracker.gate"), std::string::npos) << e.what();
   }
   mapping::PerceptionConfig p;
   p.clustering.min_points = 0;
-  EXPECT_THROW(p.validate(), world::InputError);
+  EXPECT_THROW(p.validate(), core::InputError);
   p = {};
   p.classifier.static_tolerance = std::nan("");
-  EXPECT_THROW(p.validate(), world::InputError);
+  EXPECT_THROW(p.validate(), core::InputError);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -253,7 +253,7 @@ TEST(ReturnClassifier, ExactlyTheBeamsOnAPersonAreDynamic) {
   }
   EXPECT_GT(dynamic, 15);
   std::vector<ReturnClass> wrong(10);
-  EXPECT_THROW(classifier.classify(pose, spec, scan, wrong), world::InputError);
+  EXPECT_THROW(classifier.classify(pose, spec, scan, wrong), core::InputError);
 }
 
 TEST(ReturnClassifier, FollowsAGrowingBelief) {
@@ -374,5 +374,5 @@ TEST(Perception, KeepsMoversAndNewcomersOutOfAMapButLetsWhatStandsStillIn) {
     EXPECT_NEAR(t.radius, is_person ? 0.25 : 0.2, 0.05);
   }
   std::vector<float> wrong(10);
-  EXPECT_THROW(perception.maskMovingReturns(wrong), world::InputError);
+  EXPECT_THROW(perception.maskMovingReturns(wrong), core::InputError);
 }

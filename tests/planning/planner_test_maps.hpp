@@ -7,9 +7,9 @@
 #include <limits>
 #include <vector>
 
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/geometry.hpp"
 #include "hybridnav/world/occupancy_grid.hpp"
-#include "hybridnav/world/random.hpp"
 
 namespace hybridnav::test {
 
@@ -34,7 +34,7 @@ inline world::OccupancyGrid wallMap(int gap_cells) {
 /// The open map with `boxes` random rectangles of 2-5 cells a side.
 inline world::OccupancyGrid clutteredMap(std::uint64_t seed, int boxes = 14) {
   world::OccupancyGrid g = openMap();
-  world::Rng rng(seed);
+  core::Rng rng(seed);
   for (int b = 0; b < boxes; ++b) {
     const int w = rng.uniformInt(2, 5), h = rng.uniformInt(2, 5);
     const int i0 = rng.uniformInt(0, g.width() - w), j0 = rng.uniformInt(0, g.height() - h);

@@ -6,10 +6,10 @@
 #include <utility>
 #include <vector>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/grid_planner.hpp"
 #include "hybridnav/planning/local_controller.hpp"
 #include "hybridnav/planning/navigator.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/simulator.hpp"
 #include "test_support.hpp"
 
@@ -89,7 +89,7 @@ TEST(DwaTracks, YieldsToATrackAboutToCrossAndNotToOneWalkingAway) {
   EXPECT_EQ(dwa.command(o), free);
   planning::DwaConfig bad;
   bad.track_horizon = -1.0;
-  EXPECT_THROW(planning::Dwa{bad}, world::InputError);
+  EXPECT_THROW(planning::Dwa{bad}, core::InputError);
 }
 
 TEST(DwaTracks, APersonCrossingInFrontCollidesWithoutTracksAndNotWithThem) {

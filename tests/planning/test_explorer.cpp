@@ -2,11 +2,11 @@
 
 #include <filesystem>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
 #include "hybridnav/planning/explorer.hpp"
 #include "hybridnav/planning/grid_planner.hpp"
 #include "hybridnav/planning/local_controller.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "test_support.hpp"
 
@@ -51,7 +51,7 @@ TEST(ExploredFraction, CountsKnownFreeCellsOfTheStartsComponent) {
   // Starting inside an obstacle or off the grid explores nothing.
   EXPECT_EQ(planning::exploredFraction(belief, *truth, {0.5, 0.5}), 0.0);
   const world::OccupancyGrid other(5, 5, 1.0);
-  EXPECT_THROW(planning::exploredFraction(other, *truth, {1.5, 1.5}), world::InputError);
+  EXPECT_THROW(planning::exploredFraction(other, *truth, {1.5, 1.5}), core::InputError);
 }
 
 TEST(NavigationSession, DrivesLegAfterLegIntoOneTrajectory) {
@@ -77,7 +77,7 @@ TEST(NavigationSession, DrivesLegAfterLegIntoOneTrajectory) {
   const double t_middle = session.state().time;
   // Back to where it started: the second leg plans afresh from where the first one ended.
   EXPECT_EQ(session.driveTo(scene.start), planning::LegOutcome::Reached);
-  EXPECT_THROW(session.driveTo(scene.goal, 0.0), world::InputError);
+  EXPECT_THROW(session.driveTo(scene.goal, 0.0), core::InputError);
   const planning::NavigationResult r = session.finish();
   EXPECT_TRUE(r.reached_goal);
   EXPECT_LE(world::distance(r.trajectory.back().pose.position(), scene.start.position()),
@@ -144,8 +144,8 @@ TEST(Explorer, RejectsBadSettings) {
   planning::PurePursuit pursuit;
   planning::ExplorationConfig c;
   c.approach_radius = 0.0;
-  EXPECT_THROW(planning::explore(planner, pursuit, sim, c, 1), world::InputError);
+  EXPECT_THROW(planning::explore(planner, pursuit, sim, c, 1), core::InputError);
   c = {};
   c.max_goals = 0;
-  EXPECT_THROW(planning::explore(planner, pursuit, sim, c, 1), world::InputError);
+  EXPECT_THROW(planning::explore(planner, pursuit, sim, c, 1), core::InputError);
 }

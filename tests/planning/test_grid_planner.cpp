@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <memory>
 
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/planning/grid_planner.hpp"
 #include "hybridnav/planning/limits.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/map_io.hpp"
-#include "hybridnav/world/random.hpp"
 #include "test_support.hpp"
 
 using namespace hybridnav;
@@ -58,7 +58,7 @@ TEST(GridPlanner, ThetaStarIsStraightInOpenSpaceAndNeverLonger) {
   ASSERT_TRUE(p);
   EXPECT_NEAR(p->length_cells, std::hypot(23.0, 8.0), 1e-9);
   // Random obstacles: Theta* <= A* on every solvable pair.
-  world::Rng rng(7);
+  core::Rng rng(7);
   auto g = emptyGrid(40, 40);
   for (int k = 0; k < 300; ++k)
     g->set(rng.uniformInt(0, 39), rng.uniformInt(0, 39), CellState::Occupied);
@@ -128,11 +128,11 @@ TEST(GridPlanner, RequestsBeyondTheLimitsAreInputErrors) {
     return astar.plan({2.5, 2.5, 0.0}, {17.5, 17.5, 0.0}, r).status;
   };
   // 1e300 m once overflowed the inflation's cell count: no inflation, an "exact" path.
-  EXPECT_THROW(status(1e300, 0.0, 1.0), world::InputError);
-  EXPECT_THROW(status(1e6, 0.0, 1.0), world::InputError);
-  EXPECT_THROW(status(0.5, 50.0, 1.0), world::InputError);
+  EXPECT_THROW(status(1e300, 0.0, 1.0), core::InputError);
+  EXPECT_THROW(status(1e6, 0.0, 1.0), core::InputError);
+  EXPECT_THROW(status(0.5, 50.0, 1.0), core::InputError);
   // 9.3e9 s overflowed the steady-clock deadline: a timeout at once.
-  EXPECT_THROW(status(0.5, 0.0, 9.3e9), world::InputError);
+  EXPECT_THROW(status(0.5, 0.0, 9.3e9), core::InputError);
   EXPECT_EQ(status(0.5, 0.0, planning::kMaxPlanTimeLimit), PlanStatus::Exact);
   // The largest radius plans in time on a large grid and blocks what it must: a 10 m disc
   // fits nowhere in a 20 m room whose border is a wall, but fits in a 30 m one.

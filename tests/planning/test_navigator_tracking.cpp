@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/grid_planner.hpp"
 #include "hybridnav/planning/local_controller.hpp"
 #include "hybridnav/planning/navigator.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/simulator.hpp"
 #include "test_support.hpp"
 
@@ -98,7 +98,7 @@ TEST(NavigatorTracking, TracksReachTheControllerAndTheSwitchTurnsThemOff) {
   nc.fill_dead_beams = false;
   EXPECT_GT(drive(scene, nc, damage).dead_seen, 0);
   nc.perception.tracker.gate = 0.0;
-  EXPECT_THROW(drive(scene, nc, ""), world::InputError);
+  EXPECT_THROW(drive(scene, nc, ""), core::InputError);
 }
 
 TEST(NavigatorTracking, ABeliefBuiltWhileDrivingKeepsTheMovingPersonOut) {

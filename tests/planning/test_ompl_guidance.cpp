@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/grid_planner.hpp"
 #include "hybridnav/planning/ompl_guidance.hpp"
 #include "hybridnav/planning/ompl_planner.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
-#include "hybridnav/world/error.hpp"
 #include "planner_test_maps.hpp"
 #include "test_support.hpp"
 
@@ -125,18 +125,18 @@ TEST(OmplGuidance, RegistryListsTheGuidedConfigurations) {
   EXPECT_EQ(planning::makePlanner("BITstar+guided", grid)->name(), "BITstar+guided");
   EXPECT_EQ(planning::makePlanner("RRTConnect+tube", grid)->name(), "RRTConnect+tube");
   EXPECT_EQ(planning::makePlanner("BITstar", grid)->name(), "BITstar");
-  EXPECT_THROW(planning::makePlanner("astar+guided", grid), world::InputError);
-  EXPECT_THROW(planning::makePlanner("+guided", grid), world::InputError);
-  EXPECT_THROW(planning::makePlanner("BITstar+guided+guided", grid), world::InputError);
+  EXPECT_THROW(planning::makePlanner("astar+guided", grid), core::InputError);
+  EXPECT_THROW(planning::makePlanner("+guided", grid), core::InputError);
+  EXPECT_THROW(planning::makePlanner("BITstar+guided+guided", grid), core::InputError);
 }
 
 TEST(OmplGuidance, BadGuidanceSettingsAreRejected) {
   OmplPlannerConfig c = guidedConfig("BITstar", true);
   c.guidance.tube_fraction = 1.0;  // no uniform samples: not complete
-  EXPECT_THROW(OmplPlanner(test::openMap(), c), world::InputError);
+  EXPECT_THROW(OmplPlanner(test::openMap(), c), core::InputError);
   c = guidedConfig("BITstar", true);
   c.guidance.tube_radius_cells = 0.0;
-  EXPECT_THROW(OmplPlanner(test::openMap(), c), world::InputError);
+  EXPECT_THROW(OmplPlanner(test::openMap(), c), core::InputError);
 }
 
 TEST(OmplGuidance, SeededPlannerIsNoLongerThanTheGridPath) {
@@ -202,9 +202,9 @@ TEST(OmplGuidance, StillSolvesWhenTheTubeIsWrong) {
 TEST(OmplGuidance, BadGuidesAreRejected) {
   OmplPlanner planner(test::openMap(), guidedConfig("RRTConnect", true));
   const Pose2D s{0.5, 0.5, 0.0}, e{3.5, 3.5, 0.0};
-  EXPECT_THROW(planner.planAlong(s, e, request(0.2, 0.1), {}), world::InputError);
+  EXPECT_THROW(planner.planAlong(s, e, request(0.2, 0.1), {}), core::InputError);
   EXPECT_THROW(planner.planAlong(s, e, request(0.2, 0.1), {{0.5, 0.5}, {NAN, 1.0}}),
-               world::InputError);
+               core::InputError);
 }
 
 TEST(OmplGuidance, GuidedQueriesAreReproducible) {

@@ -11,9 +11,9 @@
 
 #include <unistd.h>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/occupancy_map.hpp"
 #include "hybridnav/planning/ompl_planner.hpp"
-#include "hybridnav/world/error.hpp"
 #include "planner_test_maps.hpp"
 #include "test_support.hpp"
 
@@ -62,7 +62,7 @@ void expectSolvedAndValid(const OccupancyGrid& g, const PlanResult& r, Pose2D s,
 }
 
 /// n poses drawn uniformly over the map whose exact clearance is at least `clearance`.
-std::vector<Pose2D> freePoses(const OccupancyGrid& g, world::Rng& rng, std::size_t n,
+std::vector<Pose2D> freePoses(const OccupancyGrid& g, core::Rng& rng, std::size_t n,
                               double clearance) {
   std::vector<Pose2D> out;
   while (out.size() < n) {
@@ -82,7 +82,7 @@ std::string serialise(const std::vector<Pose2D>& path) {
 /// The query the determinism tests repeat in this process and in a fresh one.
 std::string deterministicQueryPath() {
   const OccupancyGrid g = test::clutteredMap(11);
-  world::Rng rng(11);
+  core::Rng rng(11);
   const std::vector<Pose2D> q = freePoses(g, rng, 2, 0.15);
   OmplPlanner planner(g, {.planner = "RRTConnect", .seed = 42});
   const PlanResult r = planner.plan(q[0], q[1], request(1.0));
@@ -107,7 +107,7 @@ TEST(OmplPlanner, UnknownPlannerNameListsTheValidNames) {
   try {
     OmplPlanner planner(g, {.planner = "RRTFast"});
     FAIL() << "no exception";
-  } catch (const world::InputError& e) {
+  } catch (const core::InputError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("'planner'"), std::string::npos) << msg;
     EXPECT_NE(msg.find("RRTFast"), std::string::npos) << msg;
@@ -120,7 +120,7 @@ TEST(OmplPlanner, BadConfigNamesTheField) {
   auto messageOf = [](OmplPlannerConfig c) -> std::string {
     try {
       c.validate();
-    } catch (const world::InputError& e) {
+    } catch (const core::InputError& e) {
       return e.what();
     }
     return "";
@@ -208,7 +208,7 @@ TEST(OmplPlanner, SmoothingNeverInvalidatesNorLengthensTheSimplifiedPath) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const OccupancyGrid g = test::clutteredMap(seed, 18);
     OmplPlanner planner(g, {.planner = "RRTConnect", .seed = static_cast<std::uint32_t>(seed)});
-    world::Rng rng(seed);
+    core::Rng rng(seed);
     const std::vector<Pose2D> poses = freePoses(g, rng, 6, required + 0.02);
     for (int q = 0; q < 3; ++q) {
       const Pose2D s = poses[2 * q], e = poses[2 * q + 1];
@@ -260,7 +260,7 @@ TEST(OmplPlanner, SmoothingShortensARawPathAndRoundsCorners) {
 
 TEST(OmplPlanner, SameSeedAndQueryOrderGiveTheSamePaths) {
   const OccupancyGrid g = test::clutteredMap(5);
-  world::Rng rng(5);
+  core::Rng rng(5);
   const std::vector<Pose2D> q = freePoses(g, rng, 4, 0.15);
   const Pose2D s1 = q[0], e1 = q[1], s2 = q[2], e2 = q[3];
   // Planners that stop at their first solution, so that the paths do not depend on timing.

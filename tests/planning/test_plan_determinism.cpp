@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/limits.hpp"
 #include "hybridnav/planning/ompl_planner.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
-#include "hybridnav/world/error.hpp"
 #include "planner_test_maps.hpp"
 #include "test_support.hpp"
 
@@ -100,7 +100,7 @@ TEST(PlanDeterminism, TheBudgetDecidesAndTheCapIsReported) {
 TEST(PlanDeterminism, AnAbsurdBudgetIsRefused) {
   PlanRequest request;
   request.iterations = planning::kMaxPlanIterations + 1;
-  EXPECT_THROW(request.validate(), world::InputError);
+  EXPECT_THROW(request.validate(), core::InputError);
 }
 
 }  // namespace

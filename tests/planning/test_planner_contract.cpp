@@ -231,7 +231,7 @@ TYPED_TEST(PlannerContract, PathsKeepTheFootprintClearOfObstacles) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const OccupancyGrid g = test::clutteredMap(seed);
     // Queries between cell centres with some room to spare, picked with a fixed seed.
-    world::Rng rng(100 + seed);
+    core::Rng rng(100 + seed);
     std::vector<Pose2D> poses;
     while (poses.size() < 4) {
       const world::Vec2 c = g.cellCenter(rng.uniformInt(2, 37), rng.uniformInt(2, 37));

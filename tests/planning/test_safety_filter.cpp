@@ -6,8 +6,8 @@
 #include <memory>
 #include <vector>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/planning/safety_filter.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/robot_profile.hpp"
 #include "hybridnav/world/simulator.hpp"
 #include "test_support.hpp"
@@ -113,7 +113,7 @@ TEST(SafetyFilter, TheRectangleIsCheckedAsARectangle) {
   std::vector<float> left{10.0f, 10.0f, 10.0f, 0.18f};
   o.scan = left;
   EXPECT_FALSE(f.safe(o, {0.0, 0.0}));
-  EXPECT_THROW(SafetyFilter(nullptr, p.robot), world::InputError);
+  EXPECT_THROW(SafetyFilter(nullptr, p.robot), core::InputError);
 }
 
 // A person 1.5 m ahead and 1.5 m to the left walks across the path at 1.5 m/s. Driving on at

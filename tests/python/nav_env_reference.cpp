@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "hybridnav/learning/env_registry.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/envs/env_registry.hpp"
 #include "hybridnav/learning/policy.hpp"
-#include "hybridnav/learning/train_config.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/learning/training/train_config.hpp"
 
 namespace {
 
@@ -54,8 +54,8 @@ int actions(const std::string& policy_path, bool batch) {
     while (in >> x) v.push_back(x);
   }
   const auto rows = static_cast<Eigen::Index>(v.size()) / dim;
-  const Eigen::Map<const hybridnav::learning::Mlp::Matrix> obs(v.data(), dim, rows);
-  auto print = [](const hybridnav::learning::Mlp::Matrix& y, Eigen::Index col) {
+  const Eigen::Map<const hybridnav::nn::Mlp::Matrix> obs(v.data(), dim, rows);
+  auto print = [](const hybridnav::nn::Mlp::Matrix& y, Eigen::Index col) {
     for (Eigen::Index k = 0; k < y.rows(); ++k) std::printf(k ? " %.9g" : "%.9g", y(k, col));
     std::printf("\n");
   };
@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
       return trace(argv[2], std::stoull(argv[3]), std::stoi(argv[4]),
                    std::string(argv[5]) == "eval");
     if (mode == "actions" && argc == 4) return actions(argv[2], std::string(argv[3]) == "batch");
-  } catch (const hybridnav::world::InputError& e) {
+  } catch (const hybridnav::core::InputError& e) {
     std::cerr << "nav_env_reference: " << e.what() << '\n';
     return 2;
   }

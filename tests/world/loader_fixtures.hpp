@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::test {
 
@@ -53,7 +53,7 @@ inline void expectOneLineInputError(const std::function<void()>& fn,
   try {
     fn();
     ADD_FAILURE() << "expected InputError";
-  } catch (const world::InputError& e) {
+  } catch (const core::InputError& e) {
     const std::string msg = e.what();
     for (const char c : msg)
       EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
@@ -69,7 +69,7 @@ inline void expectInputError(const std::function<void()>& fn,
   try {
     fn();
     ADD_FAILURE() << "expected InputError";
-  } catch (const world::InputError& e) {
+  } catch (const core::InputError& e) {
     const std::string msg = e.what();
     for (const std::string& p : parts)
       EXPECT_NE(msg.find(p), std::string::npos) << "message '" << msg << "' lacks '" << p << "'";

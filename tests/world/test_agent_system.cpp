@@ -5,10 +5,11 @@
 #include <memory>
 #include <vector>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/agent_system.hpp"
-#include "hybridnav/world/error.hpp"
 
 using namespace hybridnav::world;
+namespace core = hybridnav::core;
 
 namespace {
 
@@ -183,7 +184,7 @@ TEST(AgentSystemPatrol, RejectsARouteThroughAWall) {
   s.kind = AgentKind::Patrol;
   s.position = {1.0, 1.0};
   s.waypoints = {{4.0, 1.0}, {4.0, 3.0}};
-  EXPECT_THROW(AgentSystem({s}, grid), InputError);
+  EXPECT_THROW(AgentSystem({s}, grid), core::InputError);
   s.waypoints = {{1.0, 3.5}, {4.0, 3.5}, {4.0, 2.5}};
   EXPECT_NO_THROW(AgentSystem({s}, grid));
 }
@@ -256,7 +257,7 @@ TEST(AgentSystemPedestrian, HeadOnInACorridorKeepApartAndPass) {
 }
 
 TEST(AgentSystem, NeverOverlapsObstaclesOverManySeeds) {
-  Rng layout(42);
+  core::Rng layout(42);
   auto grid = freeGrid(12, 12, 0.1);
   border(*grid);
   for (int b = 0; b < 14; ++b) {
@@ -362,22 +363,22 @@ TEST(AgentSystem, PedestriansKeepAwayFromExternalDiscs) {
 
 TEST(AgentSystem, RejectsBadInput) {
   auto grid = freeGrid(5, 5, 0.1);
-  EXPECT_THROW(AgentSystem({}, nullptr), InputError);
+  EXPECT_THROW(AgentSystem({}, nullptr), core::InputError);
   AgentSpec bad = constantVelocity({2, 2}, {1, 0}, -0.1);
-  EXPECT_THROW(AgentSystem({bad}, grid), InputError);
-  EXPECT_THROW(AgentSystem({constantVelocity({7, 2}, {1, 0})}, grid), InputError);  // off map
-  EXPECT_THROW(AgentSystem({pedestrian({2, 2}, {}, 0.0)}, grid), InputError);
+  EXPECT_THROW(AgentSystem({bad}, grid), core::InputError);
+  EXPECT_THROW(AgentSystem({constantVelocity({7, 2}, {1, 0})}, grid), core::InputError);  // off map
+  EXPECT_THROW(AgentSystem({pedestrian({2, 2}, {}, 0.0)}, grid), core::InputError);
   AgentSystemConfig config;
   config.relaxation_time = 0.0;
-  EXPECT_THROW(AgentSystem({}, grid, {}, config), InputError);
+  EXPECT_THROW(AgentSystem({}, grid, {}, config), core::InputError);
   config = {};
   config.behind_weight = 2.0;
-  EXPECT_THROW(config.validate(), InputError);
+  EXPECT_THROW(config.validate(), core::InputError);
   AgentSystem ok({constantVelocity({2, 2}, {1, 0})}, grid);
-  EXPECT_THROW(ok.step(-0.1), InputError);
-  EXPECT_THROW(ok.step(std::nan("")), InputError);
+  EXPECT_THROW(ok.step(-0.1), core::InputError);
+  EXPECT_THROW(ok.step(std::nan("")), core::InputError);
   auto walled = freeGrid(5, 5, 0.1);
   fill(*walled, 0.0, 0.0, 5.0, 5.0);
   walled->set(25, 25, CellState::Free);
-  EXPECT_THROW(AgentSystem({constantVelocity({2.55, 2.55}, {1, 0})}, walled), InputError);
+  EXPECT_THROW(AgentSystem({constantVelocity({2.55, 2.55}, {1, 0})}, walled), core::InputError);
 }

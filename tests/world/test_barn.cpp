@@ -8,8 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/barn.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "loader_fixtures.hpp"

@@ -4,12 +4,13 @@
 #include <string>
 #include <vector>
 
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/collision.hpp"
 #include "hybridnav/world/diff_drive.hpp"
-#include "hybridnav/world/error.hpp"
-#include "hybridnav/world/random.hpp"
 
 using namespace hybridnav::world;
+namespace core = hybridnav::core;
 
 namespace {
 
@@ -40,7 +41,7 @@ OccupancyGrid gridWithWall(int n, double res, int wall_column) {
 OccupancyGrid maze(int cells, double resolution, std::uint64_t seed) {
   const int n = 2 * cells + 1;
   OccupancyGrid g(n, n, resolution, {}, CellState::Occupied);
-  Rng rng(seed);
+  core::Rng rng(seed);
   std::vector<char> seen(static_cast<std::size_t>(cells * cells), 0);
   std::vector<std::pair<int, int>> stack{{0, 0}};
   seen[0] = 1;
@@ -250,7 +251,7 @@ TEST_P(CollisionWorldTest, UnknownCellsFollowTheConfig) {
 }
 
 TEST_P(CollisionWorldTest, CollidesAgreesWithClearanceSign) {
-  Rng rng(7);
+  core::Rng rng(7);
   OccupancyGrid g(60, 60, 0.1);
   for (int k = 0; k < 300; ++k)
     g.set(rng.uniformInt(0, 59), rng.uniformInt(0, 59), CellState::Occupied);
@@ -343,7 +344,7 @@ TEST_P(CollisionWorldTest, SweepFreeSpaceAndStartInCollision) {
 }
 
 TEST_P(CollisionWorldTest, SweepAgreesWithDenseSampling) {
-  Rng rng(11);
+  core::Rng rng(11);
   const OccupancyGrid g = maze(8, 0.3, 3);  // 17 x 17 cells of 0.3 m
   const CollisionWorld world(g, {}, rectangle(0.15, 0.08), config());
   int hits = 0, misses = 0;
@@ -373,7 +374,7 @@ TEST_P(CollisionWorldTest, SweepAgreesWithDenseSampling) {
 }
 
 TEST(CollisionWorld, PlanarAndFclNarrowphasesAgree) {
-  Rng rng(19);
+  core::Rng rng(19);
   OccupancyGrid g(50, 50, 0.1);
   for (int k = 0; k < 100; ++k)
     g.set(rng.uniformInt(0, 49), rng.uniformInt(0, 49), CellState::Occupied);
@@ -417,7 +418,7 @@ TEST(MergeBlockedCells, MazeIsCoveredExactlyByFewBlocks) {
 }
 
 TEST(MergeBlockedCells, RandomCellsWithUnknown) {
-  Rng rng(5);
+  core::Rng rng(5);
   OccupancyGrid g(37, 23, 0.2);
   for (int j = 0; j < g.height(); ++j) {
     for (int i = 0; i < g.width(); ++i) {
@@ -436,21 +437,21 @@ TEST(CollisionWorld, RejectsBadInput) {
   const OccupancyGrid g(10, 10, 0.1);
   CollisionConfig bad;
   bad.wall_height = 0.0;
-  EXPECT_THROW(CollisionWorld(g, {}, disc(0.2), bad), InputError);
+  EXPECT_THROW(CollisionWorld(g, {}, disc(0.2), bad), core::InputError);
   bad = {};
   bad.sweep_tolerance = -1.0;
-  EXPECT_THROW(CollisionWorld(g, {}, disc(0.2), bad), InputError);
-  EXPECT_THROW(CollisionWorld(g, {}, disc(-0.2)), InputError);
-  EXPECT_THROW(CollisionWorld(OccupancyGrid{}, {}, disc(0.2)), InputError);
+  EXPECT_THROW(CollisionWorld(g, {}, disc(0.2), bad), core::InputError);
+  EXPECT_THROW(CollisionWorld(g, {}, disc(-0.2)), core::InputError);
+  EXPECT_THROW(CollisionWorld(OccupancyGrid{}, {}, disc(0.2)), core::InputError);
   try {
     CollisionWorld(g, {Circle{{0.5, 0.5}, 0.1}, Circle{{0.5, 0.5}, 0.0}}, disc(0.2));
     FAIL() << "expected InputError";
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("shapes[1].radius"), std::string::npos) << e.what();
   }
   const CollisionWorld world(g, {}, disc(0.2));
-  EXPECT_THROW((void)world.collides({std::nan(""), 0.5, 0.0}), InputError);
-  EXPECT_THROW((void)world.sweep({0.5, 0.5, 0.0}, {0.5, 0.5, 0.0}, {}, -1.0), InputError);
+  EXPECT_THROW((void)world.collides({std::nan(""), 0.5, 0.0}), core::InputError);
+  EXPECT_THROW((void)world.sweep({0.5, 0.5, 0.0}, {0.5, 0.5, 0.0}, {}, -1.0), core::InputError);
 }
 
 TEST(CollisionWorld, MovedWorldStillAnswers) {

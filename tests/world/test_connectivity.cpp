@@ -9,13 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/generators.hpp"
-#include "hybridnav/world/random.hpp"
 #include "world/independent_checks.hpp"
 
 using namespace hybridnav::world;
 using namespace hybridnav::test;
+namespace core = hybridnav::core;
 
 // ---- Connectivity primitives ----
 
@@ -54,7 +55,7 @@ TEST(Connectivity, UnknownCellsBlockUnlessTreatedAsFree) {
 
 TEST(Connectivity, InflateMatchesBruteForceOnRandomGrids) {
   for (int seed = 0; seed < 5; ++seed) {
-    Rng rng(seed);
+    core::Rng rng(seed);
     OccupancyGrid g(60, 45, 0.05, {-1.0, 2.0});
     for (int j = 0; j < 45; ++j)
       for (int i = 0; i < 60; ++i)
@@ -71,7 +72,7 @@ TEST(Connectivity, InflateMatchesBruteForceOnRandomGrids) {
 }
 
 TEST(Connectivity, InflateMatchesTheStampedKernelOnRandomGridsAndRadii) {
-  Rng rng(21);
+  core::Rng rng(21);
   for (int trial = 0; trial < 60; ++trial) {
     const int w = rng.uniformInt(1, 70), h = rng.uniformInt(1, 50);
     const double res = rng.uniform(0.02, 1.0);

@@ -6,11 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/corruption.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/limits.hpp"
 
 using namespace hybridnav::world;
+namespace core = hybridnav::core;
 
 namespace {
 
@@ -85,7 +86,7 @@ void expectInputError(const std::string& spec, std::initializer_list<std::string
   try {
     (void)Corruption::parse(spec);
     ADD_FAILURE() << "no InputError for '" << spec << "'";
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     for (const auto& f : fragments) EXPECT_THAT(e.what(), ::testing::HasSubstr(f)) << spec;
   }
 }
@@ -179,26 +180,26 @@ TEST(CorruptionSectors, WiderThanFovIsRejected) {
   Corruption c = Corruption::parse("sectors:width=200deg");
   const LidarSpec half = halfCircle();
   EXPECT_NO_THROW(c.check(fullCircle()));
-  EXPECT_THROW(c.check(half), InputError);
+  EXPECT_THROW(c.check(half), core::InputError);
   auto scan = scanOf(half, 5.0f);
-  EXPECT_THROW(c.apply(scan, half), InputError);
+  EXPECT_THROW(c.apply(scan, half), core::InputError);
 }
 
 TEST(CorruptionSectors, MoreSectorsThanBeamsAreRejectedBeforeAnyWork) {
   // Found by fuzzing: k=270001437 kept apply() busy for minutes on a 90-beam scan. Such a k
   // is now refused by the parser (the sector limit); below it, more sectors than beams is
   // refused against the lidar.
-  EXPECT_THROW(Corruption::parse("sectors:fraction=12%,k=270001437"), InputError);
+  EXPECT_THROW(Corruption::parse("sectors:fraction=12%,k=270001437"), core::InputError);
   Corruption c = Corruption::parse("sectors:fraction=12%,k=5000");
   const LidarSpec spec = fullCircle(90);
   try {
     c.check(spec);
     ADD_FAILURE() << "accepted 5000 sectors on 90 beams";
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("k=5000 sectors exceed the lidar's 90 beams"));
   }
   auto scan = scanOf(spec, 5.0f);
-  EXPECT_THROW(c.apply(scan, spec), InputError);
+  EXPECT_THROW(c.apply(scan, spec), core::InputError);
   // One sector per beam is still a damaged sensor.
   Corruption every = Corruption::parse("sectors:k=90,width=4deg");
   every.reset(3);
@@ -461,7 +462,7 @@ TEST(CorruptionParse, EchoedTokensStayOnOneLine) {
     try {
       Corruption::parse(spec);
       ADD_FAILURE() << "no error for " << spec;
-    } catch (const InputError& e) {
+    } catch (const core::InputError& e) {
       const std::string message = e.what();
       for (const char c : message)
         EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
@@ -508,5 +509,5 @@ TEST(CorruptionParse, NoneAndEmptyMeanNoCorruption) {
   Corruption c;
   const LidarSpec spec = fullCircle(10);
   auto wrong = scanOf(fullCircle(9), 1.0f);
-  EXPECT_THROW(c.apply(wrong, spec), InputError);
+  EXPECT_THROW(c.apply(wrong, spec), core::InputError);
 }

@@ -5,13 +5,14 @@
 #include <cstdint>
 #include <vector>
 
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/distance_transform.hpp"
-#include "hybridnav/world/random.hpp"
 
 using namespace hybridnav::world;
+namespace core = hybridnav::core;
 
 TEST(LowerEnvelope, MatchesBruteForceMinimum) {
-  Rng rng(3);
+  core::Rng rng(3);
   LowerEnvelope envelope;
   for (int trial = 0; trial < 50; ++trial) {
     const int n = rng.uniformInt(1, 40);
@@ -54,7 +55,7 @@ std::vector<std::uint8_t> bruteNearBlocked(const std::vector<std::uint8_t>& bloc
 }  // namespace
 
 TEST(CellsNearBlocked, MatchesAllPairsScanOnRandomGridsAndRadii) {
-  Rng rng(11);
+  core::Rng rng(11);
   for (int trial = 0; trial < 120; ++trial) {
     const int w = rng.uniformInt(1, 37), h = rng.uniformInt(1, 29);
     const double density = rng.uniform(0.0, 0.3);

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/generators.hpp"
-#include "hybridnav/world/random.hpp"
 #include "world/independent_checks.hpp"
 
 using namespace hybridnav::world;

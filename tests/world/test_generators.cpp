@@ -8,13 +8,14 @@
 #include <string>
 #include <vector>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/generators.hpp"
-#include "hybridnav/world/random.hpp"
 #include "world/independent_checks.hpp"
 
 using namespace hybridnav::world;
 using namespace hybridnav::test;
+namespace core = hybridnav::core;
 
 namespace {
 
@@ -174,7 +175,7 @@ template <class Config>
 std::string errorOf(const Config& config, RobotSpec robot = {}) {
   try {
     generateScene(config, 0, robot);
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     return e.what();
   }
   return "(no error)";
@@ -265,7 +266,7 @@ TEST(Placement, AStartGoalDistanceLongerThanTheMapFailsOnTheFirstDraw) {
   try {
     generateScene(c, 4);
     ADD_FAILURE() << "placed a start and goal 73 m apart";
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("min_start_goal_distance 73 m exceeds " +
                                                std::to_string(reach).substr(0, 5)));
   }

@@ -6,11 +6,12 @@
 #include <memory>
 #include <vector>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/lidar.hpp"
-#include "hybridnav/world/random.hpp"
 
 using namespace hybridnav::world;
+namespace core = hybridnav::core;
 
 namespace {
 
@@ -331,7 +332,7 @@ TEST(Lidar, UnknownCellsBlockOnlyWhenAsked) {
 /// random rectangles of 1 to 20 cells a side, against the brute-force answer.
 void expectMatchesBruteForce(int w, int h, double res, double p_occupied, double p_unknown,
                              int blocks, std::uint64_t seed) {
-  Rng rng(seed);
+  core::Rng rng(seed);
   auto g = makeGrid(w, h, res, {-2.05, 1.3});
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) {
@@ -380,7 +381,7 @@ TEST(Lidar, TraversalMatchesBruteForceOnSparseGrid) {
 }
 
 TEST(Lidar, ScanMatchesIndependentShapeGeometry) {
-  Rng rng(5);
+  core::Rng rng(5);
   auto g = makeGrid(10, 10, 0.5, {-2.5, -2.5});  // small, free: beams mostly meet shapes
   std::vector<Shape> shapes;
   std::vector<Circle> circles;
@@ -446,14 +447,14 @@ TEST(Lidar, ScanAgreesWithCastRay) {
 
 TEST(Lidar, RejectsBadInput) {
   auto g = makeGrid(10, 10, 0.1, {0.0, 0.0});
-  EXPECT_THROW(Lidar(spec(), nullptr), InputError);
-  EXPECT_THROW(Lidar(spec(0), g), InputError);
-  EXPECT_THROW(Lidar(spec(360, 2.0 * kPi, 0.0, -1.0), g), InputError);
-  EXPECT_THROW(Lidar(spec(), g, {Circle{{0.0, 0.0}, -0.1}}), InputError);
-  EXPECT_THROW(Lidar(spec(), g, {Box{{0.0, 0.0}, {0.1, 0.0}, 0.0}}), InputError);
+  EXPECT_THROW(Lidar(spec(), nullptr), core::InputError);
+  EXPECT_THROW(Lidar(spec(0), g), core::InputError);
+  EXPECT_THROW(Lidar(spec(360, 2.0 * kPi, 0.0, -1.0), g), core::InputError);
+  EXPECT_THROW(Lidar(spec(), g, {Circle{{0.0, 0.0}, -0.1}}), core::InputError);
+  EXPECT_THROW(Lidar(spec(), g, {Box{{0.0, 0.0}, {0.1, 0.0}, 0.0}}), core::InputError);
   const Lidar lidar(spec(), g);
   std::vector<float> wrong(10);
-  EXPECT_THROW(lidar.scan({0.5, 0.5, 0.0}, {}, wrong), InputError);
-  EXPECT_THROW(lidar.scan({std::nan(""), 0.5, 0.0}), InputError);
-  EXPECT_THROW(lidar.castRay({0.5, 0.5}, std::nan("")), InputError);
+  EXPECT_THROW(lidar.scan({0.5, 0.5, 0.0}, {}, wrong), core::InputError);
+  EXPECT_THROW(lidar.scan({std::nan(""), 0.5, 0.0}), core::InputError);
+  EXPECT_THROW(lidar.castRay({0.5, 0.5}, std::nan("")), core::InputError);
 }

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "loader_fixtures.hpp"

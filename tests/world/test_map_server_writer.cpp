@@ -2,13 +2,14 @@
 
 #include <string>
 
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/map_io.hpp"
-#include "hybridnav/world/random.hpp"
 #include "loader_fixtures.hpp"
 
 using namespace hybridnav::world;
+namespace core = hybridnav::core;
 using hybridnav::test::TempDir;
 
 namespace {
@@ -16,7 +17,7 @@ namespace {
 /// A grid with every class, seeded, at an off-zero origin and resolution.
 OccupancyGrid mixedGrid(int width, int height) {
   OccupancyGrid grid(width, height, 0.1, {-2.25, 3.5});
-  Rng rng(7);
+  core::Rng rng(7);
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i) {
       const double u = rng.uniform(0.0, 1.0);
@@ -75,7 +76,8 @@ TEST(MapServerWriter, RoundTripKeepsEveryCellsClassOriginAndResolution) {
 
 TEST(MapServerWriter, RejectsAFolderAsPrefixAndLeavesNothing) {
   TempDir dir;
-  EXPECT_THROW(saveMapServer(mixedGrid(4, 4), dir.path() / ""), InputError);
-  EXPECT_THROW(saveMapServer(mixedGrid(4, 4), dir.path() / "no" / "such" / "map"), InputError);
+  EXPECT_THROW(saveMapServer(mixedGrid(4, 4), dir.path() / ""), core::InputError);
+  EXPECT_THROW(saveMapServer(mixedGrid(4, 4), dir.path() / "no" / "such" / "map"),
+               core::InputError);
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }

@@ -2,12 +2,13 @@
 
 #include <string>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "loader_fixtures.hpp"
 #include "test_support.hpp"
 
 using namespace hybridnav::world;
+namespace core = hybridnav::core;
 using hybridnav::test::expectInputError;
 using hybridnav::test::TempDir;
 
@@ -140,7 +141,7 @@ TEST(MovingAi, MalformedMapsNameFileAndLine) {
     try {
       loadMovingAiMap(p);
       ADD_FAILURE() << name << ": expected InputError";
-    } catch (const InputError& e) {
+    } catch (const core::InputError& e) {
       for (const std::string& part : all)
         EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     }

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/npy.hpp"
 #include "loader_fixtures.hpp"

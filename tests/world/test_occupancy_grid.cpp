@@ -2,11 +2,12 @@
 
 #include <string>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/occupancy_grid.hpp"
 
 using namespace hybridnav::world;
+namespace core = hybridnav::core;
 
 TEST(OccupancyGrid, CellWorldRoundTrip) {
   OccupancyGrid g(10, 5, 0.5, {-1.0, 2.0});
@@ -35,9 +36,9 @@ TEST(OccupancyGrid, CountsAndOutsideReadsOccupied) {
 }
 
 TEST(OccupancyGrid, RejectsBadSizes) {
-  EXPECT_THROW(OccupancyGrid(0, 3, 1.0), InputError);
-  EXPECT_THROW(OccupancyGrid(3, 3, 0.0), InputError);
-  EXPECT_THROW(OccupancyGrid(3, 3, std::nan("")), InputError);
+  EXPECT_THROW(OccupancyGrid(0, 3, 1.0), core::InputError);
+  EXPECT_THROW(OccupancyGrid(3, 3, 0.0), core::InputError);
+  EXPECT_THROW(OccupancyGrid(3, 3, std::nan("")), core::InputError);
 }
 
 TEST(OccupancyGrid, CellCountIsBoundedBeforeTheAllocation) {
@@ -45,7 +46,7 @@ TEST(OccupancyGrid, CellCountIsBoundedBeforeTheAllocation) {
   try {
     OccupancyGrid(1 << 15, 1 << 14, 1.0);
     ADD_FAILURE() << "no InputError";
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(std::to_string(kMaxGridCells)), std::string::npos)
         << e.what();
   }

@@ -2,10 +2,11 @@
 
 #include <cmath>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/robot_profile.hpp"
 
 using namespace hybridnav::world;
+namespace core = hybridnav::core;
 
 TEST(RobotProfile, TheJackalIsTheBarnKitsAndTheDiscTheOldDefault) {
   const RobotProfile& j = robotProfile("jackal");
@@ -27,5 +28,5 @@ TEST(RobotProfile, TheJackalIsTheBarnKitsAndTheDiscTheOldDefault) {
   EXPECT_DOUBLE_EQ(d.robot.footprint.radius, 0.25);
   EXPECT_EQ(d.lidar, LidarSpec{});
   EXPECT_EQ(robotProfileNames(), (std::vector<std::string>{"disc", "jackal"}));
-  EXPECT_THROW(robotProfile("husky"), InputError);
+  EXPECT_THROW(robotProfile("husky"), core::InputError);
 }

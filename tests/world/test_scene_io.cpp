@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/generators.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
@@ -17,6 +17,7 @@
 
 using namespace hybridnav::world;
 using namespace hybridnav::test;
+namespace core = hybridnav::core;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
@@ -89,7 +90,7 @@ void expectSameScene(const Scene& a, const Scene& b) {
 std::string errorOf(const std::string& yaml, const fs::path& origin = "scenes/bad.yaml") {
   try {
     parseScene(yaml, origin);
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     return e.what();
   }
   return "(no error)";
@@ -137,8 +138,9 @@ TEST(SceneIo, MapSceneWithShapesAndAgentsRoundTrips) {
   const fs::path file = dir.path() / "scenes" / "wall.yaml";
   fs::create_directories(file.parent_path());
   saveScene(scene, file, MapFileSource{map});
-  EXPECT_FALSE(fs::exists(hybridnav::world::temporaryPath(file)));
-  EXPECT_THAT(readFile(file), HasSubstr("file: \"../maps/wall.map\""));  // relative to the file
+  EXPECT_FALSE(fs::exists(hybridnav::core::temporaryPath(file)));
+  EXPECT_THAT(core::readFile(file),
+              HasSubstr("file: \"../maps/wall.map\""));  // relative to the file
 
   const LoadedScene loaded = loadSceneFile(file);
   expectSameScene(loaded.scene, scene);
@@ -147,7 +149,7 @@ TEST(SceneIo, MapSceneWithShapesAndAgentsRoundTrips) {
 
   // Saving the loaded scene again gives the same text.
   saveScene(loaded.scene, file, loaded.map);
-  EXPECT_EQ(formatScene(loaded.scene, loaded.map, file), readFile(file));
+  EXPECT_EQ(formatScene(loaded.scene, loaded.map, file), core::readFile(file));
   expectSameScene(loadScene(file), scene);
 }
 
@@ -229,15 +231,15 @@ TEST(SceneIo, LoadSceneOrMapTellsScenesFromBareMaps) {
   const fs::path map = writeMovingAiMap(dir.path() / "wall.map");
   EXPECT_TRUE(std::holds_alternative<OccupancyGrid>(loadSceneOrMap(map)));
   const fs::path scene = dir.path() / "s.yaml";
-  writeFileAtomic(scene, "map: {file: wall.map}\nstart: [1.5, 1.5]\ngoal: [10.5, 6.5]\n");
+  core::writeFileAtomic(scene, "map: {file: wall.map}\nstart: [1.5, 1.5]\ngoal: [10.5, 6.5]\n");
   const auto loaded = loadSceneOrMap(scene);
   ASSERT_TRUE(std::holds_alternative<Scene>(loaded));
   EXPECT_EQ(std::get<Scene>(loaded).grid->width(), 12);
   const fs::path server = dir.path() / "server.yaml";
-  writeFileAtomic(dir.path() / "tiny.pgm", std::string("P5\n2 1\n255\n") + '\xff' + '\x00');
-  writeFileAtomic(server,
-                  "image: tiny.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 0\n"
-                  "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  core::writeFileAtomic(dir.path() / "tiny.pgm", std::string("P5\n2 1\n255\n") + '\xff' + '\x00');
+  core::writeFileAtomic(server,
+                        "image: tiny.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 0\n"
+                        "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   const auto bare = loadSceneOrMap(server);
   ASSERT_TRUE(std::holds_alternative<OccupancyGrid>(bare));
   EXPECT_EQ(std::get<OccupancyGrid>(bare).counts().occupied, 1u);
@@ -365,7 +367,10 @@ TEST(SceneIo, ErrorsGiveTheLineOfTheField) {
       "robot:\n"
       "  footprint: circle\n"
       "  radius: wide\n";
-  EXPECT_THAT(errorOf(yaml), HasSubstr("scenes/bad.yaml:4: field 'robot.radius' must be a finite decimal number, got 'wide'"));
+  EXPECT_THAT(
+      errorOf(yaml),
+      HasSubstr(
+          "scenes/bad.yaml:4: field 'robot.radius' must be a finite decimal number, got 'wide'"));
   EXPECT_THAT(errorOf("generator: {type: random, seed: 1\n"), HasSubstr("malformed YAML"));
   EXPECT_THAT(errorOf("- 1\n- 2\n"), HasSubstr("must be a YAML mapping"));
 }
@@ -374,7 +379,7 @@ TEST(SceneIo, MissingFileIsAnInputErrorNamingIt) {
   try {
     loadScene("/nonexistent/scene.yaml");
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent/scene.yaml"));
   }
 }

@@ -4,12 +4,13 @@
 #include <filesystem>
 #include <memory>
 
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/scoring.hpp"
 #include "test_support.hpp"
 
 using namespace hybridnav::world;
+namespace core = hybridnav::core;
 
 namespace {
 
@@ -112,11 +113,11 @@ TEST(ScoreTrajectory, DetourAndTimeout) {
 
 TEST(ScoreTrajectory, RejectsBadTrajectories) {
   const Scene s = room(false);
-  EXPECT_THROW(scoreTrajectory(s, std::vector<TimedPose>{}), InputError);
+  EXPECT_THROW(scoreTrajectory(s, std::vector<TimedPose>{}), core::InputError);
   std::vector<TimedPose> back{{1.0, {1, 2, 0}}, {0.5, {1.1, 2, 0}}};
-  EXPECT_THROW(scoreTrajectory(s, back), InputError);
+  EXPECT_THROW(scoreTrajectory(s, back), core::InputError);
   std::vector<TimedPose> nan{{0.0, {std::nan(""), 2, 0}}};
-  EXPECT_THROW(scoreTrajectory(s, nan), InputError);
+  EXPECT_THROW(scoreTrajectory(s, nan), core::InputError);
 }
 
 TEST(TrajectoryCsv, RoundTripAndErrors) {
@@ -130,16 +131,16 @@ TEST(TrajectoryCsv, RoundTripAndErrors) {
     EXPECT_NEAR(back[k].t, traj[k].t, 1e-4);
     EXPECT_NEAR(back[k].pose.x, traj[k].pose.x, 1e-6);
   }
-  writeFileAtomic(path, "time,x,y\n0,1,1\n1,2,2\n");  // no theta: heading from motion
+  core::writeFileAtomic(path, "time,x,y\n0,1,1\n1,2,2\n");  // no theta: heading from motion
   EXPECT_NEAR(loadTrajectoryCsv(path)[0].pose.theta, kPi / 4, 1e-12);
-  writeFileAtomic(path, "t,x,y\n0,1,oops\n");
+  core::writeFileAtomic(path, "t,x,y\n0,1,oops\n");
   try {
     loadTrajectoryCsv(path);
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(":2:"), std::string::npos) << e.what();
   }
-  writeFileAtomic(path, "a,b\n1,2\n");
-  EXPECT_THROW(loadTrajectoryCsv(path), InputError);
+  core::writeFileAtomic(path, "a,b\n1,2\n");
+  EXPECT_THROW(loadTrajectoryCsv(path), core::InputError);
   std::filesystem::remove(path);
 }

@@ -3,11 +3,12 @@
 #include <cmath>
 #include <memory>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/simulator.hpp"
 #include "test_support.hpp"
 
 using namespace hybridnav::world;
+namespace core = hybridnav::core;
 
 namespace {
 
@@ -119,5 +120,5 @@ TEST(Simulator, SameSeedSameEpisode) {
 TEST(Simulator, RejectsNonFiniteCommand) {
   Simulator sim(corridorScene(false));
   sim.reset(0);
-  EXPECT_THROW(sim.step({std::nan(""), 0.0}), InputError);
+  EXPECT_THROW(sim.step({std::nan(""), 0.0}), core::InputError);
 }

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <variant>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/generators.hpp"
 #include "hybridnav/world/scene.hpp"
 #include "hybridnav/world/scene_io.hpp"
@@ -95,13 +95,13 @@ TEST(UnseenObstacles, ASceneOptionWithItsFieldsChecked) {
     world::parseScene(base + "unseen_obstacles: {count: 2, min_size: 0.5, max_size: 0.4}\n",
                       "u.yaml");
     ADD_FAILURE() << "max_size below min_size was accepted";
-  } catch (const world::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("max_size"), std::string::npos) << e.what();
   }
   EXPECT_THROW(world::parseScene(base + "unseen_obstacles: {count: -1}\n", "u.yaml"),
-               world::InputError);
+               core::InputError);
   EXPECT_THROW(world::parseScene(base + "unseen_obstacles: {cuont: 2}\n", "u.yaml"),
-               world::InputError);
+               core::InputError);
 }
 
 TEST(UnseenObstacles, TheOptionSurvivesASaveAndALoad) {

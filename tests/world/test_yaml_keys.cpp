@@ -2,18 +2,19 @@
 
 #include <string>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/scene_io.hpp"
 #include "hybridnav/world/yaml_keys.hpp"
 
 using namespace hybridnav::world;
+namespace core = hybridnav::core;
 
 namespace {
 
 std::string errorOf(const std::string& yaml) {
   try {
     requireStrictYaml(yaml, "t.yaml");
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     return e.what();
   }
   return "";
@@ -40,7 +41,7 @@ TEST(YamlKeys, ScenesWithARepeatedKeyAreRefused) {
   try {
     parseScene(scene, "dup.yaml");
     FAIL() << "a repeated key was accepted";
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("duplicate key 'time_limit'"), std::string::npos)
         << e.what();
   }
@@ -59,7 +60,7 @@ TEST(StrictYaml, AliasesAreRefusedBeforeAnyTreeIsBuilt) {
   try {
     requireStrictYaml(bomb, "bomb.yaml");
     FAIL() << "an alias was accepted";
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_EQ(std::string(e.what()),
               "bomb.yaml:2: YAML aliases (*name) are not accepted; write the value out");
   }

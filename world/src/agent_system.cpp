@@ -13,7 +13,7 @@
 
 #include "agent_geometry.hpp"
 #include "agent_terrain.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::world {
 namespace {
@@ -192,14 +192,14 @@ std::string point(Vec2 p) {
 
 void requirePositive(double value, const char* field) {
   if (!(value > 0.0) || !std::isfinite(value))
-    throw InputError(std::string("agents.") + field + " must be positive and finite, got " +
-                     std::to_string(value));
+    throw core::InputError(std::string("agents.") + field + " must be positive and finite, got " +
+                           std::to_string(value));
 }
 
 void requireNonNegative(double value, const char* field) {
   if (!(value >= 0.0) || !std::isfinite(value))
-    throw InputError(std::string("agents.") + field + " must be >= 0 and finite, got " +
-                     std::to_string(value));
+    throw core::InputError(std::string("agents.") + field + " must be >= 0 and finite, got " +
+                           std::to_string(value));
 }
 
 bool isFinite(Vec2 v) {
@@ -218,12 +218,12 @@ void AgentSystemConfig::validate() const {
   requireNonNegative(agent_cutoff, "agent_cutoff");
   requirePositive(field_of_view, "field_of_view");
   if (field_of_view > 2.0 * kPi)
-    throw InputError("agents.field_of_view must be at most 2 pi rad, got " +
-                     std::to_string(field_of_view));
+    throw core::InputError("agents.field_of_view must be at most 2 pi rad, got " +
+                           std::to_string(field_of_view));
   requireNonNegative(behind_weight, "behind_weight");
   if (behind_weight > 1.0)
-    throw InputError("agents.behind_weight must be in [0, 1], got " +
-                     std::to_string(behind_weight));
+    throw core::InputError("agents.behind_weight must be in [0, 1], got " +
+                           std::to_string(behind_weight));
   requireNonNegative(passing_bias, "passing_bias");
   requireNonNegative(wall_strength, "wall_strength");
   requirePositive(wall_range, "wall_range");
@@ -244,7 +244,7 @@ AgentSystem::AgentSystem(std::vector<AgentSpec> agents, std::shared_ptr<const Oc
       grid_(std::move(grid)),
       shapes_(std::move(static_shapes)),
       config_(config) {
-  if (!grid_) throw InputError("agents: no occupancy grid given");
+  if (!grid_) throw core::InputError("agents: no occupancy grid given");
   config_.validate();
   const Obstacles world(*grid_, shapes_);
   bool any_pedestrian = false;
@@ -252,17 +252,17 @@ AgentSystem::AgentSystem(std::vector<AgentSpec> agents, std::shared_ptr<const Oc
     const AgentSpec& s = specs_[i];
     const std::string name = agentName(i, s.kind);
     if (!(s.radius > 0.0) || !std::isfinite(s.radius))
-      throw InputError(name + ": radius must be positive and finite, got " +
-                       std::to_string(s.radius));
+      throw core::InputError(name + ": radius must be positive and finite, got " +
+                             std::to_string(s.radius));
     if (!isFinite(s.position) || !isFinite(s.velocity))
-      throw InputError(name + ": position and velocity must be finite");
+      throw core::InputError(name + ": position and velocity must be finite");
     if (!grid_->cellAt(s.position))
-      throw InputError(name + ": position " + point(s.position) + " is outside the map");
+      throw core::InputError(name + ": position " + point(s.position) + " is outside the map");
     for (Vec2 w : s.waypoints)
-      if (!isFinite(w)) throw InputError(name + ": waypoints must be finite");
+      if (!isFinite(w)) throw core::InputError(name + ": waypoints must be finite");
     if (s.kind != AgentKind::ConstantVelocity && (!(s.speed > 0.0) || !std::isfinite(s.speed)))
-      throw InputError(name + ": speed must be positive and finite, got " +
-                       std::to_string(s.speed));
+      throw core::InputError(name + ": speed must be positive and finite, got " +
+                             std::to_string(s.speed));
     AgentState start{s.position, s.velocity, s.radius};
     if (s.kind == AgentKind::Patrol) {
       // The disc must stay clear along the lead-in and the loop.
@@ -276,16 +276,17 @@ AgentSystem::AgentSystem(std::vector<AgentSpec> agents, std::shared_ptr<const Oc
         for (int m = 0; m <= samples; ++m) {
           const Vec2 q = a + (static_cast<double>(m) / samples) * (b - a);
           if (world.blocked(q, s.radius))
-            throw InputError(name + ": route from " + point(a) + " to " + point(b) +
-                             " is blocked at " + point(q));
+            throw core::InputError(name + ": route from " + point(a) + " to " + point(b) +
+                                   " is blocked at " + point(q));
         }
       }
       start = patrolState(s, 0.0);
     } else {
       const auto clear = world.nearestClearSpot(s.position, s.radius);
       if (!clear)
-        throw InputError(name + ": starts inside an obstacle at " + point(s.position) +
-                         " with no clear spot within " + std::to_string(kRelocationRadius) + " m");
+        throw core::InputError(name + ": starts inside an obstacle at " + point(s.position) +
+                               " with no clear spot within " + std::to_string(kRelocationRadius) +
+                               " m");
       start.position = *clear;
     }
     any_pedestrian |= s.kind == AgentKind::Pedestrian;
@@ -298,10 +299,10 @@ AgentSystem::AgentSystem(std::vector<AgentSpec> agents, std::shared_ptr<const Oc
 void AgentSystem::reset(std::uint64_t seed) {
   time_ = 0.0;
   states_ = initial_;
-  Rng master(seed);
+  core::Rng master(seed);
   walkers_.assign(specs_.size(), Walker());
   for (std::size_t i = 0; i < specs_.size(); ++i) {
-    walkers_[i].rng = Rng(master.fork());
+    walkers_[i].rng = core::Rng(master.fork());
     if (specs_[i].kind == AgentKind::Pedestrian) chooseGoal(i, false);
   }
 }
@@ -405,7 +406,7 @@ Vec2 AgentSystem::socialForce(std::size_t i, const std::vector<AgentState>& befo
 
 void AgentSystem::step(double dt, std::span<const AgentState> obstacles) {
   if (!(dt >= 0.0) || !std::isfinite(dt))
-    throw InputError("agents: time step must be >= 0 and finite, got " + std::to_string(dt));
+    throw core::InputError("agents: time step must be >= 0 and finite, got " + std::to_string(dt));
   if (dt == 0.0) return;
   const int substeps = std::max(1, static_cast<int>(std::ceil(dt / config_.max_substep - 1e-9)));
   const double h = dt / substeps;

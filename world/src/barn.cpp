@@ -9,7 +9,7 @@
 #include <string>
 #include <type_traits>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/npy.hpp"
 
@@ -33,14 +33,14 @@ bool isBinaryInteger(double v) {
 OccupancyGrid gridFromNpy(const NpyArray& a, const std::string& src) {
   constexpr auto n = static_cast<std::size_t>(K::kGridSize);
   if (a.ndim() != 2 || a.shape[0] != n || a.shape[1] != n)
-    throw InputError(src + ": BARN grid must have shape (30, 30)");
+    throw core::InputError(src + ": BARN grid must have shape (30, 30)");
   OccupancyGrid grid(K::kGridSize, K::kGridSize, K::kCellSize, kGridOrigin);
   for (std::size_t r = 0; r < n; ++r) {
     for (std::size_t c = 0; c < n; ++c) {
       const double v = a.at(r, c);
       if (!isBinaryInteger(v))
-        throw InputError(src + ": BARN grid value at (" + std::to_string(r) + ", " +
-                         std::to_string(c) + ") must be 0 or 1, got " + std::to_string(v));
+        throw core::InputError(src + ": BARN grid value at (" + std::to_string(r) + ", " +
+                               std::to_string(c) + ") must be 0 or 1, got " + std::to_string(v));
       if (v == 1.0) grid.set(static_cast<int>(r), static_cast<int>(c), CellState::Occupied);
     }
   }
@@ -49,15 +49,15 @@ OccupancyGrid gridFromNpy(const NpyArray& a, const std::string& src) {
 
 std::vector<CellIndex> pathFromNpy(const NpyArray& a, const std::string& src) {
   if (a.ndim() != 2 || a.shape[1] != 2 || a.shape[0] == 0)
-    throw InputError(src + ": BARN path must have shape (K, 2) with K >= 1");
+    throw core::InputError(src + ": BARN path must have shape (K, 2) with K >= 1");
   std::vector<CellIndex> path;
   path.reserve(a.shape[0]);
   for (std::size_t k = 0; k < a.shape[0]; ++k) {
     const double r = a.at(k, 0), c = a.at(k, 1);
     const auto inside = [](double v) { return v == std::floor(v) && v >= 0.0 && v < K::kGridSize; };
     if (!inside(r) || !inside(c))
-      throw InputError(src + ": path point " + std::to_string(k) + " (" + std::to_string(r) + ", " +
-                       std::to_string(c) + ") is not a cell of the 30 x 30 grid");
+      throw core::InputError(src + ": path point " + std::to_string(k) + " (" + std::to_string(r) +
+                             ", " + std::to_string(c) + ") is not a cell of the 30 x 30 grid");
     path.push_back({static_cast<int>(r), static_cast<int>(c)});
   }
   return path;
@@ -123,9 +123,9 @@ void rasterise(const Shape& shape, OccupancyGrid& grid) {
 int cellsFor(double extent, double resolution) {
   const double cells = std::ceil(extent / resolution - 1e-9);
   if (!(cells <= kMaxGridSide))
-    throw InputError("barn.resolution " + std::to_string(resolution) + " gives " +
-                     std::to_string(cells) + " cells along a side, more than the limit of " +
-                     std::to_string(kMaxGridSide));
+    throw core::InputError("barn.resolution " + std::to_string(resolution) + " gives " +
+                           std::to_string(cells) + " cells along a side, more than the limit of " +
+                           std::to_string(kMaxGridSide));
   return static_cast<int>(cells);
 }
 
@@ -134,13 +134,13 @@ int cellsFor(double extent, double resolution) {
 void BarnSceneConfig::validate() const {
   auto positive = [](double v, const char* field) {
     if (!(v > 0.0) || !std::isfinite(v))
-      throw InputError(std::string("barn.") + field + " must be positive and finite, got " +
-                       std::to_string(v));
+      throw core::InputError(std::string("barn.") + field + " must be positive and finite, got " +
+                             std::to_string(v));
   };
   positive(resolution, "resolution");
   if (!(side_margin >= 0.0) || !std::isfinite(side_margin))
-    throw InputError("barn.side_margin must be non-negative and finite, got " +
-                     std::to_string(side_margin));
+    throw core::InputError("barn.side_margin must be non-negative and finite, got " +
+                           std::to_string(side_margin));
   positive(goal_margin, "goal_margin");
   robot.validate();
 }
@@ -151,7 +151,7 @@ OccupancyGrid loadBarnGrid(const std::filesystem::path& npy_path) {
 
 BarnWorld loadBarnWorld(const std::filesystem::path& barn_dir, int index) {
   if (index < 0)
-    throw InputError("BARN world index must be non-negative, got " + std::to_string(index));
+    throw core::InputError("BARN world index must be non-negative, got " + std::to_string(index));
   const std::string n = std::to_string(index);
   const auto grid_path = barn_dir / "grid_files" / ("grid_" + n + ".npy");
   const auto path_path = barn_dir / "path_files" / ("path_" + n + ".npy");
@@ -226,9 +226,9 @@ std::vector<int> parseBarnWorlds(std::string_view spec, std::string_view field) 
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
     if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < 0 ||
         v >= kBarnWorlds)
-      throw InputError(std::string(field) + ": expected a BARN world 0-" +
-                       std::to_string(kBarnWorlds - 1) + " (or test, train, all), got " +
-                       quote(text) + " in " + quote(spec));
+      throw core::InputError(std::string(field) + ": expected a BARN world 0-" +
+                             std::to_string(kBarnWorlds - 1) + " (or test, train, all), got " +
+                             core::quote(text) + " in " + core::quote(spec));
     return v;
   };
   std::size_t start = 0;
@@ -240,7 +240,7 @@ std::vector<int> parseBarnWorlds(std::string_view spec, std::string_view field) 
       out.push_back(number(item));
     } else {
       const int a = number(item.substr(0, dash)), b = number(item.substr(dash + 1));
-      if (a > b) throw InputError(std::string(field) + ": empty range " + quote(item));
+      if (a > b) throw core::InputError(std::string(field) + ": empty range " + core::quote(item));
       for (int k = a; k <= b; ++k) out.push_back(k);
     }
     start = comma + 1;

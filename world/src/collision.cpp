@@ -13,8 +13,8 @@
 #include <string>
 #include <utility>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/diff_drive.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::world {
 namespace {
@@ -220,27 +220,27 @@ bool deepestPenetrationCallback(fcl::CollisionObject<S>* o1, fcl::CollisionObjec
 
 void requirePositiveFinite(double value, const std::string& field) {
   if (!(value > 0.0) || !std::isfinite(value))
-    throw InputError(field + " must be positive and finite, got " + std::to_string(value));
+    throw core::InputError(field + " must be positive and finite, got " + std::to_string(value));
 }
 
 void validateShape(const Shape& shape, std::size_t k) {
   const std::string name = "shapes[" + std::to_string(k) + "]";
   if (const auto* c = std::get_if<Circle>(&shape)) {
     if (!std::isfinite(c->center.x) || !std::isfinite(c->center.y))
-      throw InputError(name + ".center must be finite");
+      throw core::InputError(name + ".center must be finite");
     requirePositiveFinite(c->radius, name + ".radius");
     return;
   }
   const Box& b = std::get<Box>(shape);
   if (!std::isfinite(b.center.x) || !std::isfinite(b.center.y) || !std::isfinite(b.yaw))
-    throw InputError(name + ".center and .yaw must be finite");
+    throw core::InputError(name + ".center and .yaw must be finite");
   requirePositiveFinite(b.half_extents.x, name + ".half_extents.x");
   requirePositiveFinite(b.half_extents.y, name + ".half_extents.y");
 }
 
 void requireFinitePose(const Pose2D& pose, const char* what) {
   if (!isFinite(pose))
-    throw InputError(std::string("collision query: ") + what + " must be finite");
+    throw core::InputError(std::string("collision query: ") + what + " must be finite");
 }
 
 }  // namespace
@@ -356,7 +356,7 @@ CollisionWorld::CollisionWorld(const OccupancyGrid& grid, std::vector<Shape> sha
                                Footprint footprint, CollisionConfig config)
     : impl_(std::make_unique<Impl>()) {
   if (grid.width() <= 0 || grid.height() <= 0)
-    throw InputError("collision world: the grid is empty");
+    throw core::InputError("collision world: the grid is empty");
   footprint.validate();
   config.validate();
   for (std::size_t k = 0; k < shapes.size(); ++k) validateShape(shapes[k], k);
@@ -421,8 +421,8 @@ std::optional<double> CollisionWorld::sweep(const Pose2D& a, const Pose2D& b,
   requireFinitePose(a, "sweep start");
   requireFinitePose(b, "sweep end");
   if (!(duration >= 0.0) || !std::isfinite(duration))
-    throw InputError("collision sweep: duration must be >= 0 and finite, got " +
-                     std::to_string(duration));
+    throw core::InputError("collision sweep: duration must be >= 0 and finite, got " +
+                           std::to_string(duration));
   const Vec2 dp = b.position() - a.position();
   const double dtheta = wrapAngle(b.theta - a.theta);
   const auto pose_at = [&](double s) {
@@ -435,9 +435,10 @@ std::optional<double> CollisionWorld::sweep(const Pose2D& a, const Pose2D& b,
 std::optional<double> CollisionWorld::sweepArc(const Pose2D& start, const Twist& twist, double dt,
                                                std::span<const AgentState> agents) const {
   requireFinitePose(start, "sweep start");
-  if (!isFinite(twist)) throw InputError("collision sweep: twist must be finite");
+  if (!isFinite(twist)) throw core::InputError("collision sweep: twist must be finite");
   if (!(dt >= 0.0) || !std::isfinite(dt))
-    throw InputError("collision sweep: dt must be >= 0 and finite, got " + std::to_string(dt));
+    throw core::InputError("collision sweep: dt must be >= 0 and finite, got " +
+                           std::to_string(dt));
   const auto pose_at = [&](double s) { return integrateUnicycle(start, twist, s * dt); };
   const double bound = (std::abs(twist.v) + impl_->rotationArm() * std::abs(twist.w)) * dt;
   return impl_->advance(pose_at, bound, agents, dt);

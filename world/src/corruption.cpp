@@ -6,7 +6,7 @@
 #include <optional>
 #include <utility>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/limits.hpp"
 
 namespace hybridnav::world {
@@ -102,7 +102,7 @@ class Params {
       : token_(std::move(token)), values_(std::move(values)) {}
 
   [[noreturn]] void fail(const std::string& message) const {
-    throw InputError("corruption " + quote(token_) + ": " + message);
+    throw core::InputError("corruption " + core::quote(token_) + ": " + message);
   }
 
   bool has(std::string_view key) const { return find(key) != nullptr; }
@@ -116,7 +116,7 @@ class Params {
     const char* end = begin + text->size();
     const auto res = std::from_chars(begin, end, q.value);
     if (res.ec != std::errc() || res.ptr == begin || !std::isfinite(q.value))
-      fail("key '" + std::string(key) + "' has bad number " + quote(*text));
+      fail("key '" + std::string(key) + "' has bad number " + core::quote(*text));
     const std::string_view suffix = trim(std::string_view(res.ptr, end));
     if (suffix == "deg") {
       q.unit = Unit::Deg;
@@ -127,13 +127,13 @@ class Params {
     } else if (suffix == "%") {
       q.unit = Unit::Percent;
     } else if (!suffix.empty()) {
-      fail("unknown unit " + quote(suffix) + " in " + quote(std::string(key) + "=" + *text) +
-           " (valid units: deg, rad, m, %)");
+      fail("unknown unit " + core::quote(suffix) + " in " +
+           core::quote(std::string(key) + "=" + *text) + " (valid units: deg, rad, m, %)");
     }
     if (std::find(allowed.begin(), allowed.end(), q.unit) == allowed.end()) {
       std::vector<std::string_view> names;
       for (Unit u : allowed) names.push_back(u == Unit::None ? "no unit" : unitName(u));
-      fail("key '" + std::string(key) + "' does not take unit " + quote(suffix) +
+      fail("key '" + std::string(key) + "' does not take unit " + core::quote(suffix) +
            " (allowed: " + joinNames(names) + ")");
     }
     return q;
@@ -159,7 +159,7 @@ class Params {
     int v = 0;
     const auto res = std::from_chars(text->data(), text->data() + text->size(), v);
     if (res.ec != std::errc() || res.ptr != text->data() + text->size())
-      fail("key '" + std::string(key) + "' must be an integer, got " + quote(*text));
+      fail("key '" + std::string(key) + "' must be an integer, got " + core::quote(*text));
     return v;
   }
 
@@ -168,7 +168,7 @@ class Params {
     if (!text) return fallback;
     if (*text == "1" || *text == "true") return true;
     if (*text == "0" || *text == "false") return false;
-    fail("key '" + std::string(key) + "' must be 0 or 1, got " + quote(*text));
+    fail("key '" + std::string(key) + "' must be 0 or 1, got " + core::quote(*text));
   }
 
   std::string choice(std::string_view key, const std::vector<std::string_view>& options,
@@ -177,7 +177,7 @@ class Params {
     if (!text) return std::string(fallback);
     if (std::find(options.begin(), options.end(), *text) == options.end())
       fail("key '" + std::string(key) + "' must be one of " + joinNames(options) + ", got " +
-           quote(*text));
+           core::quote(*text));
     return *text;
   }
 
@@ -206,15 +206,16 @@ class Sectors final : public CorruptionModel {
 
   void check(const LidarSpec& spec) const override {
     if (k_ > spec.beams)
-      throw InputError("corruption '" + toString() + "': k=" + std::to_string(k_) +
-                       " sectors exceed the lidar's " + std::to_string(spec.beams) + " beams");
+      throw core::InputError("corruption '" + toString() + "': k=" + std::to_string(k_) +
+                             " sectors exceed the lidar's " + std::to_string(spec.beams) +
+                             " beams");
     if (width_ && width_->si() > spec.fov + kFullCircleTolerance)
-      throw InputError("corruption '" + toString() + "': width=" + world::toString(*width_) +
-                       " exceeds the lidar field of view (" + formatNumber(degrees(spec.fov)) +
-                       "deg)");
+      throw core::InputError("corruption '" + toString() + "': width=" + world::toString(*width_) +
+                             " exceeds the lidar field of view (" +
+                             formatNumber(degrees(spec.fov)) + "deg)");
   }
 
-  void apply(std::span<float> ranges, const LidarSpec& spec, Rng& rng) const override {
+  void apply(std::span<float> ranges, const LidarSpec& spec, core::Rng& rng) const override {
     check(spec);
     const int n = static_cast<int>(ranges.size());
     if (n == 0) return;
@@ -236,7 +237,7 @@ class Sectors final : public CorruptionModel {
 
  private:
   /// First beam of each of k sectors of m beams on n beams (a ring when `circle`).
-  std::vector<int> placeSectors(int n, int m, bool circle, Rng& rng) const {
+  std::vector<int> placeSectors(int n, int m, bool circle, core::Rng& rng) const {
     std::vector<int> starts;
     const std::int64_t k = k_;
     const bool fits = circle ? (k == 1 ? m <= n : k * (m + 1) <= n) : k * m + k - 1 <= n;
@@ -272,7 +273,7 @@ class Sectors final : public CorruptionModel {
 class Dropout final : public CorruptionModel {
  public:
   Dropout(Quantity p, bool to_max) : p_(p), to_max_(to_max) {}
-  void apply(std::span<float> ranges, const LidarSpec& spec, Rng& rng) const override {
+  void apply(std::span<float> ranges, const LidarSpec& spec, core::Rng& rng) const override {
     const double p = p_.si();
     const auto value = static_cast<float>(to_max_ ? spec.max_range : 0.0);
     for (float& r : ranges)
@@ -290,7 +291,7 @@ class Dropout final : public CorruptionModel {
 class Noise final : public CorruptionModel {
  public:
   Noise(Quantity sigma, bool relative) : sigma_(sigma), relative_(relative) {}
-  void apply(std::span<float> ranges, const LidarSpec& spec, Rng& rng) const override {
+  void apply(std::span<float> ranges, const LidarSpec& spec, core::Rng& rng) const override {
     const double sigma = sigma_.si();
     for (float& r : ranges) {
       const double z = rng.normal();  // drawn for every beam: a beam's noise is its own
@@ -311,7 +312,7 @@ class Noise final : public CorruptionModel {
 class Spikes final : public CorruptionModel {
  public:
   explicit Spikes(Quantity p) : p_(p) {}
-  void apply(std::span<float> ranges, const LidarSpec& spec, Rng& rng) const override {
+  void apply(std::span<float> ranges, const LidarSpec& spec, core::Rng& rng) const override {
     const double p = p_.si();
     for (float& r : ranges) {
       const bool hit = rng.bernoulli(p);
@@ -328,7 +329,7 @@ class Spikes final : public CorruptionModel {
 class Bias final : public CorruptionModel {
  public:
   Bias(Quantity offset, Quantity scale) : offset_(offset), scale_(scale) {}
-  void apply(std::span<float> ranges, const LidarSpec& spec, Rng& /*rng*/) const override {
+  void apply(std::span<float> ranges, const LidarSpec& spec, core::Rng& /*rng*/) const override {
     const double offset = offset_.si(), scale = scale_.si();
     for (float& r : ranges)
       if (r != 0.0f) r = clampRange(static_cast<double>(r) * scale + offset, spec);
@@ -424,7 +425,8 @@ Corruption Corruption::parse(std::string_view spec) {
   if (whole.empty() || whole == "none") return out;
   for (std::string_view raw : split(whole, '+')) {
     const std::string_view token = trim(raw);
-    if (token.empty()) throw InputError("corruption " + quote(whole) + ": empty model between '+'");
+    if (token.empty())
+      throw core::InputError("corruption " + core::quote(whole) + ": empty model between '+'");
     const auto colon = token.find(':');
     const std::string_view name = trim(token.substr(0, colon));
     const auto def = std::find_if(modelDefs().begin(), modelDefs().end(),
@@ -432,8 +434,8 @@ Corruption Corruption::parse(std::string_view spec) {
     if (def == modelDefs().end()) {
       std::vector<std::string_view> names;
       for (const auto& d : modelDefs()) names.push_back(d.name);
-      throw InputError("corruption " + quote(token) + ": unknown model " + quote(name) +
-                       " (valid models: " + joinNames(names) + ")");
+      throw core::InputError("corruption " + core::quote(token) + ": unknown model " +
+                             core::quote(name) + " (valid models: " + joinNames(names) + ")");
     }
     std::vector<std::pair<std::string, std::string>> values;
     if (colon != std::string_view::npos) {
@@ -442,16 +444,16 @@ Corruption Corruption::parse(std::string_view spec) {
         const auto eq = item.find('=');
         const std::string_view key = trim(item.substr(0, eq));
         if (eq == std::string_view::npos || key.empty())
-          throw InputError("corruption " + quote(token) + ": expected key=value, got " +
-                           quote(item));
+          throw core::InputError("corruption " + core::quote(token) + ": expected key=value, got " +
+                                 core::quote(item));
         if (std::find(def->keys.begin(), def->keys.end(), key) == def->keys.end())
-          throw InputError("corruption " + quote(token) + ": unknown key " + quote(key) +
-                           " for model '" + std::string(name) +
-                           "' (valid keys: " + joinNames(def->keys) + ")");
+          throw core::InputError("corruption " + core::quote(token) + ": unknown key " +
+                                 core::quote(key) + " for model '" + std::string(name) +
+                                 "' (valid keys: " + joinNames(def->keys) + ")");
         for (const auto& kv : values)
           if (kv.first == key)
-            throw InputError("corruption " + quote(token) + ": key '" + std::string(key) +
-                             "' given twice");
+            throw core::InputError("corruption " + core::quote(token) + ": key '" +
+                                   std::string(key) + "' given twice");
         values.emplace_back(std::string(key), std::string(trim(item.substr(eq + 1))));
       }
     }
@@ -464,29 +466,29 @@ Corruption Corruption::parse(std::string_view spec) {
 }
 
 Corruption& Corruption::add(std::shared_ptr<const CorruptionModel> model, CorruptionMode mode) {
-  if (!model) throw InputError("corruption: null model");
-  stages_.push_back({std::move(model), mode, Rng(), Rng()});
+  if (!model) throw core::InputError("corruption: null model");
+  stages_.push_back({std::move(model), mode, core::Rng(), core::Rng()});
   reset(seed_);
   return *this;
 }
 
 void Corruption::reset(std::uint64_t seed) {
   seed_ = seed;
-  Rng master(seed);
+  core::Rng master(seed);
   for (Stage& s : stages_) {
-    Rng stage(master.fork());
-    s.episode_rng = Rng(stage.fork());
-    s.scan_rng = Rng(stage.fork());
+    core::Rng stage(master.fork());
+    s.episode_rng = core::Rng(stage.fork());
+    s.scan_rng = core::Rng(stage.fork());
   }
 }
 
 void Corruption::apply(std::span<float> ranges, const LidarSpec& spec) {
   if (ranges.size() != static_cast<std::size_t>(spec.beams))
-    throw InputError("corruption: scan has " + std::to_string(ranges.size()) +
-                     " ranges but lidar.beams is " + std::to_string(spec.beams));
+    throw core::InputError("corruption: scan has " + std::to_string(ranges.size()) +
+                           " ranges but lidar.beams is " + std::to_string(spec.beams));
   for (Stage& s : stages_) {
     if (s.mode == CorruptionMode::Episode) {
-      Rng replay = s.episode_rng;
+      core::Rng replay = s.episode_rng;
       s.model->apply(ranges, spec, replay);
     } else {
       s.model->apply(ranges, spec, s.scan_rng);
@@ -499,7 +501,7 @@ std::vector<bool> Corruption::damagedMask(const LidarSpec& spec) const {
                           static_cast<float>(spec.max_range));
   for (const Stage& s : stages_) {
     if (s.mode != CorruptionMode::Episode) continue;
-    Rng replay = s.episode_rng;
+    core::Rng replay = s.episode_rng;
     s.model->apply(scan, spec, replay);
   }
   std::vector<bool> mask(scan.size());

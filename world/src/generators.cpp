@@ -7,7 +7,7 @@
 #include <utility>
 
 #include "generators_internal.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/limits.hpp"
 
 namespace hybridnav::world {
@@ -26,70 +26,71 @@ std::string show(double v) {
 
 void requirePositive(double v, std::string_view prefix, std::string_view field) {
   if (!(v > 0.0) || !std::isfinite(v))
-    throw InputError(fieldName(prefix, field) + " must be positive and finite, got " + show(v));
+    throw core::InputError(fieldName(prefix, field) + " must be positive and finite, got " +
+                           show(v));
 }
 
 void requireNonNegative(double v, std::string_view prefix, std::string_view field) {
   if (!(v >= 0.0) || !std::isfinite(v))
-    throw InputError(fieldName(prefix, field) + " must be finite and >= 0, got " + show(v));
+    throw core::InputError(fieldName(prefix, field) + " must be finite and >= 0, got " + show(v));
 }
 
 void requireUnit(double v, std::string_view prefix, std::string_view field) {
   if (!(v >= 0.0 && v <= 1.0))
-    throw InputError(fieldName(prefix, field) + " must be in [0, 1], got " + show(v));
+    throw core::InputError(fieldName(prefix, field) + " must be in [0, 1], got " + show(v));
 }
 
 void requireCount(int v, int lo, std::string_view prefix, std::string_view field) {
   if (v < lo)
-    throw InputError(fieldName(prefix, field) + " must be >= " + std::to_string(lo) + ", got " +
-                     std::to_string(v));
+    throw core::InputError(fieldName(prefix, field) + " must be >= " + std::to_string(lo) +
+                           ", got " + std::to_string(v));
 }
 
 /// A count in [lo, hi], hi being one of the limits of limits.hpp.
 void requireCount(int v, int lo, int hi, std::string_view prefix, std::string_view field) {
   requireCount(v, lo, prefix, field);
   if (v > hi)
-    throw InputError(fieldName(prefix, field) + " must be at most " + std::to_string(hi) +
-                     " (the limit), got " + std::to_string(v));
+    throw core::InputError(fieldName(prefix, field) + " must be at most " + std::to_string(hi) +
+                           " (the limit), got " + std::to_string(v));
 }
 
 /// A length (m) up to kMaxRobotRadius: radii and margins that set an inflation.
 void requireRadiusLimit(double v, std::string_view prefix, std::string_view field) {
   if (v > kMaxRobotRadius)
-    throw InputError(fieldName(prefix, field) + " must be at most " + show(kMaxRobotRadius) +
-                     " m (the limit), got " + show(v));
+    throw core::InputError(fieldName(prefix, field) + " must be at most " + show(kMaxRobotRadius) +
+                           " m (the limit), got " + show(v));
 }
 
 void requireOrdered(double lo, double hi, std::string_view prefix, std::string_view lo_field,
                     std::string_view hi_field) {
   if (lo > hi)
-    throw InputError(fieldName(prefix, lo_field) + " (" + show(lo) + ") exceeds " +
-                     fieldName(prefix, hi_field) + " (" + show(hi) + ")");
+    throw core::InputError(fieldName(prefix, lo_field) + " (" + show(lo) + ") exceeds " +
+                           fieldName(prefix, hi_field) + " (" + show(hi) + ")");
 }
 
 void requireGridSize(double width, double height, double resolution, std::string_view prefix) {
   const double cells = std::ceil(width / resolution) * std::ceil(height / resolution);
   if (!(cells <= kMaxGeneratedGridCells))
-    throw InputError(fieldName(prefix, "resolution") + " " + show(resolution) +
-                     " gives a grid of " + show(cells) + " cells, more than the limit of " +
-                     show(kMaxGeneratedGridCells));
+    throw core::InputError(fieldName(prefix, "resolution") + " " + show(resolution) +
+                           " gives a grid of " + show(cells) + " cells, more than the limit of " +
+                           show(kMaxGeneratedGridCells));
 }
 
 void requireAtLeastCell(double v, double resolution, std::string_view prefix,
                         std::string_view field) {
   if (v < resolution - 1e-12)
-    throw InputError(fieldName(prefix, field) + " (" + show(v) +
-                     " m) must be at least one cell (resolution " + show(resolution) + " m)");
+    throw core::InputError(fieldName(prefix, field) + " (" + show(v) +
+                           " m) must be at least one cell (resolution " + show(resolution) + " m)");
 }
 
 template <class Config>
 Scene generateFromDraws(const Config& config, std::string_view name, std::uint64_t seed,
                         const RobotSpec& robot, const LidarSpec& lidar,
-                        OccupancyGrid (*draw)(const Config&, Rng&)) {
+                        OccupancyGrid (*draw)(const Config&, core::Rng&)) {
   const double radius = robot.footprint.boundingRadius();
   const int attempts = config.placement.max_attempts;
   for (std::uint64_t s : detail::attemptSeeds(seed, attempts)) {
-    Rng rng(s);
+    core::Rng rng(s);
     OccupancyGrid grid = draw(config, rng);
     if (auto placed = detail::place(grid, config.placement, radius, rng))
       return detail::assembleScene(std::string(name) + "_" + std::to_string(seed), std::move(grid),
@@ -128,8 +129,8 @@ void RandomObstaclesConfig::validate() const {
   requirePositive(wall_thickness, p, "wall_thickness");
   requireAtLeastCell(wall_thickness, resolution, p, "wall_thickness");
   if (2.0 * wall_thickness >= std::min(width, height))
-    throw InputError("random.wall_thickness (" + show(wall_thickness) +
-                     " m) leaves no free space inside the border");
+    throw core::InputError("random.wall_thickness (" + show(wall_thickness) +
+                           " m) leaves no free space inside the border");
   requireCount(boxes, 0, kMaxGeneratorCount, p, "boxes");
   requireCount(circles, 0, kMaxGeneratorCount, p, "circles");
   requirePositive(min_size, p, "min_size");
@@ -178,18 +179,18 @@ void OfficeConfig::validate() const {
   const double needed =
       min_rooms_per_side * min_room_width + (min_rooms_per_side - 1) * wall_thickness;
   if (needed > along)
-    throw InputError("office.min_rooms_per_side: " + std::to_string(min_rooms_per_side) +
-                     " rooms of min_room_width " + show(min_room_width) + " m need " +
-                     show(needed) + " m, width leaves " + show(along) + " m");
+    throw core::InputError("office.min_rooms_per_side: " + std::to_string(min_rooms_per_side) +
+                           " rooms of min_room_width " + show(min_room_width) + " m need " +
+                           show(needed) + " m, width leaves " + show(along) + " m");
   if (door_width + 0.2 > min_room_width)
-    throw InputError("office.door_width (" + show(door_width) +
-                     " m) must be at least 0.2 m narrower than min_room_width (" +
-                     show(min_room_width) + " m)");
+    throw core::InputError("office.door_width (" + show(door_width) +
+                           " m) must be at least 0.2 m narrower than min_room_width (" +
+                           show(min_room_width) + " m)");
   const double depth = 0.5 * (height - corridor_width) - 1.5 * wall_thickness;
   if (depth < door_clearance + 0.5)
-    throw InputError("office.corridor_width (" + show(corridor_width) + " m) leaves rooms " +
-                     show(depth) + " m deep in height " + show(height) +
-                     " m; need door_clearance + 0.5 m");
+    throw core::InputError("office.corridor_width (" + show(corridor_width) + " m) leaves rooms " +
+                           show(depth) + " m deep in height " + show(height) +
+                           " m; need door_clearance + 0.5 m");
   placement.validate(p);
 }
 
@@ -240,11 +241,11 @@ void CaveConfig::validate() const {
   requireUnit(fill, p, "fill");
   requireCount(smoothing_iterations, 0, kMaxSmoothingIterations, p, "smoothing_iterations");
   if (birth_threshold < 0 || birth_threshold > 9)
-    throw InputError("cave.birth_threshold must be in [0, 9], got " +
-                     std::to_string(birth_threshold));
+    throw core::InputError("cave.birth_threshold must be in [0, 9], got " +
+                           std::to_string(birth_threshold));
   if (death_threshold < 0 || death_threshold > 9)
-    throw InputError("cave.death_threshold must be in [0, 9], got " +
-                     std::to_string(death_threshold));
+    throw core::InputError("cave.death_threshold must be in [0, 9], got " +
+                           std::to_string(death_threshold));
   placement.validate(p);
 }
 
@@ -380,24 +381,25 @@ void requirePassable(double width_m, std::string_view field, double robot_radius
                      const PlacementConfig& placement) {
   const double needed = 2.0 * (robot_radius + placement.clearance_margin);
   if (width_m < needed)
-    throw InputError(std::string(field) + " (" + show(width_m) +
-                     " m) is too narrow for a robot of radius " + show(robot_radius) +
-                     " m with clearance_margin " + show(placement.clearance_margin) +
-                     " m: needs >= " + show(needed) + " m");
+    throw core::InputError(std::string(field) + " (" + show(width_m) +
+                           " m) is too narrow for a robot of radius " + show(robot_radius) +
+                           " m with clearance_margin " + show(placement.clearance_margin) +
+                           " m: needs >= " + show(needed) + " m");
 }
 
 std::vector<std::uint64_t> attemptSeeds(std::uint64_t seed, int attempts) {
-  Rng master(seed);
+  core::Rng master(seed);
   std::vector<std::uint64_t> seeds(static_cast<std::size_t>(std::max(attempts, 0)));
   for (auto& s : seeds) s = master.fork();
   return seeds;
 }
 
 [[noreturn]] void throwNoDraw(std::string_view generator, std::uint64_t seed, int attempts) {
-  throw InputError(std::string(generator) + ": no draw out of " + std::to_string(attempts) +
-                   " from seed " + std::to_string(seed) +
-                   " has a connected start and goal; loosen the config (fewer obstacles, wider "
-                   "passages, smaller min_start_goal_distance) or raise max_attempts");
+  throw core::InputError(
+      std::string(generator) + ": no draw out of " + std::to_string(attempts) + " from seed " +
+      std::to_string(seed) +
+      " has a connected start and goal; loosen the config (fewer obstacles, wider "
+      "passages, smaller min_start_goal_distance) or raise max_attempts");
 }
 
 Scene assembleScene(std::string name, OccupancyGrid grid, Placement placement,
@@ -437,9 +439,12 @@ bool segmentFree(const OccupancyGrid& space, Vec2 a, Vec2 b) {
   return true;
 }
 
-std::optional<std::vector<AgentSpec>> placeAgents(
-    const OccupancyGrid& grid, const PlacementConfig& config, double robot_radius,
-    const std::vector<int>& robot_component, int start_label, Vec2 start, Vec2 goal, Rng& rng) {
+std::optional<std::vector<AgentSpec>> placeAgents(const OccupancyGrid& grid,
+                                                  const PlacementConfig& config,
+                                                  double robot_radius,
+                                                  const std::vector<int>& robot_component,
+                                                  int start_label, Vec2 start, Vec2 goal,
+                                                  core::Rng& rng) {
   std::vector<AgentSpec> agents;
   if (config.pedestrians + config.patrols == 0) return agents;
   const double ar = config.agent_radius;
@@ -505,13 +510,13 @@ std::optional<std::vector<AgentSpec>> placeAgents(
 }  // namespace
 
 std::optional<Placement> place(const OccupancyGrid& grid, const PlacementConfig& config,
-                               double robot_radius, Rng& rng) {
+                               double robot_radius, core::Rng& rng) {
   // Every draw of a generator has the same extent: a distance no two cells have fails them all.
   const double reach = std::hypot(grid.width() - 1, grid.height() - 1) * grid.resolution();
   if (config.min_start_goal_distance > reach)
-    throw InputError("min_start_goal_distance " + show(config.min_start_goal_distance) +
-                     " m exceeds " + show(reach) +
-                     " m, the largest distance between two cells of the map");
+    throw core::InputError("min_start_goal_distance " + show(config.min_start_goal_distance) +
+                           " m exceeds " + show(reach) +
+                           " m, the largest distance between two cells of the map");
   const std::vector<int> component = labelComponents(inflate(grid, robot_radius));
   const OccupancyGrid roomy = inflate(grid, robot_radius + config.clearance_margin);
   std::vector<std::size_t> candidates;

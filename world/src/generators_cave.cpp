@@ -42,7 +42,7 @@ bool smooth(Lattice& lattice, int birth, int death) {
 
 }  // namespace
 
-OccupancyGrid drawCave(const CaveConfig& config, Rng& rng) {
+OccupancyGrid drawCave(const CaveConfig& config, core::Rng& rng) {
   Lattice lattice{config.cells_x, config.cells_y, {}};
   lattice.cells.resize(static_cast<std::size_t>(config.cells_x * config.cells_y));
   for (int j = 0; j < lattice.ny; ++j)

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "generators_internal.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/distance_transform.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/generators.hpp"
 
 namespace hybridnav::world {
@@ -19,8 +19,8 @@ constexpr double kTouchTolerance = 1e-9;
 
 void requireRadius(double radius, const char* function) {
   if (!(radius >= 0.0) || !std::isfinite(radius))
-    throw InputError(std::string(function) + ": radius must be finite and >= 0, got " +
-                     std::to_string(radius));
+    throw core::InputError(std::string(function) + ": radius must be finite and >= 0, got " +
+                           std::to_string(radius));
 }
 
 bool blocks(CellState s, bool unknown_is_free) {

@@ -7,9 +7,9 @@
 #include <string_view>
 #include <vector>
 
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/agents.hpp"
 #include "hybridnav/world/generators.hpp"
-#include "hybridnav/world/random.hpp"
 #include "hybridnav/world/shapes.hpp"
 
 namespace hybridnav::world::detail {
@@ -41,7 +41,7 @@ struct Placement {
 
 /// Samples start, goal and agents on `grid`; nullopt when this draw admits none.
 std::optional<Placement> place(const OccupancyGrid& grid, const PlacementConfig& config,
-                               double robot_radius, Rng& rng);
+                               double robot_radius, core::Rng& rng);
 
 /// Throws InputError when `width_m` cannot pass a robot of `robot_radius` with the margin.
 void requirePassable(double width_m, std::string_view field, double robot_radius,
@@ -56,9 +56,9 @@ Scene assembleScene(std::string name, OccupancyGrid grid, Placement placement,
 [[noreturn]] void throwNoDraw(std::string_view generator, std::uint64_t seed, int attempts);
 
 // ---- The map draws; each fills a fresh grid from `rng`. ----
-OccupancyGrid drawRandomObstacles(const RandomObstaclesConfig& config, Rng& rng);
-OccupancyGrid drawMaze(const MazeConfig& config, Rng& rng);
-OccupancyGrid drawWarehouse(const WarehouseConfig& config, Rng& rng);
-OccupancyGrid drawCave(const CaveConfig& config, Rng& rng);
+OccupancyGrid drawRandomObstacles(const RandomObstaclesConfig& config, core::Rng& rng);
+OccupancyGrid drawMaze(const MazeConfig& config, core::Rng& rng);
+OccupancyGrid drawWarehouse(const WarehouseConfig& config, core::Rng& rng);
+OccupancyGrid drawCave(const CaveConfig& config, core::Rng& rng);
 
 }  // namespace hybridnav::world::detail

@@ -41,7 +41,7 @@ int degree(Passages& p, int c, int r) {
 }
 
 // Recursive backtracker (iterative): a spanning tree of the lattice.
-void carveSpanningTree(Passages& p, Rng& rng) {
+void carveSpanningTree(Passages& p, core::Rng& rng) {
   std::vector<char> visited(static_cast<std::size_t>(p.cols * p.rows), 0);
   const int c0 = rng.uniformInt(0, p.cols - 1), r0 = rng.uniformInt(0, p.rows - 1);
   std::vector<std::array<int, 2>> stack{{c0, r0}};
@@ -63,7 +63,7 @@ void carveSpanningTree(Passages& p, Rng& rng) {
   }
 }
 
-void braid(Passages& p, double probability, Rng& rng) {
+void braid(Passages& p, double probability, core::Rng& rng) {
   std::vector<std::array<int, 2>> dead_ends;
   for (int r = 0; r < p.rows; ++r)
     for (int c = 0; c < p.cols; ++c)
@@ -83,7 +83,7 @@ void braid(Passages& p, double probability, Rng& rng) {
 
 }  // namespace
 
-OccupancyGrid drawMaze(const MazeConfig& config, Rng& rng) {
+OccupancyGrid drawMaze(const MazeConfig& config, core::Rng& rng) {
   Passages p(config.cols, config.rows);
   carveSpanningTree(p, rng);
   if (config.braid > 0.0) braid(p, config.braid, rng);

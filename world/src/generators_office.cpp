@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "generators_internal.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::world {
 namespace {
@@ -23,7 +23,7 @@ bool overlaps(const Rect& a, const Rect& b) {
 }
 
 // Splits `total` cells into n widths >= min_width, the surplus shared by random weights.
-std::vector<int> splitWidths(int total, int n, int min_width, Rng& rng) {
+std::vector<int> splitWidths(int total, int n, int min_width, core::Rng& rng) {
   std::vector<double> weight(static_cast<std::size_t>(n));
   double sum = 0.0;
   for (double& u : weight) sum += (u = rng.uniform(0.5, 1.5));
@@ -40,7 +40,7 @@ std::vector<int> splitWidths(int total, int n, int min_width, Rng& rng) {
 }
 
 void furnish(OccupancyGrid& grid, const OfficeConfig& config, const Rect& room,
-             const Rect& keep_out, Rng& rng) {
+             const Rect& keep_out, core::Rng& rng) {
   constexpr int kTries = 20;
   const double room_w = room.max.x - room.min.x, room_h = room.max.y - room.min.y;
   const int pieces = rng.uniformInt(config.min_furniture, config.max_furniture);
@@ -66,7 +66,7 @@ void furnish(OccupancyGrid& grid, const OfficeConfig& config, const Rect& room,
   }
 }
 
-OfficeDraw drawOffice(const OfficeConfig& config, Rng& rng) {
+OfficeDraw drawOffice(const OfficeConfig& config, core::Rng& rng) {
   using detail::fillCells;
   using detail::toCells;
   const double res = config.resolution;
@@ -147,7 +147,7 @@ OfficeScene generateOffice(const OfficeConfig& config, std::uint64_t seed, const
   detail::requirePassable(config.corridor_width, "office.corridor_width", r, config.placement);
   const int attempts = config.placement.max_attempts;
   for (std::uint64_t s : detail::attemptSeeds(seed, attempts)) {
-    Rng rng(s);
+    core::Rng rng(s);
     OfficeDraw d = drawOffice(config, rng);
     if (!roomsReachable(d, r)) continue;
     auto placed = detail::place(d.grid, config.placement, r, rng);

@@ -3,7 +3,7 @@
 
 namespace hybridnav::world::detail {
 
-OccupancyGrid drawRandomObstacles(const RandomObstaclesConfig& config, Rng& rng) {
+OccupancyGrid drawRandomObstacles(const RandomObstaclesConfig& config, core::Rng& rng) {
   const double res = config.resolution;
   OccupancyGrid grid(toCells(config.width, res), toCells(config.height, res), res);
   const int border = toCells(config.wall_thickness, res);

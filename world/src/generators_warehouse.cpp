@@ -12,7 +12,7 @@ bool overlaps(const Rect& a, const Rect& b) {
 
 }  // namespace
 
-OccupancyGrid drawWarehouse(const WarehouseConfig& config, Rng& rng) {
+OccupancyGrid drawWarehouse(const WarehouseConfig& config, core::Rng& rng) {
   const double res = config.resolution;
   const int wall = toCells(config.wall_thickness, res);
   const int perimeter = toCells(config.perimeter_aisle, res);

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "lidar_grid.hpp"
 
 namespace hybridnav::world {
@@ -51,12 +51,13 @@ double rayBox(Vec2 o, double dx, double dy, Vec2 c, Vec2 h, double cy, double sy
 
 void requirePositiveFinite(double v, const std::string& field) {
   if (!(v > 0.0) || !std::isfinite(v))
-    throw InputError("lidar: " + field + " must be positive and finite, got " + std::to_string(v));
+    throw core::InputError("lidar: " + field + " must be positive and finite, got " +
+                           std::to_string(v));
 }
 
 void requireFiniteCenter(Vec2 c, const std::string& field) {
   if (!std::isfinite(c.x) || !std::isfinite(c.y))
-    throw InputError("lidar: " + field + " must be finite");
+    throw core::InputError("lidar: " + field + " must be finite");
 }
 
 constexpr double kCullMargin = 1e-9;  // rad added to a shape's half angle when culling beams
@@ -67,7 +68,7 @@ Lidar::Lidar(LidarSpec spec, std::shared_ptr<const OccupancyGrid> grid,
              std::vector<Shape> static_shapes, bool unknown_blocks)
     : spec_(spec), grid_(std::move(grid)), unknown_blocks_(unknown_blocks) {
   spec_.validate();
-  if (!grid_) throw InputError("lidar: grid must not be null");
+  if (!grid_) throw core::InputError("lidar: grid must not be null");
   for (std::size_t k = 0; k < static_shapes.size(); ++k) {
     const std::string field = "static_shapes[" + std::to_string(k) + "]";
     if (const auto* c = std::get_if<Circle>(&static_shapes[k])) {
@@ -79,7 +80,7 @@ Lidar::Lidar(LidarSpec spec, std::shared_ptr<const OccupancyGrid> grid,
       requireFiniteCenter(b.center, field + ".center");
       requirePositiveFinite(b.half_extents.x, field + ".half_extents.x");
       requirePositiveFinite(b.half_extents.y, field + ".half_extents.y");
-      if (!std::isfinite(b.yaw)) throw InputError("lidar: " + field + ".yaw must be finite");
+      if (!std::isfinite(b.yaw)) throw core::InputError("lidar: " + field + ".yaw must be finite");
       boxes_.push_back(
           {b.center, b.half_extents, std::cos(b.yaw), std::sin(b.yaw), b.half_extents.norm()});
     }
@@ -129,9 +130,9 @@ void Lidar::forBeamsNear(Vec2 o, double theta, Vec2 center, double radius, Visit
 void Lidar::scan(const Pose2D& robot_pose, std::span<const AgentState> agents,
                  std::span<float> out) const {
   if (out.size() != static_cast<std::size_t>(spec_.beams))
-    throw InputError("lidar: scan output has " + std::to_string(out.size()) +
-                     " ranges, lidar.beams is " + std::to_string(spec_.beams));
-  if (!isFinite(robot_pose)) throw InputError("lidar: robot pose must be finite");
+    throw core::InputError("lidar: scan output has " + std::to_string(out.size()) +
+                           " ranges, lidar.beams is " + std::to_string(spec_.beams));
+  if (!isFinite(robot_pose)) throw core::InputError("lidar: robot pose must be finite");
   const Vec2 o = robot_pose.transform(spec_.mount.position());
   const double theta = robot_pose.theta + spec_.mount.theta;
   const double c = std::cos(theta), s = std::sin(theta);
@@ -173,7 +174,7 @@ std::vector<float> Lidar::scan(const Pose2D& robot_pose, std::span<const AgentSt
 
 double Lidar::castRay(Vec2 origin, double angle, std::span<const AgentState> agents) const {
   if (!std::isfinite(origin.x) || !std::isfinite(origin.y) || !std::isfinite(angle))
-    throw InputError("lidar: ray origin and angle must be finite");
+    throw core::InputError("lidar: ray origin and angle must be finite");
   const double dx = std::cos(angle), dy = std::sin(angle);
   double r = castShapes(origin, dx, dy, spec_.max_range, agents);
   r = raycaster_->cast(origin, dx, dy, r);

@@ -4,8 +4,8 @@
 #include <cctype>
 #include <string>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/barn.hpp"
-#include "hybridnav/world/error.hpp"
 
 namespace hybridnav::world {
 
@@ -16,9 +16,9 @@ OccupancyGrid loadMap(const std::filesystem::path& path) {
   if (ext == ".yaml" || ext == ".yml") return loadMapServer(path);
   if (ext == ".map") return loadMovingAiMap(path);
   if (ext == ".npy") return loadBarnGrid(path);
-  throw InputError(path.string() + ": unknown map extension '" + ext +
-                   "' (supported: .yaml, .yml (ROS map_server), .map (MovingAI), .npy (BARN "
-                   "grid))");
+  throw core::InputError(path.string() + ": unknown map extension '" + ext +
+                         "' (supported: .yaml, .yml (ROS map_server), .map (MovingAI), .npy (BARN "
+                         "grid))");
 }
 
 }  // namespace hybridnav::world

@@ -17,8 +17,8 @@
 #include <string_view>
 #include <vector>
 
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "hybridnav/world/numbers.hpp"
@@ -48,28 +48,30 @@ struct PgmImage {
 };
 
 std::string shown(const YAML::Node& node) {
-  if (node.IsScalar()) return world::quote(node.Scalar());
+  if (node.IsScalar()) return core::quote(node.Scalar());
   return node.IsSequence() ? "a sequence" : "a map";
 }
 
 YAML::Node requireField(const YAML::Node& doc, const char* key, const std::string& src) {
   const YAML::Node node = doc[key];
-  if (!node.IsDefined() || node.IsNull()) throw InputError(src + ": missing field '" + key + "'");
+  if (!node.IsDefined() || node.IsNull())
+    throw core::InputError(src + ": missing field '" + key + "'");
   return node;
 }
 
 double readNumber(const YAML::Node& node, const std::string& field, const std::string& src) {
   const std::optional<double> v = node.IsScalar() ? parseDecimal(node.Scalar()) : std::nullopt;
   if (!v)
-    throw InputError(src + ": field '" + field + "' must be a finite decimal number, got " +
-                     shown(node));
+    throw core::InputError(src + ": field '" + field + "' must be a finite decimal number, got " +
+                           shown(node));
   return *v;
 }
 
 double readThreshold(const YAML::Node& doc, const char* key, const std::string& src) {
   const double v = readNumber(requireField(doc, key, src), key, src);
   if (v < 0.0 || v > 1.0)
-    throw InputError(src + ": field '" + key + "' must be in [0, 1], got " + std::to_string(v));
+    throw core::InputError(src + ": field '" + key + "' must be in [0, 1], got " +
+                           std::to_string(v));
   return v;
 }
 
@@ -81,54 +83,57 @@ MapYaml parseMapYaml(std::string_view yaml_text, const std::filesystem::path& ya
   try {
     doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(src + ": invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " +
-                     e.msg);
+    throw core::InputError(src + ": invalid YAML at line " + std::to_string(e.mark.line + 1) +
+                           ": " + e.msg);
   }
-  if (!doc.IsMap()) throw InputError(src + ": expected a YAML map of map_server fields");
+  if (!doc.IsMap()) throw core::InputError(src + ": expected a YAML map of map_server fields");
 
   MapYaml m;
   const YAML::Node image = requireField(doc, "image", src);
   if (!image.IsScalar() || image.Scalar().empty())
-    throw InputError(src + ": field 'image' must be a non-empty file name");
+    throw core::InputError(src + ": field 'image' must be a non-empty file name");
   m.image = image.Scalar();
   if (m.image.is_relative()) m.image = yaml_path.parent_path() / m.image;
 
   m.resolution = readNumber(requireField(doc, "resolution", src), "resolution", src);
   if (!(m.resolution > 0.0))
-    throw InputError(src + ": field 'resolution' must be positive, got " +
-                     std::to_string(m.resolution));
+    throw core::InputError(src + ": field 'resolution' must be positive, got " +
+                           std::to_string(m.resolution));
 
   const YAML::Node origin = requireField(doc, "origin", src);
   if (!origin.IsSequence())
-    throw InputError(src + ": field 'origin' must be a sequence [x, y, yaw], got " + shown(origin));
+    throw core::InputError(src + ": field 'origin' must be a sequence [x, y, yaw], got " +
+                           shown(origin));
   if (origin.size() != 3)
-    throw InputError(src + ": field 'origin' must have 3 elements [x, y, yaw], got " +
-                     std::to_string(origin.size()));
+    throw core::InputError(src + ": field 'origin' must have 3 elements [x, y, yaw], got " +
+                           std::to_string(origin.size()));
   m.origin = {readNumber(origin[0], "origin[0]", src), readNumber(origin[1], "origin[1]", src)};
   const double yaw = readNumber(origin[2], "origin[2]", src);
   if (yaw != 0.0)
-    throw InputError(src + ": field 'origin': yaw " + std::to_string(yaw) +
-                     " is not supported (grids are axis-aligned; rotate the image instead)");
+    throw core::InputError(src + ": field 'origin': yaw " + std::to_string(yaw) +
+                           " is not supported (grids are axis-aligned; rotate the image instead)");
 
   const YAML::Node negate = requireField(doc, "negate", src);
   try {
     const int n = negate.as<int>();
     if (n != 0 && n != 1)
-      throw InputError(src + ": field 'negate' must be 0 or 1, got " + shown(negate));
+      throw core::InputError(src + ": field 'negate' must be 0 or 1, got " + shown(negate));
     m.negate = n == 1;
   } catch (const YAML::Exception&) {
     try {
       m.negate = negate.as<bool>();
     } catch (const YAML::Exception&) {
-      throw InputError(src + ": field 'negate' must be 0, 1, true or false, got " + shown(negate));
+      throw core::InputError(src + ": field 'negate' must be 0, 1, true or false, got " +
+                             shown(negate));
     }
   }
 
   m.occupied_thresh = readThreshold(doc, "occupied_thresh", src);
   m.free_thresh = readThreshold(doc, "free_thresh", src);
   if (m.free_thresh > m.occupied_thresh)
-    throw InputError(src + ": field 'free_thresh' (" + std::to_string(m.free_thresh) +
-                     ") exceeds 'occupied_thresh' (" + std::to_string(m.occupied_thresh) + ")");
+    throw core::InputError(src + ": field 'free_thresh' (" + std::to_string(m.free_thresh) +
+                           ") exceeds 'occupied_thresh' (" + std::to_string(m.occupied_thresh) +
+                           ")");
 
   const YAML::Node mode = doc["mode"];
   if (mode.IsDefined() && !mode.IsNull()) {
@@ -140,7 +145,8 @@ MapYaml parseMapYaml(std::string_view yaml_text, const std::filesystem::path& ya
     } else if (s == "raw") {
       m.mode = MapMode::Raw;
     } else {
-      throw InputError(src + ": field 'mode' must be trinary, scale or raw, got " + shown(mode));
+      throw core::InputError(src + ": field 'mode' must be trinary, scale or raw, got " +
+                             shown(mode));
     }
   }
   return m;
@@ -155,7 +161,7 @@ class PgmParser {
   PgmImage parse() {
     if (b_.size() < 2 || b_[0] != 'P' || (b_[1] != '5' && b_[1] != '2'))
       fail("not a PGM image (expected magic P5 or P2, got " +
-           world::quote(b_.substr(0, std::min<std::size_t>(2, b_.size()))) + ")");
+           core::quote(b_.substr(0, std::min<std::size_t>(2, b_.size()))) + ")");
     const bool binary = b_[1] == '5';
     pos_ = 2;
     PgmImage img;
@@ -204,7 +210,9 @@ class PgmParser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& what) const { throw InputError(src_ + ": " + what); }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw core::InputError(src_ + ": " + what);
+  }
   [[noreturn]] void badSample(std::size_t k, long long v, const PgmImage& img) const {
     fail("sample " + std::to_string(v) + " at pixel (" + std::to_string(k % img.width) + ", " +
          std::to_string(k / img.width) + ") exceeds maxval " + std::to_string(img.maxval));
@@ -280,8 +288,8 @@ OccupancyGrid buildGrid(const MapYaml& m, std::string_view image_bytes,
   PgmImage img;
   try {
     img = PgmParser(image_bytes, m.image.string()).parse();
-  } catch (const InputError& e) {
-    throw InputError(yaml_path.string() + ": field 'image': " + e.what());
+  } catch (const core::InputError& e) {
+    throw core::InputError(yaml_path.string() + ": field 'image': " + e.what());
   }
   const std::vector<CellState> table = stateTable(m, img.maxval);
   OccupancyGrid grid(img.width, img.height, m.resolution, m.origin);
@@ -296,12 +304,12 @@ OccupancyGrid buildGrid(const MapYaml& m, std::string_view image_bytes,
 }  // namespace
 
 OccupancyGrid loadMapServer(const std::filesystem::path& yaml_path) {
-  const MapYaml m = parseMapYaml(readFile(yaml_path), yaml_path);
+  const MapYaml m = parseMapYaml(core::readFile(yaml_path), yaml_path);
   std::string image;
   try {
-    image = readFile(m.image);
-  } catch (const InputError& e) {
-    throw InputError(yaml_path.string() + ": field 'image': " + e.what());
+    image = core::readFile(m.image);
+  } catch (const core::InputError& e) {
+    throw core::InputError(yaml_path.string() + ": field 'image': " + e.what());
   }
   return buildGrid(m, image, yaml_path);
 }

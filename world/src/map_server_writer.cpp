@@ -8,8 +8,8 @@
 #include <charconv>
 #include <string>
 
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/map_io.hpp"
 
 namespace hybridnav::world {
@@ -62,11 +62,11 @@ MapServerFiles mapServerFiles(const std::filesystem::path& prefix) {
 
 MapServerFiles saveMapServer(const OccupancyGrid& grid, const std::filesystem::path& prefix) {
   if (prefix.filename().empty())
-    throw InputError(prefix.string() + ": map prefix names a folder, not a file name");
+    throw core::InputError(prefix.string() + ": map prefix names a folder, not a file name");
   const MapServerFiles files = mapServerFiles(prefix);
   // The image first: a YAML on disk always names an image that is complete.
-  writeFileAtomic(files.pgm, mapServerPgm(grid));
-  writeFileAtomic(files.yaml, mapServerYaml(grid, files.pgm.filename().string()));
+  core::writeFileAtomic(files.pgm, mapServerPgm(grid));
+  core::writeFileAtomic(files.yaml, mapServerYaml(grid, files.pgm.filename().string()));
   return files;
 }
 

@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
 
@@ -58,11 +58,11 @@ bool isPassable(char c) {
 }  // namespace
 
 OccupancyGrid loadMovingAiMap(const std::filesystem::path& path) {
-  return parseMovingAiMap(readFile(path), path.string());
+  return parseMovingAiMap(core::readFile(path), path.string());
 }
 
 std::vector<MovingAiScenario> loadMovingAiScen(const std::filesystem::path& path) {
-  return parseMovingAiScen(readFile(path), path.string());
+  return parseMovingAiScen(core::readFile(path), path.string());
 }
 
 OccupancyGrid parseMovingAiMap(std::string_view text, const std::string& src) {
@@ -73,7 +73,7 @@ OccupancyGrid parseMovingAiMap(std::string_view text, const std::string& src) {
   bool has_type = false;
   std::string_view line;
   while (true) {
-    if (!lines.next(line)) throw InputError(src + ": missing 'map' line after the header");
+    if (!lines.next(line)) throw core::InputError(src + ": missing 'map' line after the header");
     line = trim(line);
     if (line.empty()) continue;
     if (line == "map") break;
@@ -83,42 +83,44 @@ OccupancyGrid parseMovingAiMap(std::string_view text, const std::string& src) {
         space == std::string_view::npos ? std::string_view{} : trim(line.substr(space + 1));
     if (key == "type") {
       if (value != "octile")
-        throw InputError(where(lines.lineNumber()) + "unsupported map type " + quote(value) +
-                         " (expected octile)");
+        throw core::InputError(where(lines.lineNumber()) + "unsupported map type " +
+                               core::quote(value) + " (expected octile)");
       has_type = true;
     } else if (key == "height" || key == "width") {
       int v = 0;
       if (!parseNumber(value, v) || v <= 0 || v > kMaxGridSide)
-        throw InputError(where(lines.lineNumber()) + "field '" + std::string(key) +
-                         "' must be an integer in [1, " + std::to_string(kMaxGridSide) + "], got " +
-                         quote(value));
+        throw core::InputError(where(lines.lineNumber()) + "field '" + std::string(key) +
+                               "' must be an integer in [1, " + std::to_string(kMaxGridSide) +
+                               "], got " + core::quote(value));
       (key == "height" ? height : width) = v;
     } else {
-      throw InputError(where(lines.lineNumber()) + "unexpected header line " + quote(line));
+      throw core::InputError(where(lines.lineNumber()) + "unexpected header line " +
+                             core::quote(line));
     }
   }
-  if (!has_type) throw InputError(src + ": missing header field 'type'");
-  if (height == 0) throw InputError(src + ": missing header field 'height'");
-  if (width == 0) throw InputError(src + ": missing header field 'width'");
+  if (!has_type) throw core::InputError(src + ": missing header field 'type'");
+  if (height == 0) throw core::InputError(src + ": missing header field 'height'");
+  if (width == 0) throw core::InputError(src + ": missing header field 'width'");
   // Bounds before the allocation: the grid limit, and rows the file can actually hold.
   const std::size_t cells = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   if (cells > kMaxGridCells)
-    throw InputError(src + ": " + std::to_string(width) + " x " + std::to_string(height) +
-                     " cells exceed the limit of " + std::to_string(kMaxGridCells) + " grid cells");
+    throw core::InputError(src + ": " + std::to_string(width) + " x " + std::to_string(height) +
+                           " cells exceed the limit of " + std::to_string(kMaxGridCells) +
+                           " grid cells");
   if (cells > text.size())
-    throw InputError(src + ": expected " + std::to_string(height) + " map rows of " +
-                     std::to_string(width) + " characters, the file has " +
-                     std::to_string(text.size()) + " bytes");
+    throw core::InputError(src + ": expected " + std::to_string(height) + " map rows of " +
+                           std::to_string(width) + " characters, the file has " +
+                           std::to_string(text.size()) + " bytes");
 
   OccupancyGrid grid(width, height, 1.0, {0.0, 0.0}, CellState::Occupied);
   for (int y = 0; y < height; ++y) {
     if (!lines.next(line))
-      throw InputError(src + ": expected " + std::to_string(height) + " map rows, found " +
-                       std::to_string(y));
+      throw core::InputError(src + ": expected " + std::to_string(height) + " map rows, found " +
+                             std::to_string(y));
     if (static_cast<int>(line.size()) != width)
-      throw InputError(where(lines.lineNumber()) + "map row " + std::to_string(y) + " has " +
-                       std::to_string(line.size()) + " characters, expected width " +
-                       std::to_string(width));
+      throw core::InputError(where(lines.lineNumber()) + "map row " + std::to_string(y) + " has " +
+                             std::to_string(line.size()) + " characters, expected width " +
+                             std::to_string(width));
     const int j = height - 1 - y;
     for (int x = 0; x < width; ++x)
       if (isPassable(line[static_cast<std::size_t>(x)])) grid.set(x, j, CellState::Free);
@@ -126,8 +128,8 @@ OccupancyGrid parseMovingAiMap(std::string_view text, const std::string& src) {
   // Text after the map is tolerated only behind a blank line (some copies carry a citation);
   // a non-blank line right after the last row means the file has more rows than its height.
   if (lines.next(line) && !trim(line).empty())
-    throw InputError(where(lines.lineNumber()) + "more map rows than height " +
-                     std::to_string(height));
+    throw core::InputError(where(lines.lineNumber()) + "more map rows than height " +
+                           std::to_string(height));
   return grid;
 }
 
@@ -136,11 +138,11 @@ std::vector<MovingAiScenario> parseMovingAiScen(std::string_view text, const std
   auto where = [&](int line) { return src + ":" + std::to_string(line) + ": "; };
 
   std::string_view line;
-  if (!lines.next(line)) throw InputError(src + ": empty scenario file");
+  if (!lines.next(line)) throw core::InputError(src + ": empty scenario file");
   line = trim(line);
   double version = 0.0;
   if (!line.starts_with("version ") || !parseNumber(line.substr(8), version) || version != 1.0)
-    throw InputError(where(1) + "expected header 'version 1', got " + quote(line));
+    throw core::InputError(where(1) + "expected header 'version 1', got " + core::quote(line));
 
   std::vector<MovingAiScenario> out;
   while (lines.next(line)) {
@@ -154,8 +156,8 @@ std::vector<MovingAiScenario> parseMovingAiScen(std::string_view text, const std
       start = tab + 1;
     }
     if (f.size() != 9)
-      throw InputError(where(lines.lineNumber()) + "expected 9 tab-separated fields, got " +
-                       std::to_string(f.size()));
+      throw core::InputError(where(lines.lineNumber()) + "expected 9 tab-separated fields, got " +
+                             std::to_string(f.size()));
     MovingAiScenario s;
     s.map = std::string(trim(f[1]));
     static constexpr const char* kNames[] = {"bucket", "map",     "width",
@@ -166,18 +168,19 @@ std::vector<MovingAiScenario> parseMovingAiScen(std::string_view text, const std
     for (std::size_t k = 0; k < 8; ++k) {
       if (!ints[k]) continue;
       if (!parseNumber(f[k], *ints[k]))
-        throw InputError(where(lines.lineNumber()) + "field '" + kNames[k] +
-                         "' must be an integer, got " + quote(f[k]));
+        throw core::InputError(where(lines.lineNumber()) + "field '" + kNames[k] +
+                               "' must be an integer, got " + core::quote(f[k]));
     }
     if (!parseNumber(f[8], s.optimal_length) || !std::isfinite(s.optimal_length) ||
         !(s.optimal_length >= 0.0))
-      throw InputError(where(lines.lineNumber()) +
-                       "field 'optimal_length' must be a finite number >= 0, got " + quote(f[8]));
+      throw core::InputError(where(lines.lineNumber()) +
+                             "field 'optimal_length' must be a finite number >= 0, got " +
+                             core::quote(f[8]));
     if (s.width <= 0 || s.height <= 0 || s.start_x < 0 || s.start_x >= s.width || s.goal_x < 0 ||
         s.goal_x >= s.width || s.start_y < 0 || s.start_y >= s.height || s.goal_y < 0 ||
         s.goal_y >= s.height)
-      throw InputError(where(lines.lineNumber()) + "start or goal outside the " +
-                       std::to_string(s.width) + " x " + std::to_string(s.height) + " map");
+      throw core::InputError(where(lines.lineNumber()) + "start or goal outside the " +
+                             std::to_string(s.width) + " x " + std::to_string(s.height) + " map");
     out.push_back(std::move(s));
   }
   return out;

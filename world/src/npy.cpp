@@ -12,8 +12,8 @@
 #include <optional>
 #include <string>
 
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/limits.hpp"
 
 namespace hybridnav::world {
@@ -83,7 +83,7 @@ class HeaderParser {
         h.shape = parseShape();
         has_shape = true;
       } else {
-        fail("unexpected header key " + quote(key));
+        fail("unexpected header key " + core::quote(key));
       }
       skipSpace();
       if (consume(',')) continue;
@@ -98,7 +98,7 @@ class HeaderParser {
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(source_ + ": npy header: " + what);
+    throw core::InputError(source_ + ": npy header: " + what);
   }
   char peek() const { return pos_ < s_.size() ? s_[pos_] : '\0'; }
   void skipSpace() {
@@ -115,13 +115,13 @@ class HeaderParser {
   void expect(char c) {
     if (!consume(c))
       fail(std::string("expected '") + c + "' at offset " + std::to_string(pos_) + " of " +
-           quote(s_));
+           core::quote(s_));
   }
   std::string parseString(const char* what) {
     skipSpace();
-    const char quote = peek();
-    if (quote != '\'' && quote != '"') fail(std::string("expected a quoted ") + what);
-    const std::size_t end = s_.find(quote, pos_ + 1);
+    const char delim = peek();
+    if (delim != '\'' && delim != '"') fail(std::string("expected a quoted ") + what);
+    const std::size_t end = s_.find(delim, pos_ + 1);
     if (end == std::string_view::npos) fail(std::string("unterminated string for ") + what);
     std::string out(s_.substr(pos_ + 1, end - pos_ - 1));
     pos_ = end + 1;
@@ -200,7 +200,7 @@ double decode(const unsigned char* p, const Dtype& dt) {
 NpyArray parseNpy(std::string_view bytes, const std::string& source) {
   static constexpr std::string_view kMagic("\x93NUMPY", 6);
   if (bytes.size() < 10 || bytes.substr(0, 6) != kMagic)
-    throw InputError(source + ": not a .npy file (missing magic \\x93NUMPY)");
+    throw core::InputError(source + ": not a .npy file (missing magic \\x93NUMPY)");
   const auto* u = reinterpret_cast<const unsigned char*>(bytes.data());
   const int major = u[6], minor = u[7];
   std::size_t header_len = 0, header_start = 0;
@@ -208,46 +208,47 @@ NpyArray parseNpy(std::string_view bytes, const std::string& source) {
     header_len = static_cast<std::size_t>(readLittleEndian(u + 8, 2));
     header_start = 10;
   } else if ((major == 2 || major == 3) && minor == 0) {
-    if (bytes.size() < 12) throw InputError(source + ": truncated .npy header");
+    if (bytes.size() < 12) throw core::InputError(source + ": truncated .npy header");
     header_len = static_cast<std::size_t>(readLittleEndian(u + 8, 4));
     header_start = 12;
   } else {
-    throw InputError(source + ": unsupported .npy format version " + std::to_string(major) + "." +
-                     std::to_string(minor) + " (supported: 1.0, 2.0, 3.0)");
+    throw core::InputError(source + ": unsupported .npy format version " + std::to_string(major) +
+                           "." + std::to_string(minor) + " (supported: 1.0, 2.0, 3.0)");
   }
   if (header_len > bytes.size() - header_start)
-    throw InputError(source + ": truncated .npy header (declares " + std::to_string(header_len) +
-                     " bytes, file has " + std::to_string(bytes.size() - header_start) + ")");
+    throw core::InputError(source + ": truncated .npy header (declares " +
+                           std::to_string(header_len) + " bytes, file has " +
+                           std::to_string(bytes.size() - header_start) + ")");
 
   const auto header = HeaderParser(bytes.substr(header_start, header_len), source).parse();
   const Dtype* dtype = nullptr;
   for (const Dtype& d : kDtypes)
     if (d.descr == header.descr) dtype = &d;
   if (!dtype)
-    throw InputError(source + ": unsupported dtype " + quote(header.descr) +
-                     " (supported: " + supportedDtypes() + ")");
+    throw core::InputError(source + ": unsupported dtype " + core::quote(header.descr) +
+                           " (supported: " + supportedDtypes() + ")");
   if (header.fortran_order)
-    throw InputError(source + ": fortran_order True is not supported (C order only)");
+    throw core::InputError(source + ": fortran_order True is not supported (C order only)");
 
   std::size_t count = 1;
   for (std::size_t d : header.shape) {
     if (d != 0 && count > std::numeric_limits<std::size_t>::max() / d / dtype->size)
-      throw InputError(source + ": shape is too large");
+      throw core::InputError(source + ": shape is too large");
     count *= d;
   }
   if (count > kMaxNpyElements)
-    throw InputError(source + ": shape has " + std::to_string(count) +
-                     " elements, more than the limit of " + std::to_string(kMaxNpyElements));
+    throw core::InputError(source + ": shape has " + std::to_string(count) +
+                           " elements, more than the limit of " + std::to_string(kMaxNpyElements));
   const std::size_t data_start = header_start + header_len;
   const std::size_t available = bytes.size() - data_start;
   const std::size_t needed = count * dtype->size;
   if (available < needed)
-    throw InputError(source + ": truncated data: shape and dtype " + quote(header.descr) +
-                     " need " + std::to_string(needed) + " bytes, file has " +
-                     std::to_string(available));
+    throw core::InputError(source + ": truncated data: shape and dtype " +
+                           core::quote(header.descr) + " need " + std::to_string(needed) +
+                           " bytes, file has " + std::to_string(available));
   if (available > needed)
-    throw InputError(source + ": " + std::to_string(available - needed) +
-                     " unexpected bytes after the array data");
+    throw core::InputError(source + ": " + std::to_string(available - needed) +
+                           " unexpected bytes after the array data");
 
   NpyArray out;
   out.shape = header.shape;
@@ -264,8 +265,9 @@ NpyArray parseNpy(std::string_view bytes, const std::string& source) {
                              ? raw <= static_cast<std::uint64_t>(kMaxExactInteger)
                              : v >= -kMaxExactInteger && v <= kMaxExactInteger;
       if (!exact)
-        throw InputError(source + ": element " + std::to_string(k) + " of dtype '" + header.descr +
-                         "' exceeds 2^53 in magnitude and is not exact as double");
+        throw core::InputError(source + ": element " + std::to_string(k) + " of dtype '" +
+                               header.descr +
+                               "' exceeds 2^53 in magnitude and is not exact as double");
     }
     out.data[k] = decode(p, *dtype);
   }
@@ -273,7 +275,7 @@ NpyArray parseNpy(std::string_view bytes, const std::string& source) {
 }
 
 NpyArray readNpy(const std::filesystem::path& path) {
-  return parseNpy(readFile(path), path.string());
+  return parseNpy(core::readFile(path), path.string());
 }
 
 }  // namespace hybridnav::world

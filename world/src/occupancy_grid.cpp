@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/limits.hpp"
 
 namespace hybridnav::world {
@@ -11,17 +11,18 @@ namespace hybridnav::world {
 OccupancyGrid::OccupancyGrid(int width, int height, double resolution, Vec2 origin, CellState fill)
     : width_(width), height_(height), resolution_(resolution), origin_(origin) {
   if (width <= 0 || height <= 0)
-    throw InputError("grid size must be positive, got " + std::to_string(width) + " x " +
-                     std::to_string(height));
+    throw core::InputError("grid size must be positive, got " + std::to_string(width) + " x " +
+                           std::to_string(height));
   const std::size_t cells = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   if (cells > kMaxGridCells)
-    throw InputError("grid of " + std::to_string(width) + " x " + std::to_string(height) +
-                     " cells exceeds the limit of " + std::to_string(kMaxGridCells) + " cells");
+    throw core::InputError("grid of " + std::to_string(width) + " x " + std::to_string(height) +
+                           " cells exceeds the limit of " + std::to_string(kMaxGridCells) +
+                           " cells");
   if (!(resolution > 0.0) || !std::isfinite(resolution))
-    throw InputError("grid resolution must be positive and finite, got " +
-                     std::to_string(resolution));
+    throw core::InputError("grid resolution must be positive and finite, got " +
+                           std::to_string(resolution));
   if (!std::isfinite(origin.x) || !std::isfinite(origin.y))
-    throw InputError("grid origin must be finite");
+    throw core::InputError("grid origin must be finite");
   cells_.assign(cells, fill);
 }
 

@@ -1,7 +1,7 @@
 // The named robot profiles.
 #include "hybridnav/world/robot_profile.hpp"
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::world {
 namespace {
@@ -59,7 +59,7 @@ const RobotProfile& robotProfile(const std::string& name) {
     if (p.name == name) return p;
   std::string list;
   for (const RobotProfile& p : profiles()) list += (list.empty() ? "" : ", ") + p.name;
-  throw InputError("unknown robot profile " + quote(name) + " (valid: " + list + ")");
+  throw core::InputError("unknown robot profile " + core::quote(name) + " (valid: " + list + ")");
 }
 
 std::vector<std::string> robotProfileNames() {

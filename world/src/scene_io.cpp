@@ -15,9 +15,9 @@
 #include <utility>
 #include <vector>
 
-#include "hybridnav/world/atomic_file.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/data_files.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/map_io.hpp"
 #include "hybridnav/world/numbers.hpp"
@@ -42,18 +42,18 @@ class Reader {
 
   [[noreturn]] void fail(const YAML::Node& node, std::string_view field,
                          std::string_view what) const {
-    throw InputError(where(node) + "field '" + std::string(field) + "' " + std::string(what));
+    throw core::InputError(where(node) + "field '" + std::string(field) + "' " + std::string(what));
   }
 
   /// Rethrows an InputError raised while building from `node` with the file and line.
-  [[noreturn]] void rethrow(const YAML::Node& node, const InputError& e) const {
-    throw InputError(where(node) + e.what());
+  [[noreturn]] void rethrow(const YAML::Node& node, const core::InputError& e) const {
+    throw core::InputError(where(node) + e.what());
   }
 
   /// As rethrow, naming the field whose value caused it.
   [[noreturn]] void rethrow(const YAML::Node& node, std::string_view field,
-                            const InputError& e) const {
-    throw InputError(where(node) + "field '" + std::string(field) + "': " + e.what());
+                            const core::InputError& e) const {
+    throw core::InputError(where(node) + "field '" + std::string(field) + "': " + e.what());
   }
 
   void requireMap(const YAML::Node& n, std::string_view field) const {
@@ -70,8 +70,8 @@ class Reader {
       if (known) continue;
       std::string list;
       for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError(where(kv.first) + "unknown field " + quote(join(field, key)) +
-                       " (known: " + list + ")");
+      throw core::InputError(where(kv.first) + "unknown field " + core::quote(join(field, key)) +
+                             " (known: " + list + ")");
     }
   }
 
@@ -138,7 +138,7 @@ class Reader {
     return file_ + ": ";
   }
   static std::string shown(const YAML::Node& n) {
-    if (n.IsScalar()) return quote(n.Scalar());
+    if (n.IsScalar()) return core::quote(n.Scalar());
     if (n.IsSequence()) return "a list";
     if (n.IsMap()) return "a mapping";
     return "nothing";
@@ -267,7 +267,7 @@ struct FieldReader {
       else if (s == yawName(StartYaw::Random))
         value = StartYaw::Random;
       else
-        r.fail(n, field, "must be toward_goal or random, got " + quote(s));
+        r.fail(n, field, "must be toward_goal or random, got " + core::quote(s));
     }
   }
 };
@@ -279,7 +279,7 @@ GeneratorSource readGenerator(const Reader& r, const YAML::Node& block) {
   std::optional<GeneratorConfig> config = defaultGeneratorConfig(name);
   if (!config)
     r.fail(type, "generator.type",
-           "must be one of random, maze, office, warehouse, cave; got " + quote(name));
+           "must be one of random, maze, office, warehouse, cave; got " + core::quote(name));
   GeneratorSource source{*config, 0};
   source.seed = r.integer<std::uint64_t>(r.required(block, "seed", "generator"), "generator.seed");
   FieldReader reader{r, block, {"type", "seed"}};
@@ -287,7 +287,7 @@ GeneratorSource readGenerator(const Reader& r, const YAML::Node& block) {
   r.requireKeys(block, "generator", reader.known);
   try {
     validate(source.config);
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     r.rethrow(block, e);
   }
   return source;
@@ -304,7 +304,7 @@ RobotSpec readRobot(const Reader& r, const YAML::Node& n) {
     else if (kind == "rectangle")
       robot.footprint.kind = Footprint::Kind::Rectangle;
     else
-      r.fail(f, "robot.footprint", "must be circle or rectangle, got " + quote(kind));
+      r.fail(f, "robot.footprint", "must be circle or rectangle, got " + core::quote(kind));
   }
   if (robot.footprint.kind == Footprint::Kind::Circle) {
     keys.emplace_back("radius");
@@ -324,7 +324,7 @@ RobotSpec readRobot(const Reader& r, const YAML::Node& n) {
     if (const YAML::Node v = n[key]) *value = r.number(v, Reader::join("robot", key));
   try {
     robot.validate();
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     r.rethrow(n, e);
   }
   return robot;
@@ -340,7 +340,7 @@ LidarSpec readLidar(const Reader& r, const YAML::Node& n) {
   if (const YAML::Node v = n["mount"]) lidar.mount = r.pose(v, "lidar.mount");
   try {
     lidar.validate();
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     r.rethrow(n, e);
   }
   return lidar;
@@ -348,13 +348,13 @@ LidarSpec readLidar(const Reader& r, const YAML::Node& n) {
 
 double positive(const Reader& r, const YAML::Node& n, std::string_view field) {
   const double v = r.number(n, field);
-  if (!(v > 0.0)) r.fail(n, field, "must be positive, got " + quote(n.Scalar()));
+  if (!(v > 0.0)) r.fail(n, field, "must be positive, got " + core::quote(n.Scalar()));
   return v;
 }
 
 double nonNegative(const Reader& r, const YAML::Node& n, std::string_view field) {
   const double v = r.number(n, field);
-  if (!(v >= 0.0)) r.fail(n, field, "must be >= 0, got " + quote(n.Scalar()));
+  if (!(v >= 0.0)) r.fail(n, field, "must be >= 0, got " + core::quote(n.Scalar()));
   return v;
 }
 
@@ -373,7 +373,7 @@ UnseenObstaclesConfig readUnseen(const Reader& r, const YAML::Node& n) {
     if (const YAML::Node v = n[key]) *out = r.number(v, std::string("unseen_obstacles.") + key);
   try {
     c.validate();
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     r.rethrow(n, e);
   }
   return c;
@@ -408,7 +408,7 @@ std::vector<Shape> readShapes(const Reader& r, const YAML::Node& list) {
       if (const YAML::Node yaw = n["yaw"]) b.yaw = wrapAngle(r.number(yaw, f + ".yaw"));
       shapes.emplace_back(b);
     } else {
-      r.fail(n["type"], f + ".type", "must be circle or box, got " + quote(type));
+      r.fail(n["type"], f + ".type", "must be circle or box, got " + core::quote(type));
     }
   }
   return shapes;
@@ -447,7 +447,7 @@ std::vector<AgentSpec> readAgents(const Reader& r, const YAML::Node& list) {
       a.position = r.vec2(r.required(n, "position", f), f + ".position");
     } else {
       r.fail(n["type"], f + ".type",
-             "must be constant_velocity, patrol or pedestrian, got " + quote(type));
+             "must be constant_velocity, patrol or pedestrian, got " + core::quote(type));
     }
     if (const YAML::Node v = n["speed"]) a.speed = nonNegative(r, v, f + ".speed");
     if (const YAML::Node v = n["radius"]) a.radius = positive(r, v, f + ".radius");
@@ -516,8 +516,8 @@ YAML::Node loadYaml(std::string_view text, const fs::path& origin) {
   try {
     return YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
-    throw InputError(origin.string() + ":" + std::to_string(e.mark.line + 1) +
-                     ": malformed YAML: " + e.msg);
+    throw core::InputError(origin.string() + ":" + std::to_string(e.mark.line + 1) +
+                           ": malformed YAML: " + e.msg);
   }
 }
 
@@ -526,7 +526,8 @@ YAML::Node loadYaml(std::string_view text, const fs::path& origin) {
 LoadedScene parseScene(std::string_view yaml_text, const fs::path& origin) {
   const Reader r(origin.string());
   const YAML::Node root = loadYaml(yaml_text, origin);
-  if (!root.IsMap()) throw InputError(origin.string() + ": a scene file must be a YAML mapping");
+  if (!root.IsMap())
+    throw core::InputError(origin.string() + ": a scene file must be a YAML mapping");
   r.requireKeys(root, "",
                 {"name", "map", "generator", "robot", "lidar", "start", "goal", "goal_tolerance",
                  "time_limit", "reference_length", "shapes", "agents", "unseen_obstacles"});
@@ -543,7 +544,7 @@ LoadedScene parseScene(std::string_view yaml_text, const fs::path& origin) {
     GeneratorSource source = readGenerator(r, generator);
     try {
       scene = generateScene(source.config, source.seed, robot, lidar);
-    } catch (const InputError& e) {
+    } catch (const core::InputError& e) {
       r.rethrow(generator, e);
     }
     out.map = std::move(source);
@@ -554,7 +555,7 @@ LoadedScene parseScene(std::string_view yaml_text, const fs::path& origin) {
     if (path.is_relative()) path = (origin.parent_path() / path).lexically_normal();
     try {
       scene.grid = std::make_shared<const OccupancyGrid>(loadMap(path));
-    } catch (const InputError& e) {
+    } catch (const core::InputError& e) {
       r.rethrow(file, "map.file", e);
     }
     scene.robot = robot;
@@ -588,7 +589,7 @@ LoadedScene parseScene(std::string_view yaml_text, const fs::path& origin) {
   }
   try {
     scene.validate();
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     r.rethrow(root, e);
   }
   return out;
@@ -596,7 +597,7 @@ LoadedScene parseScene(std::string_view yaml_text, const fs::path& origin) {
 
 LoadedScene loadSceneFile(const fs::path& yaml) {
   const fs::path found = findDataFile(yaml);
-  return parseScene(readFile(found), found);
+  return parseScene(core::readFile(found), found);
 }
 
 Scene loadScene(const fs::path& yaml) {
@@ -607,7 +608,7 @@ std::variant<Scene, OccupancyGrid> loadSceneOrMap(const fs::path& given) {
   const fs::path path = findDataFile(given);
   const std::string ext = path.extension().string();
   if (ext != ".yaml" && ext != ".yml") return loadMap(path);
-  const std::string text = readFile(path);
+  const std::string text = core::readFile(path);
   const YAML::Node root = loadYaml(text, path);
   if (root.IsMap() && root["image"] && !root["map"] && !root["generator"]) return loadMap(path);
   return parseScene(text, path).scene;
@@ -686,7 +687,7 @@ std::string formatScene(const Scene& scene, const MapSource& map, const fs::path
 }
 
 void saveScene(const Scene& scene, const fs::path& yaml, const MapSource& map) {
-  writeFileAtomic(yaml, formatScene(scene, map, yaml));
+  core::writeFileAtomic(yaml, formatScene(scene, map, yaml));
 }
 
 }  // namespace hybridnav::world

@@ -8,16 +8,16 @@
 #include <sstream>
 #include <string>
 
-#include "hybridnav/world/atomic_file.hpp"
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::world {
 namespace {
 
 void requireNonNegative(double v, const char* field) {
   if (!(v >= 0.0) || !std::isfinite(v))
-    throw InputError(std::string("score.") + field + " must be non-negative, got " +
-                     std::to_string(v));
+    throw core::InputError(std::string("score.") + field + " must be non-negative, got " +
+                           std::to_string(v));
 }
 
 /// Mean |d/dt| of a sampled signal (finite differences over the sample times).
@@ -51,12 +51,13 @@ std::vector<double> derivative(const std::vector<double>& values, const std::vec
 void ScoreConfig::validate() const {
   requireNonNegative(contact_tolerance, "contact_tolerance");
   if (max_collisions < 1)
-    throw InputError("score.max_collisions must be >= 1, got " + std::to_string(max_collisions));
+    throw core::InputError("score.max_collisions must be >= 1, got " +
+                           std::to_string(max_collisions));
   requireNonNegative(collision_penalty, "collision_penalty");
   if (!(free_ratio >= 1.0) || !(max_ratio > free_ratio) || !std::isfinite(max_ratio))
-    throw InputError("score: need 1 <= free_ratio < max_ratio, got " + std::to_string(free_ratio) +
-                     " and " + std::to_string(max_ratio));
-  if (!(barn_speed > 0.0)) throw InputError("score.barn_speed must be positive");
+    throw core::InputError("score: need 1 <= free_ratio < max_ratio, got " +
+                           std::to_string(free_ratio) + " and " + std::to_string(max_ratio));
+  if (!(barn_speed > 0.0)) throw core::InputError("score.barn_speed must be positive");
 }
 
 double navigationScore(bool goal_reached, int collisions, double distance, double reference,
@@ -89,16 +90,16 @@ TrajectoryScore scoreTrajectory(const Scene& scene, std::span<const TimedPose> t
                                 std::optional<double> spl_reference) {
   config.validate();
   if (spl_reference && !(std::isfinite(*spl_reference) && *spl_reference >= 0.0))
-    throw InputError("score: the SPL reference length must be finite and non-negative");
-  if (trajectory.empty()) throw InputError("score: the trajectory has no samples");
+    throw core::InputError("score: the SPL reference length must be finite and non-negative");
+  if (trajectory.empty()) throw core::InputError("score: the trajectory has no samples");
   if (!agents.empty() && agents.size() != trajectory.size())
-    throw InputError("score: " + std::to_string(agents.size()) + " agent samples for " +
-                     std::to_string(trajectory.size()) + " poses");
+    throw core::InputError("score: " + std::to_string(agents.size()) + " agent samples for " +
+                           std::to_string(trajectory.size()) + " poses");
   for (std::size_t k = 0; k < trajectory.size(); ++k) {
     if (!isFinite(trajectory[k].pose) || !std::isfinite(trajectory[k].t))
-      throw InputError("score: sample " + std::to_string(k) + " is not finite");
+      throw core::InputError("score: sample " + std::to_string(k) + " is not finite");
     if (k && trajectory[k].t < trajectory[k - 1].t)
-      throw InputError("score: time goes backwards at sample " + std::to_string(k));
+      throw core::InputError("score: time goes backwards at sample " + std::to_string(k));
   }
   const CollisionWorld world(*scene.grid, scene.shapes, scene.robot.footprint);
   auto agentsAt = [&](std::size_t k) {
@@ -172,7 +173,7 @@ TrajectoryScore scoreTrajectory(const Scene& scene, std::span<const TimedPose> t
 }
 
 std::vector<TimedPose> loadTrajectoryCsv(const std::filesystem::path& path) {
-  return parseTrajectoryCsv(readFile(path), path.string());
+  return parseTrajectoryCsv(core::readFile(path), path.string());
 }
 
 std::vector<TimedPose> parseTrajectoryCsv(std::string_view text, const std::string& source) {
@@ -204,18 +205,18 @@ std::vector<TimedPose> parseTrajectoryCsv(std::string_view text, const std::stri
         if (cells[c] == "theta" || cells[c] == "yaw") col_theta = c;
       }
       if (col_t < 0 || col_x < 0 || col_y < 0)
-        throw InputError(source + ":" + std::to_string(line_no) +
-                         ": header must name columns t, x, y (and optionally theta)");
+        throw core::InputError(source + ":" + std::to_string(line_no) +
+                               ": header must name columns t, x, y (and optionally theta)");
       continue;
     }
     auto number = [&](int c, const char* name) {
       if (c >= static_cast<int>(cells.size()))
-        throw InputError(source + ":" + std::to_string(line_no) + ": missing column '" + name +
-                         "'");
+        throw core::InputError(source + ":" + std::to_string(line_no) + ": missing column '" +
+                               name + "'");
       const std::optional<double> v = parseDecimal(cells[c]);
       if (!v)
-        throw InputError(source + ":" + std::to_string(line_no) + ": column '" + name +
-                         "' is not a finite number: " + quote(cells[c]));
+        throw core::InputError(source + ":" + std::to_string(line_no) + ": column '" + name +
+                               "' is not a finite number: " + core::quote(cells[c]));
       return *v;
     };
     TimedPose p;
@@ -225,7 +226,7 @@ std::vector<TimedPose> parseTrajectoryCsv(std::string_view text, const std::stri
     p.pose.theta = col_theta >= 0 ? wrapAngle(number(col_theta, "theta")) : 0.0;
     out.push_back(p);
   }
-  if (out.empty()) throw InputError(source + ": no trajectory samples");
+  if (out.empty()) throw core::InputError(source + ": no trajectory samples");
   if (col_theta < 0)  // headings from the direction of travel
     for (std::size_t k = 0; k < out.size(); ++k) {
       const std::size_t a = k ? k - 1 : 0, b = k + 1 < out.size() ? k + 1 : k;
@@ -251,7 +252,7 @@ void saveTrajectoryCsv(const std::filesystem::path& path, std::span<const TimedP
                     k < twists.size() ? twists[k].w : 0.0);
     text += buf;
   }
-  writeFileAtomic(path, text);
+  core::writeFileAtomic(path, text);
 }
 
 }  // namespace hybridnav::world

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::world {
 namespace {
@@ -14,7 +14,7 @@ constexpr double kContactBackoff = 1e-3;  // m
 }  // namespace
 void SimulatorConfig::validate() const {
   if (!(dt > 0.0) || !std::isfinite(dt))
-    throw InputError("simulator.dt must be positive and finite, got " + std::to_string(dt));
+    throw core::InputError("simulator.dt must be positive and finite, got " + std::to_string(dt));
   collision.validate();
   agents.validate();
 }
@@ -29,12 +29,12 @@ Simulator::Simulator(Scene scene, SimulatorConfig config)
       corruption_(Corruption::parse(config_.corruption)) {}
 
 const StepResult& Simulator::reset(std::uint64_t seed, std::optional<Pose2D> start) {
-  Rng rng(seed);
+  core::Rng rng(seed);
   agents_.reset(rng.fork());
   corruption_.reset(rng.fork());
   state_ = StepResult{};
   state_.pose = start.value_or(scene_.start);
-  if (!isFinite(state_.pose)) throw InputError("simulator reset: start pose is not finite");
+  if (!isFinite(state_.pose)) throw core::InputError("simulator reset: start pose is not finite");
   in_contact_ = collision_.collides(state_.pose, agents_.states());
   scan();
   return state_;
@@ -42,8 +42,8 @@ const StepResult& Simulator::reset(std::uint64_t seed, std::optional<Pose2D> sta
 
 const StepResult& Simulator::step(const Twist& command) {
   if (!isFinite(command))
-    throw InputError("simulator step: command is not finite (v = " + std::to_string(command.v) +
-                     ", w = " + std::to_string(command.w) + ")");
+    throw core::InputError("simulator step: command is not finite (v = " +
+                           std::to_string(command.v) + ", w = " + std::to_string(command.w) + ")");
   const double dt = config_.dt;
   const Pose2D before = state_.pose;
   const Twist twist = drive_.limit(state_.twist, command, dt);

@@ -6,10 +6,10 @@
 #include <deque>
 #include <string>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/generators.hpp"
 #include "hybridnav/world/limits.hpp"
-#include "hybridnav/world/random.hpp"
 #include "hybridnav/world/scene.hpp"
 
 namespace hybridnav::world {
@@ -68,7 +68,7 @@ double distanceTo(const Shape& shape, Vec2 p) {
 
 void UnseenObstaclesConfig::validate(const std::string& where) const {
   auto fail = [&](const std::string& field, const std::string& must, double v) {
-    throw InputError(where + "." + field + " must be " + must + ", got " + std::to_string(v));
+    throw core::InputError(where + "." + field + " must be " + must + ", got " + std::to_string(v));
   };
   if (count < 0 || count > kMaxUnseenObstacles)
     fail("count", "in [0, " + std::to_string(kMaxUnseenObstacles) + "]", count);
@@ -110,7 +110,7 @@ OccupancyGrid withShapes(const OccupancyGrid& grid, const std::vector<Shape>& sh
 std::vector<Shape> placeUnseenObstacles(const Scene& scene, const UnseenObstaclesConfig& config,
                                         std::uint64_t seed) {
   config.validate();
-  if (!scene.grid) throw InputError("unseen_obstacles: the scene has no grid");
+  if (!scene.grid) throw core::InputError("unseen_obstacles: the scene has no grid");
   const double radius = scene.robot.footprint.boundingRadius();
   const Vec2 start = scene.start.position(), goal = scene.goal.position();
   OccupancyGrid world_grid = withShapes(*scene.grid, scene.shapes);
@@ -123,7 +123,7 @@ std::vector<Shape> placeUnseenObstacles(const Scene& scene, const UnseenObstacle
     if (distance(p, start) >= config.keep_out && distance(p, goal) >= config.keep_out)
       candidates.push_back(p);
   if (candidates.empty()) return placed;
-  Rng rng(seed);
+  core::Rng rng(seed);
   // A few draws per obstacle: one that would cut start from goal is drawn again elsewhere.
   const int attempts = 8 * config.count;
   for (int a = 0; a < attempts && static_cast<int>(placed.size()) < config.count; ++a) {

@@ -2,8 +2,8 @@
 #include <cmath>
 #include <string>
 
+#include "hybridnav/core/error.hpp"
 #include "hybridnav/world/collision.hpp"
-#include "hybridnav/world/error.hpp"
 #include "hybridnav/world/lidar_spec.hpp"
 #include "hybridnav/world/limits.hpp"
 #include "hybridnav/world/robot.hpp"
@@ -14,19 +14,19 @@ namespace {
 
 void requirePositive(double value, const char* field) {
   if (!(value > 0.0) || !std::isfinite(value))
-    throw InputError(std::string(field) + " must be positive and finite, got " +
-                     std::to_string(value));
+    throw core::InputError(std::string(field) + " must be positive and finite, got " +
+                           std::to_string(value));
 }
 
 void requireAtMost(double value, double limit, const char* field, const char* unit) {
   if (value > limit)
-    throw InputError(std::string(field) + " must be at most " + std::to_string(limit) + unit +
-                     " (the limit), got " + std::to_string(value));
+    throw core::InputError(std::string(field) + " must be at most " + std::to_string(limit) + unit +
+                           " (the limit), got " + std::to_string(value));
 }
 
 void requireFinite(double value, const char* field) {
   if (!std::isfinite(value))
-    throw InputError(std::string(field) + " must be finite, got " + std::to_string(value));
+    throw core::InputError(std::string(field) + " must be finite, got " + std::to_string(value));
 }
 
 }  // namespace
@@ -53,23 +53,25 @@ void DiffDriveLimits::validate() const {
   requireFinite(a_max, "robot.a_max");
   requireFinite(alpha_max, "robot.alpha_max");
   if (v_min > v_max)
-    throw InputError("robot.v_min (" + std::to_string(v_min) + ") exceeds robot.v_max (" +
-                     std::to_string(v_max) + ")");
+    throw core::InputError("robot.v_min (" + std::to_string(v_min) + ") exceeds robot.v_max (" +
+                           std::to_string(v_max) + ")");
 }
 
 void LidarSpec::validate() const {
-  if (beams < 1) throw InputError("lidar.beams must be >= 1, got " + std::to_string(beams));
+  if (beams < 1) throw core::InputError("lidar.beams must be >= 1, got " + std::to_string(beams));
   if (beams > kMaxLidarBeams)
-    throw InputError("lidar.beams must be at most " + std::to_string(kMaxLidarBeams) +
-                     " (the limit), got " + std::to_string(beams));
+    throw core::InputError("lidar.beams must be at most " + std::to_string(kMaxLidarBeams) +
+                           " (the limit), got " + std::to_string(beams));
   requirePositive(fov, "lidar.fov");
   if (fov > 2.0 * kPi + 1e-9)
-    throw InputError("lidar.fov must be at most 2 pi rad (360 deg), got " + std::to_string(fov));
+    throw core::InputError("lidar.fov must be at most 2 pi rad (360 deg), got " +
+                           std::to_string(fov));
   requirePositive(max_range, "lidar.max_range");
   requireFinite(min_range, "lidar.min_range");
   if (min_range < 0.0 || min_range >= max_range)
-    throw InputError("lidar.min_range must be in [0, max_range), got " + std::to_string(min_range));
-  if (!isFinite(mount)) throw InputError("lidar.mount must be finite");
+    throw core::InputError("lidar.min_range must be in [0, max_range), got " +
+                           std::to_string(min_range));
+  if (!isFinite(mount)) throw core::InputError("lidar.mount must be finite");
 }
 
 void CollisionConfig::validate() const {
@@ -78,17 +80,19 @@ void CollisionConfig::validate() const {
 }
 
 void Scene::validate() const {
-  if (!grid) throw InputError("scene " + quote(name) + " has no map");
+  if (!grid) throw core::InputError("scene " + core::quote(name) + " has no map");
   robot.validate();
   lidar.validate();
-  if (!isFinite(start)) throw InputError("scene " + quote(name) + ": start must be finite");
-  if (!isFinite(goal)) throw InputError("scene " + quote(name) + ": goal must be finite");
+  if (!isFinite(start))
+    throw core::InputError("scene " + core::quote(name) + ": start must be finite");
+  if (!isFinite(goal))
+    throw core::InputError("scene " + core::quote(name) + ": goal must be finite");
   requirePositive(goal_tolerance, "goal_tolerance");
   requirePositive(time_limit, "time_limit");
   requireAtMost(time_limit, kMaxSceneTimeLimit, "time_limit", " s");
   if (agents.size() > static_cast<std::size_t>(kMaxAgents))
-    throw InputError("scene " + quote(name) + " has " + std::to_string(agents.size()) +
-                     " agents, more than the limit of " + std::to_string(kMaxAgents));
+    throw core::InputError("scene " + core::quote(name) + " has " + std::to_string(agents.size()) +
+                           " agents, more than the limit of " + std::to_string(kMaxAgents));
   if (reference_length) requirePositive(*reference_length, "reference_length");
 }
 

@@ -7,7 +7,7 @@
 #include <map>
 #include <sstream>
 
-#include "hybridnav/world/error.hpp"
+#include "hybridnav/core/error.hpp"
 
 namespace hybridnav::world {
 namespace {
@@ -23,9 +23,9 @@ void walk(const YAML::Node& node, const std::string& source, int depth) {
         const int line = kv.first.Mark().line + 1;
         const auto [at, inserted] = seen.emplace(kv.first.Scalar(), line);
         if (!inserted)
-          throw InputError(source + ":" + std::to_string(line) + ": duplicate key " +
-                           quote(kv.first.Scalar()) + " (first on line " +
-                           std::to_string(at->second) + ")");
+          throw core::InputError(source + ":" + std::to_string(line) + ": duplicate key " +
+                                 core::quote(kv.first.Scalar()) + " (first on line " +
+                                 std::to_string(at->second) + ")");
       }
       walk(kv.second, source, depth + 1);
     }
@@ -40,8 +40,8 @@ class AliasRefuser final : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
-    throw InputError(source_ + ":" + std::to_string(mark.line + 1) +
-                     ": YAML aliases (*name) are not accepted; write the value out");
+    throw core::InputError(source_ + ":" + std::to_string(mark.line + 1) +
+                           ": YAML aliases (*name) are not accepted; write the value out");
   }
   void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
                 const std::string&) override {}

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <memory>
 
-#include "hybridnav/bench/navigation_method.hpp"
 #include "hybridnav/cli/run_cli.hpp"
+#include "hybridnav/compose/navigation_method.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
 
 namespace {
@@ -65,9 +65,10 @@ int main(int argc, char** argv) {
         return std::make_unique<StraightLine>(std::move(grid));
       },
       {true, "straight line or nothing"});
-  bench::registerController("turn-and-go", [](const world::Scene& scene, const bench::MethodSpec&) {
-    return bench::ControllerChoice{
-        std::make_unique<TurnAndGo>(scene.robot.limits), {0.5, 0.4}, true};
-  });
+  compose::registerController(
+      "turn-and-go", [](const world::Scene& scene, const compose::MethodSpec&) {
+        return compose::ControllerChoice{
+            std::make_unique<TurnAndGo>(scene.robot.limits), {0.5, 0.4}, true};
+      });
   return cli::runCli(argc, argv);
 }

@@ -8,7 +8,7 @@ namespace hybridnav::cli {
 /// 2 on bad input with one line on stderr, 1 on an internal error).
 ///
 /// An outside project gets its own planners and controllers into every subcommand by
-/// registering them first (planning::registerPlanner, bench::registerController) in its own
+/// registering them first (planning::registerPlanner, compose::registerController) in its own
 /// main() and then calling runCli(argc, argv): they are listed and run like the built-in
 /// ones. Link hybridnav::cli (find_package(hybridnav)).
 int runCli(int argc, char** argv);

@@ -2,26 +2,20 @@
 
 #include <cstdint>
 
-#include "hybridnav/learning/ppo.hpp"
-#include "hybridnav/learning/td3.hpp"
+#include "hybridnav/nn/limits.hpp"
 
 /// Upper bounds on the sizes, counts and iteration numbers of training configs, environments
 /// and policy networks. Training configs are checked against them when parsed
-/// (requireTrainingBudget), before any network, replay buffer or scene pool is allocated; a
+/// (training/budget.hpp), before any network, replay buffer or scene pool is allocated; a
 /// value beyond one is an InputError naming the field and the limit.
 namespace hybridnav::learning {
 
-/// \brief Width of one hidden layer.
-inline constexpr int kMaxLayerWidth = 16'384;
-/// \brief Parameters of the actor and all critics together (2^26: 256 MB of floats; training
-/// keeps about five copies: parameters, targets, gradients and two Adam moments).
-inline constexpr std::int64_t kMaxNetworkParameters = std::int64_t{1} << 26;
+// Widths, parameters and activations of a network: nn/limits.hpp.
+
 /// \brief Critics of a TD3 agent (num_critics).
 inline constexpr int kMaxCritics = 16;
 /// \brief Transitions per gradient update (batch_size).
 inline constexpr int kMaxBatchSize = 65'536;
-/// \brief Batch size times the summed layer outputs of one network (2^27 floats: 512 MB).
-inline constexpr std::int64_t kMaxBatchActivations = std::int64_t{1} << 27;
 /// \brief Memory of the replay buffer: buffer_size x (2 observations + action + reward) (4 GiB).
 inline constexpr std::int64_t kMaxReplayBytes = std::int64_t{4} << 30;
 /// \brief Gradient updates per round (gradient_steps) and environment steps between rounds.
@@ -51,17 +45,5 @@ inline constexpr int kMaxStatsWindow = 1'000'000;
 inline constexpr int kMaxEnvs = 1'024;
 /// \brief Threads of a training run (trainer.workers, train --workers).
 inline constexpr int kMaxWorkers = 256;
-
-/// \brief Parameters of a network of `layers` on `input_dim` rows (weights and biases).
-std::int64_t networkParameters(int input_dim, const std::vector<Layer>& layers);
-
-/// \brief Throws InputError naming the field when the actor and critics of `config` on these
-/// dimensions exceed a limit above: layer widths, critics, batch size, parameters,
-/// activations per batch, replay memory, update counts.
-void requireNetworkBudget(const Td3Config& config, int observation_dim, int action_dim);
-
-/// \brief The same for PPO: widths, parameters, minibatch activations and the memory of one
-/// iteration's rollout of `envs` environment copies.
-void requirePpoBudget(const PpoConfig& config, int envs, int observation_dim, int action_dim);
 
 }  // namespace hybridnav::learning

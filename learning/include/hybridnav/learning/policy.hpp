@@ -6,8 +6,8 @@
 #include <string>
 #include <utility>
 
-#include "hybridnav/learning/network.hpp"
-#include "hybridnav/learning/td3.hpp"
+#include "hybridnav/learning/algorithms/td3.hpp"
+#include "hybridnav/nn/network.hpp"
 
 namespace hybridnav::learning {
 
@@ -20,7 +20,7 @@ struct LoadedPolicy {
   /// the metadata; "" when the file does not say.
   std::string algorithm() const;
 
-  Mlp actor;                                    ///< observation -> action in [-1, 1]^n
+  nn::Mlp actor;                                ///< observation -> action in [-1, 1]^n
   std::string spec_json;                        ///< observation/action spec it was trained with
   std::string config_json;                      ///< the training config (JSON)
   std::map<std::string, std::string> metadata;  ///< the file's whole __metadata__
@@ -39,8 +39,9 @@ struct LoadedPolicy {
 /// (`config_json`, JSON; empty means {}) and, when given, "waypoints" (`waypoints_json`: the
 /// {"spacing", "switch_radius"} of the waypoint handoff it was trained to track, so that
 /// deployment uses the same rule). Throws InputError on malformed JSON or an unwritable path.
-void savePolicy(const std::filesystem::path& path, const Mlp& actor, const std::string& spec_json,
-                const std::string& config_json, const std::string& waypoints_json = "");
+void savePolicy(const std::filesystem::path& path, const nn::Mlp& actor,
+                const std::string& spec_json, const std::string& config_json,
+                const std::string& waypoints_json = "");
 /// \brief savePolicy of the agent's actor.
 void savePolicy(const std::filesystem::path& path, const Td3Agent& agent,
                 const std::string& spec_json, const std::string& config_json);

@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "hybridnav/learning/network.hpp"
-#include "hybridnav/learning/observation.hpp"
+#include "hybridnav/learning/envs/observation.hpp"
+#include "hybridnav/nn/network.hpp"
 #include "hybridnav/planning/local_controller.hpp"
 
 namespace hybridnav::learning {
@@ -17,7 +17,7 @@ class PolicyController final : public planning::LocalController {
  public:
   /// \brief actor: observation -> 2 actions in [-1, 1]; throws InputError when its input size
   /// differs from the spec's observation size.
-  PolicyController(Mlp actor, NavSpec spec, std::string name = "policy");
+  PolicyController(nn::Mlp actor, NavSpec spec, std::string name = "policy");
 
   world::Twist command(const planning::Observation& observation) override;
   void reset() override;
@@ -25,7 +25,7 @@ class PolicyController final : public planning::LocalController {
   const NavSpec& spec() const { return builder_.spec(); }
 
  private:
-  Mlp actor_;
+  nn::Mlp actor_;
   ObservationBuilder builder_;
   Eigen::Vector2f last_action_ = Eigen::Vector2f::Zero();
   std::string name_;

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "hybridnav/learning/adam.hpp"
-#include "hybridnav/learning/network.hpp"
-#include "hybridnav/learning/observation.hpp"
-#include "hybridnav/world/random.hpp"
+#include "hybridnav/core/random.hpp"
+#include "hybridnav/learning/envs/observation.hpp"
+#include "hybridnav/nn/adam.hpp"
+#include "hybridnav/nn/network.hpp"
 
 namespace hybridnav::learning {
 
@@ -42,7 +42,7 @@ class SectorPredictor {
  public:
   SectorPredictor(const NavSpec& spec, const SectorPredictorConfig& config, std::uint64_t seed);
   /// \brief A trained network (as load() gives it).
-  SectorPredictor(const NavSpec& spec, Mlp network);
+  SectorPredictor(const NavSpec& spec, nn::Mlp network);
 
   /// \brief The predicted clean bins (in [0, 1]) of one input.
   Eigen::VectorXf predict(const Eigen::VectorXf& input);
@@ -52,7 +52,7 @@ class SectorPredictor {
   double loss(const Eigen::MatrixXf& inputs, const Eigen::MatrixXf& targets,
               std::optional<int> baseline_block = std::nullopt);
   /// \brief One epoch of Adam steps over shuffled minibatches; returns the mean batch loss.
-  double trainEpoch(const Eigen::MatrixXf& inputs, const Eigen::MatrixXf& targets, world::Rng& rng);
+  double trainEpoch(const Eigen::MatrixXf& inputs, const Eigen::MatrixXf& targets, core::Rng& rng);
   /// \brief Fills the dead beams (0) of `scan` from `prediction`: each gets its bin's range.
   void fill(std::span<float> scan, const Eigen::VectorXf& prediction) const;
 
@@ -61,13 +61,13 @@ class SectorPredictor {
   static SectorPredictor load(const std::filesystem::path& path, const NavSpec& spec);
 
   const NavSpec& spec() const { return spec_; }
-  Mlp& network() { return net_; }
+  nn::Mlp& network() { return net_; }
 
  private:
   NavSpec spec_;
   SectorPredictorConfig config_;
-  Mlp net_;
-  Adam adam_;
+  nn::Mlp net_;
+  nn::Adam adam_;
 };
 
 /// \brief What trainSectorPredictor measured on held-out episodes: the mean squared error over
@@ -83,7 +83,7 @@ struct PredictorReport {
 /// \brief Collects `steps` damaged scans by driving `policy` (deterministically) in the
 /// training environment of `env_yaml` (which must damage some episodes), trains the predictor
 /// on them and scores it on as many held-out steps of the evaluation environment.
-SectorPredictor trainSectorPredictor(Mlp policy, const std::string& env_yaml,
+SectorPredictor trainSectorPredictor(nn::Mlp policy, const std::string& env_yaml,
                                      const std::filesystem::path& base_dir, std::int64_t steps,
                                      const SectorPredictorConfig& config, std::uint64_t seed,
                                      PredictorReport* report = nullptr);

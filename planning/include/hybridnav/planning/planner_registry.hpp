@@ -12,7 +12,7 @@
 namespace hybridnav::planning {
 
 /// \brief The global planner `navigate`, the examples and the demo use unless told otherwise:
-/// RRT-Connect guided by an A* search (README "Global planners under navigation"); "thetastar" is
+/// RRT-Connect guided by an A* search (docs/results.md, "Global planners under navigation"); "thetastar" is
 /// the grid planner.
 inline constexpr const char* kDefaultPlanner = "RRTConnect+guided";
 

@@ -7,10 +7,10 @@
 #include <span>
 #include <vector>
 
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/agents.hpp"
 #include "hybridnav/world/geometry.hpp"
 #include "hybridnav/world/occupancy_grid.hpp"
-#include "hybridnav/world/random.hpp"
 #include "hybridnav/world/shapes.hpp"
 
 namespace hybridnav::world {
@@ -98,7 +98,7 @@ class AgentSystem {
 
   /// Route-following state of one pedestrian.
   struct Walker {
-    Rng rng{0};
+    core::Rng rng{0};
     std::optional<Vec2> goal;
     std::vector<Vec2> route;  ///< corners of the route to the goal, the goal last
     std::size_t next = 0;     ///< index of the route point being followed

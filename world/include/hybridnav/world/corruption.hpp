@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/lidar_spec.hpp"
-#include "hybridnav/world/random.hpp"
 
 namespace hybridnav::world {
 
@@ -27,7 +27,7 @@ class CorruptionModel {
  public:
   virtual ~CorruptionModel() = default;
   /// \brief Corrupts one scan in place (ranges in m, one per beam of `spec`).
-  virtual void apply(std::span<float> ranges, const LidarSpec& spec, Rng& rng) const = 0;
+  virtual void apply(std::span<float> ranges, const LidarSpec& spec, core::Rng& rng) const = 0;
   /// \brief The model in spec-string form without its mode, e.g. "dropout:p=0.1,to=max".
   virtual std::string toString() const = 0;
   /// \brief Throws InputError when the model cannot work with this sensor (a sector wider
@@ -104,8 +104,8 @@ class Corruption {
   struct Stage {
     std::shared_ptr<const CorruptionModel> model;
     CorruptionMode mode = CorruptionMode::Scan;
-    Rng episode_rng;  ///< replayed for every scan in Episode mode
-    Rng scan_rng;     ///< advances with every scan in Scan mode
+    core::Rng episode_rng;  ///< replayed for every scan in Episode mode
+    core::Rng scan_rng;     ///< advances with every scan in Scan mode
   };
   std::vector<Stage> stages_;
   std::uint64_t seed_ = 0;

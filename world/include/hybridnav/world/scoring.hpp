@@ -19,7 +19,7 @@ struct TimedPose {
   Pose2D pose{};
 };
 
-/// \brief Constants of the scores; all configurable, defaults as the README states.
+/// \brief Constants of the scores; all configurable, defaults as docs/cli.md ("Scores of an executed trajectory") states.
 struct ScoreConfig {
   double contact_tolerance = 0.01;  ///< clearance at or below this counts as contact (m)
   int max_collisions = 4;           ///< c_max: this many collisions or more scores 0
@@ -44,7 +44,7 @@ struct TrajectoryScore {
   std::optional<double> reference_length;  ///< optimal length used (m)
   double length_ratio = 0.0;               ///< distance / reference (0 without a reference)
   /// \brief SPL's reference: the shortest collision-free path for the footprint when the caller
-  /// gives one (bench::shortestPathLength), else the reference length (m).
+  /// gives one (compose::shortestPathLength), else the reference length (m).
   std::optional<double> spl_reference_length;
   double spl = 0.0;  ///< success weighted by path length (Anderson et al. 2018), splScore()
   double navigation_score = 0.0;               ///< percent, see navigationScore()

@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "hybridnav/core/random.hpp"
 #include "hybridnav/world/agent_system.hpp"
 #include "hybridnav/world/collision.hpp"
 #include "hybridnav/world/corruption.hpp"
 #include "hybridnav/world/diff_drive.hpp"
 #include "hybridnav/world/lidar.hpp"
-#include "hybridnav/world/random.hpp"
 #include "hybridnav/world/scene.hpp"
 
 namespace hybridnav::world {

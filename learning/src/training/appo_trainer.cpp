@@ -1,0 +1,473 @@
+// AppoTrainer: per-task rollout workers on threads, the global rollout queue, the learner.
+#include "hybridnav/learning/training/appo_trainer.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <numeric>
+#include <thread>
+
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/policy.hpp"
+#include "hybridnav/learning/training/train_config.hpp"
+#include "hybridnav/nn/network_io.hpp"
+#include "hybridnav/nn/safetensors.hpp"
+#include "training/checkpoint_io.hpp"
+#include "training/ppo_checkpoint.hpp"
+#include "training/trainer_support.hpp"
+
+namespace hybridnav::learning {
+
+using core::InputError;
+
+void AppoConfig::validate(int workers) const {
+  if (min_segments < 0 || min_segments > workers)
+    throw InputError("appo.min_segments must be in [0, trainer.envs = " + std::to_string(workers) +
+                     "], got " + std::to_string(min_segments));
+}
+
+bool RolloutQueue::push(RolloutSegment segment) {
+  {
+    std::lock_guard lock(mutex_);
+    if (closed_) return false;
+    segments_.push_back(std::move(segment));
+  }
+  ready_.notify_all();
+  return true;
+}
+
+std::vector<RolloutSegment> RolloutQueue::takeAtLeast(std::size_t n) {
+  std::unique_lock lock(mutex_);
+  ready_.wait(lock, [&] { return closed_ || segments_.size() >= std::max<std::size_t>(n, 1); });
+  std::vector<RolloutSegment> out;
+  if (closed_) return out;
+  while (!segments_.empty()) {
+    out.push_back(std::move(segments_.front()));
+    segments_.pop_front();
+  }
+  return out;
+}
+
+void RolloutQueue::close() {
+  {
+    std::lock_guard lock(mutex_);
+    closed_ = true;
+    segments_.clear();
+  }
+  ready_.notify_all();
+}
+
+bool RolloutQueue::closed() const {
+  std::lock_guard lock(mutex_);
+  return closed_;
+}
+
+std::size_t RolloutQueue::size() const {
+  std::lock_guard lock(mutex_);
+  return segments_.size();
+}
+
+namespace {
+
+constexpr const char* kCsvHeader =
+    "step,episode_return,success_rate,collision_rate,timeout_rate,version,policy_loss,"
+    "value_loss,entropy,approx_kl,clip_fraction,steps_per_s,eval_return,eval_success";
+
+const TrainingConfig& appoOnly(const TrainingConfig& config) {
+  if (config.algorithm != Algorithm::Appo)
+    throw InputError(config.source + ": AppoTrainer needs algorithm: appo");
+  return detail::validated(config);
+}
+
+}  // namespace
+
+/// What the learner publishes and the workers wait on.
+struct AppoTrainer::Shared {
+  RolloutQueue queue;
+  std::mutex mutex;
+  std::condition_variable published;
+  std::int64_t version = 0;  // of the parameters below
+  nn::Mlp actor, critic;
+  Eigen::VectorXf log_std;
+  bool stop = false;
+  std::exception_ptr error;
+};
+
+/// One worker: its environment (held to its task), policy copy and generator.
+struct AppoTrainer::Worker {
+  int index = 0;
+  Environment* env = nullptr;
+  core::Rng rng;
+  core::Rng episode_seeds;
+  nn::Mlp actor, critic;
+  Eigen::VectorXf log_std;
+  std::int64_t version = -1;
+  Eigen::VectorXf obs;
+  double episode_return = 0.0;
+  std::thread thread;
+
+  void loop(Shared& shared, const PpoConfig& pc);
+  RolloutSegment collect(const PpoConfig& pc);
+};
+
+RolloutSegment AppoTrainer::Worker::collect(const PpoConfig& pc) {
+  const int steps = pc.steps_per_env, act = static_cast<int>(log_std.size());
+  RolloutSegment seg;
+  seg.worker = index;
+  seg.version = version;
+  seg.obs.resize(obs.size(), steps);
+  seg.actions.resize(act, steps);
+  seg.log_prob.resize(steps);
+  seg.values.resize(steps);
+  Eigen::RowVectorXf rewards(steps), next_values(steps);
+  std::vector<std::uint8_t> ended(static_cast<std::size_t>(steps), 0);
+  const Eigen::ArrayXf sd = log_std.array().exp();
+  Eigen::MatrixXf a(act, 1);
+  for (int t = 0; t < steps; ++t) {
+    const Eigen::MatrixXf mean = actor.forward(obs);
+    for (int i = 0; i < act; ++i) a(i, 0) = mean(i, 0) + sd[i] * float(rng.normal());
+    seg.obs.col(t) = obs;
+    seg.actions.col(t) = a.col(0);
+    seg.log_prob[t] = gaussianLogProb(a, mean, log_std)[0];
+    seg.values[t] = critic.forward(obs)(0, 0);
+    const StepResult s = env->step(a.col(0).cwiseMax(-1.0f).cwiseMin(1.0f));
+    rewards[t] = static_cast<float>(s.reward);
+    episode_return += s.reward;
+    if (s.terminated || s.truncated) {
+      ended[static_cast<std::size_t>(t)] = 1;
+      next_values[t] = s.terminated ? 0.0f : critic.forward(s.obs)(0, 0);
+      seg.finished.push_back({episode_return, outcomeOf(s)});
+      seg.finished_tasks.push_back(env->tasks() > 0 ? index % env->tasks() : -1);
+      episode_return = 0.0;
+      obs = env->reset(episode_seeds.uniformIndex(kFirstHeldOutSeed));
+    } else {
+      obs = s.obs;
+    }
+  }
+  const float last = critic.forward(obs)(0, 0);
+  for (int t = 0; t < steps; ++t)
+    if (!ended[static_cast<std::size_t>(t)])
+      next_values[t] = t + 1 < steps ? seg.values[t + 1] : last;
+  seg.advantages =
+      gaeAdvantages(rewards, seg.values, next_values, ended, 1, pc.gamma, pc.gae_lambda);
+  seg.returns = seg.advantages + seg.values;
+  return seg;
+}
+
+void AppoTrainer::Worker::loop(Shared& shared, const PpoConfig& pc) {
+  try {
+    for (;;) {
+      {  // wait to be notified of a policy newer than the one of the last segment
+        std::unique_lock lock(shared.mutex);
+        shared.published.wait(lock, [&] { return shared.stop || shared.version > version; });
+        if (shared.stop) return;
+        actor.params() = shared.actor.params();
+        critic.params() = shared.critic.params();
+        log_std = shared.log_std;
+        version = shared.version;
+      }
+      if (!shared.queue.push(collect(pc))) return;
+    }
+  } catch (...) {
+    std::lock_guard lock(shared.mutex);
+    if (!shared.error) shared.error = std::current_exception();
+    shared.queue.close();
+  }
+}
+
+AppoTrainer::AppoTrainer(const TrainingConfig& config)
+    : AppoTrainer(appoOnly(config), detail::buildEnvironment(config)) {}
+
+// Seed streams: the learner's agent, then the workers' (each worker forks two from it).
+AppoTrainer::AppoTrainer(const TrainingConfig& config, EnvironmentHandle env)
+    : config_(appoOnly(config)),
+      env_(std::move(detail::checkedHandle(env))),
+      agent_(env_.train ? env_.train->observationDim() : 0,
+             env_.train ? env_.train->actionDim() : 0, config_.ppo,
+             core::Rng(config_.trainer.seed).fork()),
+      worker_seeds_([&] {
+        core::Rng seeds(config_.trainer.seed);
+        seeds.fork();
+        return core::Rng(seeds.fork());
+      }()),
+      shared_(std::make_unique<Shared>()),
+      window_(config_.trainer.stats_window) {
+  if (!env_.train) throw InputError("trainer: the environment handle is incomplete");
+  if (config_.trainer.envs > 1 && !env_.make_train)
+    throw InputError("trainer.envs = " + std::to_string(config_.trainer.envs) +
+                     " needs an environment that can be copied (EnvironmentHandle::make_train)");
+  envs_.push_back(std::move(env_.train));
+  for (int w = 1; w < config_.trainer.envs; ++w) envs_.push_back(env_.make_train());
+  task_outcomes_.resize(static_cast<std::size_t>(std::max(1, envs_.front()->tasks())));
+}
+
+AppoTrainer::~AppoTrainer() {
+  stopWorkers();
+}
+
+void AppoTrainer::publish() {
+  {
+    std::lock_guard lock(shared_->mutex);
+    shared_->actor = agent_.actor();
+    shared_->critic = agent_.critic();
+    shared_->log_std = agent_.logStd();
+    shared_->version = version_;
+  }
+  shared_->published.notify_all();
+}
+
+void AppoTrainer::startWorkers() {
+  shared_ = std::make_unique<Shared>();
+  publish();
+  for (int w = 0; w < static_cast<int>(envs_.size()); ++w) {
+    auto worker = std::make_unique<Worker>();
+    worker->index = w;
+    worker->env = envs_[static_cast<std::size_t>(w)].get();
+    worker->rng = core::Rng(worker_seeds_.fork());
+    worker->episode_seeds = core::Rng(worker_seeds_.fork());
+    worker->actor = agent_.actor();
+    worker->critic = agent_.critic();
+    if (worker->env->tasks() > 0) worker->env->selectTask(w % worker->env->tasks());
+    worker->obs = worker->env->reset(worker->episode_seeds.uniformIndex(kFirstHeldOutSeed));
+    workers_.push_back(std::move(worker));
+  }
+  for (auto& w : workers_)
+    w->thread = std::thread([this, raw = w.get()] { raw->loop(*shared_, config_.ppo); });
+}
+
+void AppoTrainer::stopWorkers() {
+  if (workers_.empty()) return;
+  {
+    std::lock_guard lock(shared_->mutex);
+    shared_->stop = true;
+  }
+  shared_->queue.close();
+  shared_->published.notify_all();
+  for (auto& w : workers_)
+    if (w->thread.joinable()) w->thread.join();
+  workers_.clear();
+}
+
+void AppoTrainer::learn(std::vector<RolloutSegment>& segments) {
+  const PpoConfig& pc = config_.ppo;
+  Eigen::Index n = 0;
+  for (const auto& s : segments) n += s.obs.cols();
+  PpoBatch all;
+  all.obs.resize(agent_.observationDim(), n);
+  all.actions.resize(agent_.actionDim(), n);
+  all.log_prob.resize(n);
+  all.values.resize(n);
+  all.advantages.resize(n);
+  all.returns.resize(n);
+  Eigen::Index at = 0;
+  for (const auto& s : segments) {
+    const Eigen::Index m = s.obs.cols();
+    all.obs.middleCols(at, m) = s.obs;
+    all.actions.middleCols(at, m) = s.actions;
+    all.log_prob.segment(at, m) = s.log_prob;
+    all.values.segment(at, m) = s.values;
+    all.advantages.segment(at, m) = s.advantages;
+    all.returns.segment(at, m) = s.returns;
+    at += m;
+  }
+  if (pc.anneal_lr)
+    agent_.setLearningRate(pc.learning_rate *
+                           std::max(0.0, 1.0 - double(step_) / double(config_.trainer.steps)));
+  PpoBatch mb;
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
+  for (int epoch = 0; epoch < pc.epochs; ++epoch) {
+    std::iota(order.begin(), order.end(), Eigen::Index(0));
+    for (Eigen::Index i = n - 1; i > 0; --i)
+      std::swap(order[static_cast<std::size_t>(i)],
+                order[agent_.rng().uniformIndex(static_cast<std::uint64_t>(i + 1))]);
+    for (Eigen::Index start = 0; start < n; start += pc.minibatch_size) {
+      const Eigen::Index m = std::min<Eigen::Index>(pc.minibatch_size, n - start);
+      mb.obs.resize(all.obs.rows(), m);
+      mb.actions.resize(all.actions.rows(), m);
+      for (auto* v : {&mb.log_prob, &mb.values, &mb.advantages, &mb.returns}) v->resize(m);
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const Eigen::Index i = order[static_cast<std::size_t>(start + j)];
+        mb.obs.col(j) = all.obs.col(i);
+        mb.actions.col(j) = all.actions.col(i);
+        mb.log_prob[j] = all.log_prob[i];
+        mb.values[j] = all.values[i];
+        mb.advantages[j] = all.advantages[i];
+        mb.returns[j] = all.returns[i];
+      }
+      const PpoLossInfo info = agent_.update(mb);
+      if (!info.applied) return;
+      log_policy_ += info.policy_loss;
+      log_value_ += info.value_loss;
+      log_entropy_ += info.entropy;
+      log_kl_ += info.approx_kl;
+      log_clip_ += info.clip_fraction;
+      ++log_updates_;
+    }
+  }
+}
+
+std::vector<double> AppoTrainer::taskSuccess() const {
+  std::vector<double> out;
+  for (const auto& o : task_outcomes_)
+    out.push_back(o.empty() ? 0.0 : double(std::count(o.begin(), o.end(), 1)) / double(o.size()));
+  return out;
+}
+
+TrainerResult AppoTrainer::run(const ProgressCallback& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const TrainerConfig& tc = config_.trainer;
+  if (!tc.checkpoint.empty()) core::removeStaleTemporaries(tc.checkpoint);
+  detail::CsvLog log(tc.log, kCsvHeader, step_);
+  auto interval_start = start;
+  std::int64_t interval_first = step_;
+  std::optional<Evaluation> final_eval;
+  const auto evaluateNow = [&] {
+    return evaluate(agent_.actor(), *env_.eval, tc.eval_episodes, tc.eval_seed);
+  };
+  const auto report = [&](std::optional<Evaluation> evaluation, double interval_s) {
+    TrainerStatus s;
+    s.step = step_;
+    s.total_steps = tc.steps;
+    s.episodes = episodes_;
+    s.updates = agent_.updates();
+    detail::fillTiming(s, interval_s, step_ - interval_first, detail::secondsSince(start));
+    detail::fillWindow(window_, s);
+    using detail::csvCell;
+    std::optional<double> mean_policy, mean_value, mean_entropy, mean_kl, mean_clip;
+    if (log_updates_ > 0) {
+      const double u = double(log_updates_);
+      s.actor_loss = log_policy_ / u;
+      s.critic_loss = log_value_ / u;
+      s.entropy = log_entropy_ / u;
+      s.approx_kl = log_kl_ / u;
+      s.clip_fraction = log_clip_ / u;
+    }
+    s.evaluation = std::move(evaluation);
+    const auto rate = [&](double v) { return s.mean_return ? std::optional(v) : std::nullopt; };
+    log.row({std::to_string(s.step), csvCell(s.mean_return), csvCell(rate(s.success_rate)),
+             csvCell(rate(s.collision_rate)), csvCell(rate(s.timeout_rate)),
+             std::to_string(version_), csvCell(s.actor_loss), csvCell(s.critic_loss),
+             csvCell(s.entropy), csvCell(s.approx_kl), csvCell(s.clip_fraction),
+             csvCell(s.steps_per_s),
+             csvCell(s.evaluation ? std::optional(s.evaluation->mean_return) : std::nullopt),
+             csvCell(s.evaluation ? std::optional(s.evaluation->success_rate) : std::nullopt)});
+    if (progress) progress(s);
+    log_policy_ = log_value_ = log_entropy_ = log_kl_ = log_clip_ = 0.0;
+    log_updates_ = 0;
+    interval_start = std::chrono::steady_clock::now();
+    interval_first = step_;
+  };
+  const std::size_t min_segments =
+      config_.appo.min_segments > 0 ? std::size_t(config_.appo.min_segments) : envs_.size();
+  startWorkers();
+  try {
+    while (step_ < tc.steps) {
+      std::vector<RolloutSegment> segments = shared_->queue.takeAtLeast(min_segments);
+      {
+        std::lock_guard lock(shared_->mutex);
+        if (shared_->error) std::rethrow_exception(shared_->error);
+      }
+      if (segments.empty()) throw InputError("appo: the rollout queue closed unexpectedly");
+      const std::int64_t before = step_;
+      for (const RolloutSegment& seg : segments) {
+        step_ += seg.obs.cols();
+        for (std::size_t k = 0; k < seg.finished.size(); ++k) {
+          window_.push(seg.finished[k]);
+          ++episodes_;
+          const int task = std::max(0, seg.finished_tasks[k]);
+          auto& outcomes = task_outcomes_[static_cast<std::size_t>(task)];
+          outcomes.push_back(seg.finished[k].outcome == EpisodeOutcome::Success);
+          if (outcomes.size() > std::size_t(tc.stats_window)) outcomes.pop_front();
+        }
+      }
+      learn(segments);
+      ++version_;
+      publish();
+      const bool last = step_ >= tc.steps;
+      const double interval_s = detail::secondsSince(interval_start);
+      std::optional<Evaluation> evaluation;
+      if (last || detail::reached(before, step_, tc.eval_every)) evaluation = evaluateNow();
+      if (last) final_eval = evaluation;
+      if (evaluation || detail::reached(before, step_, tc.log_every))
+        report(std::move(evaluation), interval_s);
+      if (!tc.checkpoint.empty() && (last || detail::reached(before, step_, tc.checkpoint_every)))
+        saveCheckpoint(tc.checkpoint);
+    }
+  } catch (...) {
+    stopWorkers();
+    throw;
+  }
+  stopWorkers();
+  if (!final_eval) {
+    final_eval = evaluateNow();
+    report(final_eval, 0.0);
+  }
+  TrainerResult result;
+  result.final_eval = *final_eval;
+  result.steps = step_;
+  result.updates = agent_.updates();
+  result.episodes = episodes_;
+  result.seconds = detail::secondsSince(start);
+  return result;
+}
+
+void AppoTrainer::savePolicy(const std::filesystem::path& path) const {
+  learning::savePolicy(path, agent_.actor(), env_.spec_json, trainingConfigJson(config_),
+                       env_.waypoints_json);
+}
+
+void AppoTrainer::saveCheckpoint(const std::filesystem::path& path) const {
+  nn::SafeTensors st;
+  detail::addPpoAgent(st, agent_);
+  detail::addRng(st, "rng.workers", worker_seeds_);
+  detail::addScalar<std::int64_t>(st, "trainer.step", step_);
+  detail::addScalar<std::int64_t>(st, "trainer.episodes", episodes_);
+  detail::addScalar<std::int64_t>(st, "trainer.version", version_);
+  st.setMetadata("format", "pt");
+  st.setMetadata("kind", "checkpoint");
+  st.setMetadata("algorithm", "appo");
+  st.setMetadata("architecture", nn::architectureJson(agent_.actor()));
+  st.setMetadata("spec", env_.spec_json);
+  st.setMetadata("config", trainingConfigJson(config_));
+  st.setMetadata("ppo", ppoConfigJson(config_.ppo));
+  st.save(path);
+}
+
+void AppoTrainer::resume(const std::filesystem::path& path) {
+  const nn::SafeTensors st = nn::SafeTensors::load(path);
+  const std::string where = path.string();
+  if (st.metadataValue("kind") != "checkpoint" || st.metadataValue("algorithm") != "appo")
+    throw InputError(where + ": not an APPO training checkpoint");
+  detail::requireSameJson(st.requireMetadata("spec"), env_.spec_json, where, "environment", "spec",
+                          "checkpoint", "environment");
+  detail::requireSameJson(st.requireMetadata("ppo"), ppoConfigJson(config_.ppo), where,
+                          "ppo configuration", "ppo", "checkpoint", "config");
+  detail::readPpoAgent(st, agent_);
+  detail::readRng(st, "rng.workers", worker_seeds_);
+  step_ = detail::readScalar<std::int64_t>(st, "trainer.step");
+  episodes_ = detail::readScalar<std::int64_t>(st, "trainer.episodes");
+  version_ = detail::readScalar<std::int64_t>(st, "trainer.version");
+}
+
+void AppoTrainer::init(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  if (step_ != 0) throw InputError(where + ": init() must come before training starts");
+  const LoadedPolicy policy = loadPolicy(path);
+  requireSpec(policy, env_.spec_json);
+  detail::requireSameJson(nn::architectureJson(policy.actor), nn::architectureJson(agent_.actor()),
+                          where, "mean network (ppo.actor_hidden, ppo.activation)", "architecture",
+                          "file", "config");
+  agent_.actor().params() = policy.actor.params();
+  if (policy.metadata.count("kind") && policy.metadata.at("kind") == "checkpoint" &&
+      policy.metadata.count("algorithm") &&
+      (policy.metadata.at("algorithm") == "ppo" || policy.metadata.at("algorithm") == "appo")) {
+    const nn::SafeTensors st = nn::SafeTensors::load(path);
+    nn::readNetwork(st, "critic", agent_.critic());
+    const auto act = static_cast<std::int64_t>(agent_.actionDim());
+    const std::vector<float> log_std = st.read<float>("log_std", {act});
+    agent_.logStd() = Eigen::Map<const Eigen::VectorXf>(log_std.data(), act);
+  }
+}
+
+}  // namespace hybridnav::learning

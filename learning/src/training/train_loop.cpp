@@ -1,0 +1,80 @@
+// Minimal TD3 training loop and deterministic evaluation.
+#include "hybridnav/learning/training/train_loop.hpp"
+
+#include <chrono>
+#include <string>
+
+#include "hybridnav/core/error.hpp"
+#include "hybridnav/core/random.hpp"
+#include "hybridnav/learning/buffers/replay_buffer.hpp"
+#include "hybridnav/learning/training/evaluation.hpp"
+
+namespace hybridnav::learning {
+
+EvalResult evaluatePolicy(Td3Agent& agent, Environment& env, int episodes, std::uint64_t seed) {
+  if (episodes < 1)
+    throw core::InputError("evaluation episodes must be >= 1, got " + std::to_string(episodes));
+  core::Rng seeds(seed);
+  EvalResult result;
+  for (int e = 0; e < episodes; ++e) {
+    Eigen::VectorXf obs = env.reset(seeds.next());
+    double total = 0.0;
+    for (;;) {
+      StepResult s = env.step(agent.act(obs));
+      total += s.reward;
+      if (s.terminated || s.truncated) break;
+      obs = std::move(s.obs);
+    }
+    result.returns.push_back(total);
+  }
+  const ReturnStats stats = returnStats(result.returns);
+  result.mean_return = stats.mean;
+  result.std_return = stats.std;
+  return result;
+}
+
+TrainResult trainTd3(Environment& env, Environment& eval_env, const Td3Config& config,
+                     std::int64_t steps, std::uint64_t seed, int eval_episodes,
+                     const EpisodeCallback& on_episode) {
+  config.validate();
+  const auto start = std::chrono::steady_clock::now();
+  core::Rng master(seed);
+  Td3Agent agent(env.observationDim(), env.actionDim(), config, master.fork());
+  core::Rng sample_rng(master.fork());
+  core::Rng episode_seeds(master.fork());
+  const std::uint64_t eval_seed = master.fork();
+  ReplayBuffer buffer(env.observationDim(), env.actionDim(), config.buffer_size);
+  Batch batch;
+
+  TrainResult result;
+  Eigen::VectorXf obs = env.reset(episode_seeds.next());
+  double episode_return = 0.0;
+  for (std::int64_t t = 0; t < steps; ++t) {
+    const Eigen::VectorXf action =
+        t < config.warmup_steps ? agent.randomAction() : agent.explore(obs, t);
+    StepResult s = env.step(action);
+    buffer.add(obs, action, static_cast<float>(s.reward), s.obs, s.terminated, s.truncated);
+    episode_return += s.reward;
+    if (s.terminated || s.truncated) {
+      result.episode_returns.push_back(episode_return);
+      if (on_episode) on_episode(t + 1, episode_return);
+      episode_return = 0.0;
+      obs = env.reset(episode_seeds.next());
+    } else {
+      obs = std::move(s.obs);
+    }
+    if (t + 1 > config.warmup_steps && (t + 1) % config.train_freq == 0) {
+      for (int g = 0; g < config.gradient_steps; ++g) {
+        buffer.sample(config.batch_size, sample_rng, batch);
+        agent.update(batch);
+      }
+    }
+  }
+  result.steps = steps;
+  result.updates = agent.updates();
+  result.final_eval = evaluatePolicy(agent, eval_env, eval_episodes, eval_seed);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace hybridnav::learning

@@ -1,0 +1,118 @@
+// Shared trainer pieces: CSV log, episode window, environments and local rollouts.
+#include "training/trainer_support.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "hybridnav/core/atomic_file.hpp"
+#include "hybridnav/core/error.hpp"
+
+namespace hybridnav::learning::detail {
+
+using core::InputError;
+
+std::string csvCell(std::optional<double> v) {
+  if (!v) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", *v);
+  return buf;
+}
+
+CsvLog::CsvLog(const std::filesystem::path& path, std::string header, std::int64_t resumed_step) {
+  if (path.empty()) return;
+  core::removeStaleTemporaries(path);
+  std::string kept = header + "\n";
+  if (resumed_step > 0 && std::filesystem::exists(path)) {
+    std::string text = core::readFile(path);
+    text.erase(text.find_last_of('\n') + 1);  // a row cut off by a kill has no newline
+    std::istringstream in(text);
+    std::string line;
+    if (std::getline(in, line) && line == header) {
+      while (std::getline(in, line)) {
+        const std::int64_t step = std::atoll(line.c_str());
+        if (step > resumed_step || line.empty()) continue;
+        kept += line + "\n";
+        last_step_ = step;
+      }
+    }
+  }
+  core::writeFileAtomic(path, kept);
+  out_.open(path, std::ios::app);
+  if (!out_) throw InputError(path.string() + ": cannot append to the training log");
+}
+
+void CsvLog::row(const std::vector<std::string>& cells) {
+  if (!out_.is_open() || cells.empty()) return;
+  // At most one row per step: resuming a finished run reports its last step again.
+  const std::int64_t step = std::atoll(cells.front().c_str());
+  if (step <= last_step_) return;
+  last_step_ = step;
+  for (std::size_t i = 0; i < cells.size(); ++i) out_ << (i ? "," : "") << cells[i];
+  out_ << '\n';
+  out_.flush();
+}
+
+void fillWindow(const EpisodeWindow& window, TrainerStatus& s) {
+  if (window.empty()) return;
+  const EpisodeWindow::Stats w = window.stats();
+  s.mean_return = w.mean_return;
+  s.success_rate = w.success_rate;
+  s.collision_rate = w.collision_rate;
+  s.timeout_rate = w.timeout_rate;
+}
+
+const TrainingConfig& validated(const TrainingConfig& config) {
+  try {
+    config.validate();
+  } catch (const InputError& e) {
+    if (config.source.empty()) throw;
+    throw InputError(config.source + ": " + e.what());
+  }
+  return config;
+}
+
+EnvironmentHandle buildEnvironment(const TrainingConfig& config) {
+  try {
+    return makeEnvironment(config.env_yaml, config.base_dir);
+  } catch (const InputError& e) {
+    throw InputError((config.source.empty() ? std::string("config") : config.source) + ": " +
+                     e.what());
+  }
+}
+
+EnvironmentHandle& checkedHandle(EnvironmentHandle& env) {
+  if (!env.eval) throw InputError("trainer: the environment handle is incomplete");
+  return env;
+}
+
+std::unique_ptr<Rollouts> localRollouts(EnvironmentHandle& env, const TrainerConfig& trainer,
+                                        nn::WorkerPool* pool) {
+  if (!env.train) throw InputError("trainer: the environment handle is incomplete");
+  std::vector<std::unique_ptr<Environment>> envs;
+  envs.push_back(std::move(env.train));
+  if (trainer.envs > 1 && !env.make_train)
+    throw InputError("trainer.envs = " + std::to_string(trainer.envs) +
+                     " needs an environment that can be copied (EnvironmentHandle::make_train)");
+  for (int e = 1; e < trainer.envs; ++e) envs.push_back(env.make_train());
+  return std::make_unique<LocalRollouts>(std::move(envs), pool);
+}
+
+std::vector<core::Rng> slotStreams(core::Rng& seeds, int envs) {
+  std::vector<core::Rng> streams;
+  streams.emplace_back(seeds.fork());
+  core::Rng further(seeds.fork());
+  for (int e = 1; e < envs; ++e) streams.emplace_back(further.fork());
+  return streams;
+}
+
+void fillTiming(TrainerStatus& s, double interval_s, std::int64_t interval_steps,
+                double elapsed_s) {
+  s.steps_per_s = interval_s > 0.0 ? double(interval_steps) / interval_s : 0.0;
+  s.eta_s = s.steps_per_s > 0.0
+                ? double(std::max<std::int64_t>(0, s.total_steps - s.step)) / s.steps_per_s
+                : 0.0;
+  s.elapsed_s = elapsed_s;
+}
+
+}  // namespace hybridnav::learning::detail

@@ -1,0 +1,64 @@
+// Private: the pieces every trainer shares: the CSV log, the window of finished episodes,
+// environment construction and in-process rollouts.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hybridnav/learning/buffers/episode_slots.hpp"
+#include "hybridnav/learning/buffers/rollouts.hpp"
+#include "hybridnav/learning/envs/env_registry.hpp"
+#include "hybridnav/learning/training/td3_trainer.hpp"
+
+namespace hybridnav::learning::detail {
+
+inline double secondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+/// A CSV cell: %.6g, or empty.
+std::string csvCell(std::optional<double> v);
+
+/// The CSV log: created with its header, or on resume cut back to the complete rows up to the
+/// resumed step (stale temporaries of it removed first); then one appended and flushed row per
+/// report, at most one per step (the first cell). Nothing when the path is empty.
+class CsvLog {
+ public:
+  CsvLog(const std::filesystem::path& path, std::string header, std::int64_t resumed_step);
+  void row(const std::vector<std::string>& cells);
+
+ private:
+  std::ofstream out_;
+  std::int64_t last_step_ = -1;  // step of the last row in the file
+};
+
+/// mean_return and the outcome rates of `s` from the window (unset / 0 while it is empty).
+void fillWindow(const EpisodeWindow& window, TrainerStatus& s);
+
+/// The config validated, with config.source in front of any message.
+const TrainingConfig& validated(const TrainingConfig& config);
+/// makeEnvironment of the config's env: block, config.source in front of any message.
+EnvironmentHandle buildEnvironment(const TrainingConfig& config);
+/// env with an evaluation environment, or InputError.
+EnvironmentHandle& checkedHandle(EnvironmentHandle& env);
+/// trainer.envs slots in this process: env.train first, then copies from env.make_train.
+std::unique_ptr<Rollouts> localRollouts(EnvironmentHandle& env, const TrainerConfig& trainer,
+                                        nn::WorkerPool* pool);
+/// Seed streams of the rollout slots: slot 0 forks the next stream of `seeds`, the further
+/// slots fork theirs from the one after.
+std::vector<core::Rng> slotStreams(core::Rng& seeds, int envs);
+/// Whether the step counter crossed a multiple of `every` going from `before` to `now`.
+inline bool reached(std::int64_t before, std::int64_t now, std::int64_t every) {
+  return every > 0 && now / every != before / every;
+}
+/// Timing fields of a report: rate over the interval, ETA, elapsed time.
+void fillTiming(TrainerStatus& s, double interval_s, std::int64_t interval_steps, double elapsed_s);
+
+}  // namespace hybridnav::learning::detail
