@@ -167,6 +167,33 @@ const std::vector<std::string>& OmplPlanner::plannerNames() {
   return names;
 }
 
+namespace {
+
+double seconds(Clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+/// The positions of a geometric path's states, in order.
+std::vector<Vec2> positionsOf(const og::PathGeometric& path, bool is_r2) {
+  std::vector<Vec2> out;
+  for (std::size_t k = 0; k < path.getStateCount(); ++k)
+    out.push_back(positionOf(path.getState(k), is_r2));
+  return out;
+}
+
+/// One query's OMPL problem: the space and its information, the problem definition with the
+/// start and goal, and the objective.
+struct Problem {
+  ob::StateSpacePtr space;
+  ob::SpaceInformationPtr si;
+  ob::ProblemDefinitionPtr pdef;
+  std::shared_ptr<LengthObjective> objective;
+  bool is_r2 = false;     ///< R2 (else an SE2-type space)
+  bool straight = false;  ///< motions are straight segments (R2, SE2)
+};
+
+}  // namespace
+
 struct OmplPlanner::Impl {
   OmplPlannerConfig config;
   ClearanceField field;
@@ -209,6 +236,22 @@ struct OmplPlanner::Impl {
   /// A query; `guide` replaces the grid search when given.
   PlanResult plan(const world::Pose2D& start, const world::Pose2D& goal, const PlanRequest& request,
                   const std::vector<Vec2>* guide);
+  /// The query's space (validity at `required` clearance, the xy projection), start, goal and
+  /// objective.
+  Problem makeProblem(const world::Pose2D& start, const world::Pose2D& goal, double required) const;
+  /// The configured OMPL planner on the problem's space, its range and SST radii scaled to the
+  /// map.
+  ob::PlannerPtr makeOmplPlanner(const Problem& problem) const;
+  /// Runs the planner until its work budget is spent, the request is cancelled or the cap
+  /// passes (stats record which, and the evaluations made).
+  ob::PlannerStatus solveWithBudget(ob::Planner& planner, const Problem& problem,
+                                    const PlanRequest& request, Clock::time_point cap,
+                                    bool& cancelled);
+  /// A curved (Dubins, Reeds-Shepp) path as poses at the configured spacing.
+  std::vector<world::Pose2D> curvePoses(og::PathGeometric& path) const;
+  /// OMPL's simplification of a planner's path (not of a guided one), stopped by the cap.
+  void simplify(og::PathGeometric& path, const Problem& problem,
+                const std::function<bool()>& stop) const;
   /// Shortcuts (length objective) and smoothing of an R2 / SE2 path, in place; false when
   /// cancelled.
   bool refineStraight(std::vector<Vec2>& points, double required, Clock::time_point cap,
@@ -310,7 +353,6 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
   const std::uint64_t query = queries++;
   stats = {};
   PlanResult result;
-  auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
   auto finish = [&](PlanStatus status) {
     result.status = status;
     if (!result.solved()) {
@@ -338,10 +380,83 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
 
   // Every OMPL object (and so every RNG) is created after re-seeding, in the same order.
   detail::reseedOmpl(detail::querySeed(config.seed, query));
-  const bool is_r2 = config.space == StateSpaceKind::R2;
-  const bool straight = is_r2 || config.space == StateSpaceKind::SE2;
+  const Problem problem = makeProblem(start, goal, required);
+  const ob::PlannerPtr planner = makeOmplPlanner(problem);
+  // The wall-clock cap; the result is fixed by the work budget unless the cap is hit first.
+  const auto cap = t0 + std::chrono::duration_cast<Clock::duration>(
+                            std::chrono::duration<double>(request.time_limit));
+  auto capHit = [&] { return capReached(cap); };
+  ob::PathPtr seed;
+  if (given || config.guidance.enabled)
+    seed =
+        guide(problem.si, problem.pdef, problem.objective, start, goal, required,
+              std::max(0.0, request.time_limit - seconds(Clock::now() - t0)), cancelPolled, given);
+  if (cancelled) return finish(PlanStatus::Cancelled);
+  if (!seed && !given && config.guidance.enabled && capHit()) return finish(PlanStatus::TimeCap);
+  planner->setProblemDefinition(problem.pdef);
+  planner->setup();
+  // Some planners (LazyPRM) free their graph's states only in clear(), not when destroyed.
+  struct ClearOnExit {
+    ob::Planner& planner;
+    ~ClearOnExit() { planner.clear(); }
+  } clear_on_exit{*planner};
+
+  const ob::PlannerStatus status = solveWithBudget(*planner, problem, request, cap, cancelled);
+  if (cancelled) return finish(PlanStatus::Cancelled);
+
+  stats.planner_solved = status == ob::PlannerStatus::EXACT_SOLUTION;
+  // With a seed, the cheapest exact solution the problem definition holds, seed or planner's.
+  const ob::PathPtr best = seed ? bestExactSolution(*problem.pdef, problem.objective) : nullptr;
+  stats.seed_kept = seed && best == seed;
+  const bool exact = stats.planner_solved || best;
+  const bool approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION;
+  if (!exact && !(approximate && config.allow_approximate)) {
+    if (stats.time_capped) return finish(PlanStatus::TimeCap);
+    return finish(approximate || status == ob::PlannerStatus::TIMEOUT ? PlanStatus::Timeout
+                                                                      : PlanStatus::NoPath);
+  }
+  auto* solution = (best ? best : problem.pdef->getSolutionPath())->as<og::PathGeometric>();
+  og::PathGeometric path(*solution);
+  stats.raw_vertices = path.getStateCount();
+  stats.raw_length =
+      problem.straight ? polylineLength(positionsOf(path, problem.is_r2)) : path.length();
+
+  const auto t_post = Clock::now();
+  // Guided paths skip OMPL's simplifier: on the long paths guidance is for, its first round alone
+  // (which ignores the time limit) takes seconds over hundreds of vertices; they still get the
+  // shortcuts and the smoothing below.
+  if (config.simplify && !stats.guided) {
+    // The simplifier stops by itself when a round improves nothing; the cap only guards it.
+    simplify(path, problem, [&] { return cancelPolled() || capHit(); });
+    if (cancelled) return finish(PlanStatus::Cancelled);
+  }
+
+  if (problem.straight) {
+    std::vector<Vec2> points = positionsOf(path, problem.is_r2);
+    // The simplifier keeps the exact endpoints; guard against a goal reached within tolerance.
+    if (exact) points.back() = goal.position();
+    if (!refineStraight(points, required, cap, cancelPolled)) return finish(PlanStatus::Cancelled);
+    result.path = detail::withHeadings(points, start, goal);
+  } else {
+    stats.simplified_length = path.length();
+    result.path = curvePoses(path);
+  }
+  stats.postprocess_time_s = seconds(Clock::now() - t_post);
+  result.cost = pathLength(result.path);
+  if (stats.time_capped) return finish(PlanStatus::TimeCap);
+  return finish(exact ? PlanStatus::Exact : PlanStatus::Approximate);
+}
+
+Problem OmplPlanner::Impl::makeProblem(const world::Pose2D& start, const world::Pose2D& goal,
+                                       double required) const {
+  Problem p;
+  p.is_r2 = config.space == StateSpaceKind::R2;
+  p.straight = p.is_r2 || config.space == StateSpaceKind::SE2;
+  const bool is_r2 = p.is_r2, straight = p.straight;
   const ob::StateSpacePtr space = makeSpace(config, field);
+  p.space = space;
   auto si = std::make_shared<ob::SpaceInformation>(space);
+  p.si = si;
   si->setStateValidityChecker(
       std::make_shared<ClearanceValidityChecker>(si, field, required, is_r2));
   si->setMotionValidator(std::make_shared<ClearanceMotionValidator>(si, field, required, minStep(),
@@ -370,6 +485,7 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
     b->setYaw(omplYaw(goal.theta));
   }
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  p.pdef = pdef;
   pdef->setStartAndGoalStates(s_start, s_goal);
   std::shared_ptr<LengthObjective> objective;
   if (config.objective == ObjectiveKind::PathLength)
@@ -378,45 +494,37 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
     objective = std::make_shared<LengthClearanceObjective>(
         si, !is_r2, field, config.clearance_weight, is_r2, straight);
   pdef->setOptimizationObjective(objective);
+  p.objective = objective;
+  return p;
+}
 
-  ob::PlannerPtr planner = findPlanner(config.planner)(si);
+ob::PlannerPtr OmplPlanner::Impl::makeOmplPlanner(const Problem& problem) const {
+  ob::PlannerPtr planner = findPlanner(config.planner)(problem.si);
   if (planner->params().hasParam("range")) {
     // OMPL's default (a fifth of the space's extent) makes all-or-nothing extensions fail almost
     // always in cluttered grids.
     const double range = config.range > 0.0 ? config.range
-                                            : std::min(0.2 * space->getMaximumExtent(),
+                                            : std::min(0.2 * problem.space->getMaximumExtent(),
                                                        kAutoRangeCells * field.resolution());
     planner->params().setParam("range", std::to_string(range));
   }
   if (auto* sst = dynamic_cast<og::SST*>(planner.get())) {
     // SST's defaults (5 and 3) are absolute; scale them with the map.
-    const double selection = 0.02 * space->getMaximumExtent();
+    const double selection = 0.02 * problem.space->getMaximumExtent();
     sst->setSelectionRadius(selection);
     sst->setPruningRadius(0.5 * selection);
   }
-  // The wall-clock cap; the result is fixed by the work budget unless the cap is hit first.
-  const auto cap = t0 + std::chrono::duration_cast<Clock::duration>(
-                            std::chrono::duration<double>(request.time_limit));
-  auto capHit = [&] { return capReached(cap); };
-  ob::PathPtr seed;
-  if (given || config.guidance.enabled)
-    seed =
-        guide(si, pdef, objective, start, goal, required,
-              std::max(0.0, request.time_limit - seconds(Clock::now() - t0)), cancelPolled, given);
-  if (cancelled) return finish(PlanStatus::Cancelled);
-  if (!seed && !given && config.guidance.enabled && capHit()) return finish(PlanStatus::TimeCap);
-  planner->setProblemDefinition(pdef);
-  planner->setup();
-  // Some planners (LazyPRM) free their graph's states only in clear(), not when destroyed.
-  struct ClearOnExit {
-    ob::Planner& planner;
-    ~ClearOnExit() { planner.clear(); }
-  } clear_on_exit{*planner};
+  return planner;
+}
 
+ob::PlannerStatus OmplPlanner::Impl::solveWithBudget(ob::Planner& planner, const Problem& problem,
+                                                     const PlanRequest& request,
+                                                     Clock::time_point cap, bool& cancelled) {
   // Work first (the count must advance on every evaluation), then cancellation, then the cap.
   const std::uint64_t budget =
-      request.iterations ? request.iterations
-                         : detail::defaultIterations(config.planner, is_r2, request.time_limit);
+      request.iterations
+          ? request.iterations
+          : detail::defaultIterations(config.planner, problem.is_r2, request.time_limit);
   // Atomic: PRM-type planners evaluate the condition from a second thread.
   std::atomic<std::uint64_t> evaluations{0};
   std::atomic<bool> capped{false}, cancel_seen{false};
@@ -430,78 +538,42 @@ PlanResult OmplPlanner::Impl::plan(const world::Pose2D& start, const world::Pose
     return capped.load();
   });
   const auto t_solve = Clock::now();
-  const ob::PlannerStatus status = planner->solve(ptc);
+  const ob::PlannerStatus status = planner.solve(ptc);
   stats.planner_time_s = seconds(Clock::now() - t_solve);
   stats.ompl_status = status.asString();
   stats.iterations = std::min<std::uint64_t>(evaluations.load(), budget);
   if (capped.load()) stats.time_capped = true;
   if (cancel_seen.load()) cancelled = true;
-  if (cancelled) return finish(PlanStatus::Cancelled);
+  return status;
+}
 
-  stats.planner_solved = status == ob::PlannerStatus::EXACT_SOLUTION;
-  // With a seed, the cheapest exact solution the problem definition holds, seed or planner's.
-  const ob::PathPtr best = seed ? bestExactSolution(*pdef, objective) : nullptr;
-  stats.seed_kept = seed && best == seed;
-  const bool exact = stats.planner_solved || best;
-  const bool approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION;
-  if (!exact && !(approximate && config.allow_approximate)) {
-    if (stats.time_capped) return finish(PlanStatus::TimeCap);
-    return finish(approximate || status == ob::PlannerStatus::TIMEOUT ? PlanStatus::Timeout
-                                                                      : PlanStatus::NoPath);
-  }
-  auto* solution = (best ? best : pdef->getSolutionPath())->as<og::PathGeometric>();
-  og::PathGeometric path(*solution);
-  stats.raw_vertices = path.getStateCount();
-  auto positions = [&](const og::PathGeometric& p) {
-    std::vector<Vec2> out;
-    for (std::size_t k = 0; k < p.getStateCount(); ++k)
-      out.push_back(positionOf(p.getState(k), is_r2));
-    return out;
-  };
-  stats.raw_length = straight ? polylineLength(positions(path)) : path.length();
-
-  const auto t_post = Clock::now();
-  // Guided paths skip OMPL's simplifier: on the long paths guidance is for, its first round alone
-  // (which ignores the time limit) takes seconds over hundreds of vertices; they still get the
-  // shortcuts and the smoothing below.
-  if (config.simplify && !stats.guided) {
-    og::PathSimplifier simplifier(si, pdef->getGoal(), objective);
-    // The simplifier stops by itself when a round improves nothing; the cap only guards it.
-    const ob::PlannerTerminationCondition post_ptc([&] { return cancelPolled() || capHit(); });
-    if (config.objective == ObjectiveKind::PathLength) {
-      simplifier.simplify(path, post_ptc, true);
-    } else {
-      // Vertex reduction and B-splines only keep validity and would pull the path back to the
-      // obstacles; shortcuts and perturbations keep a change only when the objective improves.
-      const double step = 2.0 * field.resolution();
-      for (int round = 0; round < 10; ++round) {
-        const bool shorter = simplifier.shortcutPath(path);
-        const bool better = simplifier.perturbPath(path, step);
-        if ((!shorter && !better) || post_ptc()) break;
-      }
-    }
-    if (cancelled) return finish(PlanStatus::Cancelled);
-  }
-
-  if (straight) {
-    std::vector<Vec2> points = positions(path);
-    // The simplifier keeps the exact endpoints; guard against a goal reached within tolerance.
-    if (exact) points.back() = goal.position();
-    if (!refineStraight(points, required, cap, cancelPolled)) return finish(PlanStatus::Cancelled);
-    result.path = detail::withHeadings(points, start, goal);
+void OmplPlanner::Impl::simplify(og::PathGeometric& path, const Problem& problem,
+                                 const std::function<bool()>& stop) const {
+  og::PathSimplifier simplifier(problem.si, problem.pdef->getGoal(), problem.objective);
+  const ob::PlannerTerminationCondition post_ptc(stop);
+  if (config.objective == ObjectiveKind::PathLength) {
+    simplifier.simplify(path, post_ptc, true);
   } else {
-    stats.simplified_length = path.length();
-    const double spacing = config.curve_spacing > 0.0 ? config.curve_spacing : field.resolution();
-    path.interpolate(static_cast<unsigned>(std::ceil(path.length() / spacing)) + 1u);
-    for (std::size_t k = 0; k < path.getStateCount(); ++k) {
-      const auto* st = path.getState(k)->as<ob::SE2StateSpace::StateType>();
-      result.path.push_back({st->getX(), st->getY(), world::wrapAngle(st->getYaw())});
+    // Vertex reduction and B-splines only keep validity and would pull the path back to the
+    // obstacles; shortcuts and perturbations keep a change only when the objective improves.
+    const double step = 2.0 * field.resolution();
+    for (int round = 0; round < 10; ++round) {
+      const bool shorter = simplifier.shortcutPath(path);
+      const bool better = simplifier.perturbPath(path, step);
+      if ((!shorter && !better) || post_ptc()) break;
     }
   }
-  stats.postprocess_time_s = seconds(Clock::now() - t_post);
-  result.cost = pathLength(result.path);
-  if (stats.time_capped) return finish(PlanStatus::TimeCap);
-  return finish(exact ? PlanStatus::Exact : PlanStatus::Approximate);
+}
+
+std::vector<world::Pose2D> OmplPlanner::Impl::curvePoses(og::PathGeometric& path) const {
+  const double spacing = config.curve_spacing > 0.0 ? config.curve_spacing : field.resolution();
+  path.interpolate(static_cast<unsigned>(std::ceil(path.length() / spacing)) + 1u);
+  std::vector<world::Pose2D> poses;
+  for (std::size_t k = 0; k < path.getStateCount(); ++k) {
+    const auto* st = path.getState(k)->as<ob::SE2StateSpace::StateType>();
+    poses.push_back({st->getX(), st->getY(), world::wrapAngle(st->getYaw())});
+  }
+  return poses;
 }
 
 bool OmplPlanner::Impl::refineStraight(std::vector<Vec2>& points, double required,
