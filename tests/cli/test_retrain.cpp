@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hybridnav/nn/safetensors.hpp"
@@ -67,6 +68,25 @@ std::uint64_t retrain(const std::string& config, long steps) {
   return digest;
 }
 
+/// Runs `hybridnav study tasks` with short training into a fresh folder and returns the
+/// digest of each method's policy, by method.
+std::vector<std::pair<std::string, std::uint64_t>> studyPolicies(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("hybridnav_study_" + name);
+  fs::remove_all(dir);
+  const std::string cmd = "'" + std::string(HYBRIDNAV_CLI_BINARY) + "' study tasks --configs '" +
+                          HYBRIDNAV_SOURCE_DIR + "/data/configs' --out '" + dir.string() +
+                          "' --steps 6000 --episodes 2 --retrain >/dev/null 2>'" +
+                          fs::temp_directory_path().string() + "/hybridnav_study_" + name + ".err'";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::vector<std::pair<std::string, std::uint64_t>> out;
+  for (const char* method : {"e2e", "addpg", "appo"})
+    out.emplace_back(
+        method,
+        tensorDigest(nn::SafeTensors::load(dir / (std::string(method) + "_office.safetensors"))));
+  fs::remove_all(dir);
+  return out;
+}
+
 }  // namespace
 
 TEST(Retrain, ShortRunsOfTheShippedConfigsGiveTheTensorsTheyGaveBeforeTheMove) {
@@ -77,4 +97,21 @@ TEST(Retrain, ShortRunsOfTheShippedConfigsGiveTheTensorsTheyGaveBeforeTheMove) {
   EXPECT_EQ(retrain("td3_clean", 6000), 0xb3840e3abdb61a70ull);
   // PPO with the Conv1d encoder (ppo_jackal_conv: one rollout of 8 x 1024 steps and its epochs).
   EXPECT_EQ(retrain("ppo_jackal_conv", 9000), 0xaedec0e97c1b23e9ull);
+}
+
+TEST(Retrain, TheStudysMethodsTrainTheSameOnAQuietAndOnABusyMachine) {
+#ifdef HYBRIDNAV_TEST_SANITIZED
+  GTEST_SKIP() << "three trainings and their evaluations take minutes under the sanitizers";
+#endif
+  // End-to-end DDPG, ADDPG (local targets from the global planner) and asynchronous PPO, each
+  // from its config's seed; the second time beside two spinning threads.
+  const auto quiet = studyPolicies("quiet");
+  std::vector<std::pair<std::string, std::uint64_t>> busy;
+  {
+    hybridnav::test::BusyLoad load(2);
+    busy = studyPolicies("busy");
+  }
+  ASSERT_EQ(quiet.size(), busy.size());
+  for (std::size_t k = 0; k < quiet.size(); ++k)
+    EXPECT_EQ(quiet[k].second, busy[k].second) << quiet[k].first;
 }

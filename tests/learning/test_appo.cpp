@@ -10,6 +10,7 @@
 #include "hybridnav/learning/envs/pendulum.hpp"
 #include "hybridnav/learning/training/appo_trainer.hpp"
 #include "hybridnav/learning/training/train_config.hpp"
+#include "test_support.hpp"
 
 using namespace hybridnav::learning;
 using hybridnav::core::InputError;
@@ -51,28 +52,39 @@ class BrokenPendulum : public PendulumEnv {
 
 }  // namespace
 
-TEST(RolloutQueue, TakesEverythingOnceEnoughArrivedInArrivalOrder) {
+TEST(RolloutQueue, TakesTheNamedWorkersSegmentWhateverArrivedFirst) {
   RolloutQueue q;
+  EXPECT_TRUE(q.push(segment(3)));
   EXPECT_TRUE(q.push(segment(3)));
   std::thread producer([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     q.push(segment(1));
-    q.push(segment(2));
   });
-  const std::vector<RolloutSegment> got = q.takeAtLeast(3);  // waits for the producer
+  const std::optional<RolloutSegment> first = q.take(1);  // waits for the producer
   producer.join();
-  ASSERT_EQ(got.size(), 3u);
-  EXPECT_EQ(got[0].worker, 3);
-  EXPECT_EQ(got[1].worker, 1);
-  EXPECT_EQ(got[2].worker, 2);
-  EXPECT_EQ(q.size(), 0u);
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->worker, 1);
+  EXPECT_EQ(q.size(), 2u);
+  EXPECT_EQ(q.take(3)->worker, 3);
+  EXPECT_EQ(q.size(), 1u);
+}
+
+TEST(AppoSchedule, TakesWorkersInRotationFromWhereThePreviousUpdateStopped) {
+  // 4 workers, 3 segments per update: 0 1 2 | 3 0 1 | 2 3 0 | 1 2 3 | 0 1 2 ...
+  EXPECT_EQ(appoSchedule(0, 3, 4), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(appoSchedule(1, 3, 4), (std::vector<int>{3, 0, 1}));
+  EXPECT_EQ(appoSchedule(2, 3, 4), (std::vector<int>{2, 3, 0}));
+  EXPECT_EQ(appoSchedule(3, 3, 4), (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(appoSchedule(4, 3, 4), (std::vector<int>{0, 1, 2}));
+  // One per worker: synchronous, every worker in order.
+  EXPECT_EQ(appoSchedule(7, 4, 4), (std::vector<int>{0, 1, 2, 3}));
 }
 
 TEST(RolloutQueue, CloseWakesAWaitingLearnerAndRefusesLaterPushes) {
   RolloutQueue q;
   std::atomic<bool> returned{false};
   std::thread learner([&] {
-    EXPECT_TRUE(q.takeAtLeast(5).empty());
+    EXPECT_FALSE(q.take(5).has_value());
     returned = true;
   });
   q.push(segment(0));
@@ -86,8 +98,8 @@ TEST(RolloutQueue, CloseWakesAWaitingLearnerAndRefusesLaterPushes) {
 }
 
 TEST(AppoTrainer, FourWorkersLearnThePendulumAndShutDownAtTheEnd) {
-  // 80 segments of 1024 steps; in 8 runs of this test: -197 to -349 over 10 episodes, where
-  // an untrained policy scores about -1200 (the workers run free: not bit-exact).
+  // 80 segments of 1024 steps, two per update in rotation, where an untrained policy scores
+  // about -1200 over 10 episodes.
   TrainingConfig c = appoConfig(81'920, 4, 2);
   c.trainer.eval_episodes = 10;
   AppoTrainer t(c);
@@ -99,6 +111,26 @@ TEST(AppoTrainer, FourWorkersLearnThePendulumAndShutDownAtTheEnd) {
   AppoTrainer u(appoConfig(8'192, 4, 2));
   u.run();
   EXPECT_GE(u.step(), 8'192);
+}
+
+TEST(AppoTrainer, ARunIsBitExactOnAQuietAndOnABusyMachine) {
+  // Four workers, three segments per update (so segments are up to a version stale), and one
+  // evaluation: the second run has two threads spinning beside it, which changes which worker
+  // finishes first but not what the learner reads.
+  TrainingConfig c = appoConfig(16 * 256, 4, 3);
+  AppoTrainer quiet(c);
+  const TrainerResult a = quiet.run();
+  TrainerResult b;
+  AppoTrainer busy(c);
+  {
+    hybridnav::test::BusyLoad load(2);
+    b = busy.run();
+  }
+  EXPECT_EQ(quiet.version(), busy.version());
+  EXPECT_EQ(quiet.step(), busy.step());
+  EXPECT_TRUE(quiet.agent().actor().params() == busy.agent().actor().params());
+  EXPECT_TRUE(quiet.agent().critic().params() == busy.agent().critic().params());
+  EXPECT_EQ(a.final_eval.mean_return, b.final_eval.mean_return);
 }
 
 TEST(AppoTrainer, AWorkersErrorReachesTheLearnerAndStopsTheOthers) {

@@ -31,21 +31,19 @@ bool RolloutQueue::push(RolloutSegment segment) {
   {
     std::lock_guard lock(mutex_);
     if (closed_) return false;
-    segments_.push_back(std::move(segment));
+    const int worker = segment.worker;
+    lines_[worker].push_back(std::move(segment));
   }
   ready_.notify_all();
   return true;
 }
 
-std::vector<RolloutSegment> RolloutQueue::takeAtLeast(std::size_t n) {
+std::optional<RolloutSegment> RolloutQueue::take(int worker) {
   std::unique_lock lock(mutex_);
-  ready_.wait(lock, [&] { return closed_ || segments_.size() >= std::max<std::size_t>(n, 1); });
-  std::vector<RolloutSegment> out;
-  if (closed_) return out;
-  while (!segments_.empty()) {
-    out.push_back(std::move(segments_.front()));
-    segments_.pop_front();
-  }
+  ready_.wait(lock, [&] { return closed_ || !lines_[worker].empty(); });
+  if (closed_) return std::nullopt;
+  RolloutSegment out = std::move(lines_[worker].front());
+  lines_[worker].pop_front();
   return out;
 }
 
@@ -53,7 +51,7 @@ void RolloutQueue::close() {
   {
     std::lock_guard lock(mutex_);
     closed_ = true;
-    segments_.clear();
+    lines_.clear();
   }
   ready_.notify_all();
 }
@@ -65,7 +63,16 @@ bool RolloutQueue::closed() const {
 
 std::size_t RolloutQueue::size() const {
   std::lock_guard lock(mutex_);
-  return segments_.size();
+  std::size_t n = 0;
+  for (const auto& [worker, line] : lines_) n += line.size();
+  return n;
+}
+
+std::vector<int> appoSchedule(std::int64_t update, int per_update, int workers) {
+  std::vector<int> order;
+  const std::int64_t first = update * per_update;
+  for (int i = 0; i < per_update; ++i) order.push_back(static_cast<int>((first + i) % workers));
+  return order;
 }
 
 namespace {
@@ -82,14 +89,20 @@ const TrainingConfig& appoOnly(const TrainingConfig& config) {
 
 }  // namespace
 
-/// What the learner publishes and the workers wait on.
+/// A policy a worker is to collect its next segment with.
+struct PolicyRelease {
+  std::int64_t version = 0;
+  nn::Mlp actor, critic;
+  Eigen::VectorXf log_std;
+};
+
+/// What the learner hands out and the workers wait on: per worker, the policy of its next
+/// segment, set when the learner has taken its last one.
 struct AppoTrainer::Shared {
   RolloutQueue queue;
   std::mutex mutex;
-  std::condition_variable published;
-  std::int64_t version = 0;  // of the parameters below
-  nn::Mlp actor, critic;
-  Eigen::VectorXf log_std;
+  std::condition_variable released;
+  std::vector<std::optional<PolicyRelease>> releases;
   bool stop = false;
   std::exception_ptr error;
 };
@@ -158,14 +171,16 @@ RolloutSegment AppoTrainer::Worker::collect(const PpoConfig& pc) {
 void AppoTrainer::Worker::loop(Shared& shared, const PpoConfig& pc) {
   try {
     for (;;) {
-      {  // wait to be notified of a policy newer than the one of the last segment
+      {  // wait for the policy of the next segment
         std::unique_lock lock(shared.mutex);
-        shared.published.wait(lock, [&] { return shared.stop || shared.version > version; });
+        auto& release = shared.releases[static_cast<std::size_t>(index)];
+        shared.released.wait(lock, [&] { return shared.stop || release.has_value(); });
         if (shared.stop) return;
-        actor.params() = shared.actor.params();
-        critic.params() = shared.critic.params();
-        log_std = shared.log_std;
-        version = shared.version;
+        actor.params() = release->actor.params();
+        critic.params() = release->critic.params();
+        log_std = release->log_std;
+        version = release->version;
+        release.reset();
       }
       if (!shared.queue.push(collect(pc))) return;
     }
@@ -206,20 +221,22 @@ AppoTrainer::~AppoTrainer() {
   stopWorkers();
 }
 
-void AppoTrainer::publish() {
+void AppoTrainer::release(const std::vector<int>& workers) {
   {
     std::lock_guard lock(shared_->mutex);
-    shared_->actor = agent_.actor();
-    shared_->critic = agent_.critic();
-    shared_->log_std = agent_.logStd();
-    shared_->version = version_;
+    for (int w : workers)
+      shared_->releases[static_cast<std::size_t>(w)] =
+          PolicyRelease{version_, agent_.actor(), agent_.critic(), agent_.logStd()};
   }
-  shared_->published.notify_all();
+  shared_->released.notify_all();
 }
 
 void AppoTrainer::startWorkers() {
   shared_ = std::make_unique<Shared>();
-  publish();
+  shared_->releases.resize(envs_.size());
+  std::vector<int> all(envs_.size());
+  for (std::size_t w = 0; w < all.size(); ++w) all[w] = static_cast<int>(w);
+  release(all);
   for (int w = 0; w < static_cast<int>(envs_.size()); ++w) {
     auto worker = std::make_unique<Worker>();
     worker->index = w;
@@ -243,7 +260,7 @@ void AppoTrainer::stopWorkers() {
     shared_->stop = true;
   }
   shared_->queue.close();
-  shared_->published.notify_all();
+  shared_->released.notify_all();
   for (auto& w : workers_)
     if (w->thread.joinable()) w->thread.join();
   workers_.clear();
@@ -358,17 +375,24 @@ TrainerResult AppoTrainer::run(const ProgressCallback& progress) {
     interval_start = std::chrono::steady_clock::now();
     interval_first = step_;
   };
-  const std::size_t min_segments =
-      config_.appo.min_segments > 0 ? std::size_t(config_.appo.min_segments) : envs_.size();
+  const int workers = static_cast<int>(envs_.size());
+  const int per_update = config_.appo.min_segments > 0 ? config_.appo.min_segments : workers;
   startWorkers();
   try {
     while (step_ < tc.steps) {
-      std::vector<RolloutSegment> segments = shared_->queue.takeAtLeast(min_segments);
+      const std::vector<int> schedule = appoSchedule(version_, per_update, workers);
+      std::vector<RolloutSegment> segments;
+      for (int w : schedule) {
+        std::optional<RolloutSegment> seg = shared_->queue.take(w);
+        if (!seg) break;
+        segments.push_back(std::move(*seg));
+      }
       {
         std::lock_guard lock(shared_->mutex);
         if (shared_->error) std::rethrow_exception(shared_->error);
       }
-      if (segments.empty()) throw InputError("appo: the rollout queue closed unexpectedly");
+      if (segments.size() != schedule.size())
+        throw InputError("appo: the rollout queue closed unexpectedly");
       const std::int64_t before = step_;
       for (const RolloutSegment& seg : segments) {
         step_ += seg.obs.cols();
@@ -383,7 +407,7 @@ TrainerResult AppoTrainer::run(const ProgressCallback& progress) {
       }
       learn(segments);
       ++version_;
-      publish();
+      release(schedule);
       const bool last = step_ >= tc.steps;
       const double interval_s = detail::secondsSince(interval_start);
       std::optional<Evaluation> evaluation;

@@ -54,9 +54,10 @@ struct PpoConfig {
 
 /// \brief Settings of asynchronous PPO (AppoTrainer) beyond the ppo: block.
 struct AppoConfig {
-  /// \brief Rollout segments (ppo.steps_per_env steps of one worker each) the learner waits for
-  /// before an update; 0: one from every worker (then it is synchronous PPO with a worker per
-  /// task). Fewer lets fast workers' segments start an update while slow ones still collect.
+  /// \brief Rollout segments (ppo.steps_per_env steps of one worker each) per update, of the
+  /// workers in rotation (appoSchedule); 0: one from every worker (then it is synchronous PPO
+  /// with a worker per task). Fewer lets the other workers go on collecting with older policies,
+  /// as stale as the rotation makes them.
   int min_segments = 0;
   /// \brief Throws InputError when min_segments is negative or exceeds the workers.
   void validate(int workers) const;

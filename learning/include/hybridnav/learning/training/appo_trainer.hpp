@@ -5,8 +5,10 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "hybridnav/learning/algorithms/ppo.hpp"
@@ -27,38 +29,46 @@ struct RolloutSegment {
   std::vector<int> finished_tasks;        ///< the task of each (-1 without tasks)
 };
 
-/// \brief The global queue between rollout workers and the learner.
+/// \brief The queue between rollout workers and the learner, one line per worker.
 ///
-/// Workers push; the learner waits for at least n segments and takes all that are there.
-/// close() wakes every waiter: a closed queue takes no more segments and its waiters return.
+/// Workers push; the learner takes the next segment of the worker it names, waiting for it, so
+/// that what it learns from never depends on which thread finished first. close() wakes every
+/// waiter: a closed queue takes no more segments and its waiters return.
 class RolloutQueue {
  public:
-  /// \brief Adds a segment; false when the queue is closed (the segment is dropped).
+  /// \brief Adds a segment to its worker's line; false when the queue is closed (the segment
+  /// is dropped).
   bool push(RolloutSegment segment);
-  /// \brief Waits until at least n segments are queued (or the queue closes), then takes
-  /// them all, in arrival order; empty once closed.
-  std::vector<RolloutSegment> takeAtLeast(std::size_t n);
+  /// \brief Waits for the oldest segment of `worker` (or for the queue to close) and takes it;
+  /// nullopt once closed.
+  std::optional<RolloutSegment> take(int worker);
   void close();
   bool closed() const;
+  /// \brief Segments queued, over every worker.
   std::size_t size() const;
 
  private:
   mutable std::mutex mutex_;
   std::condition_variable ready_;
-  std::deque<RolloutSegment> segments_;
+  std::map<int, std::deque<RolloutSegment>> lines_;
   bool closed_ = false;
 };
+
+/// \brief The workers whose segments update `update` of asynchronous PPO learns from, in the
+/// order it reads them: `per_update` workers of `workers` in rotation, starting where the
+/// previous update stopped ((update * per_update + i) mod workers).
+std::vector<int> appoSchedule(std::int64_t update, int per_update, int workers);
 
 /// \brief Asynchronous PPO with a worker per task, as in the laser-navigation study: each of
 /// trainer.envs workers owns an environment copy held to task w % tasks (when the environment
 /// has tasks), collects ppo.steps_per_env steps with its copy of the latest policy, computes
-/// GAE, pushes the segment to the global queue and waits to be notified of a new policy. The
-/// learner trains (ppo.epochs of minibatches) once appo.min_segments segments are queued, on all
-/// queued segments, then publishes the new parameters and notifies the workers.
-///
-/// Workers run free on their own threads, so a run is not bit-exact (segments meet the learner
-/// in arrival order). A checkpoint holds the networks, optimiser states and counters; resume()
-/// continues from them with fresh episodes.
+/// GAE, pushes the segment to the queue and waits for the policy it is to collect with next.
+/// Each update learns (ppo.epochs of minibatches) from appo.min_segments segments (0: one per
+/// worker) of the workers appoSchedule() names, in that order; those workers then collect their
+/// next segment with the update's policy while the others still collect with older ones. How
+/// stale a segment is thus follows from the schedule, not from thread timing: a run is bit-exact
+/// for a seed on a quiet or a busy machine. A checkpoint holds the networks, optimiser states and
+/// counters; resume() continues from them with fresh episodes.
 class AppoTrainer final : public TrainingRun {
  public:
   explicit AppoTrainer(const TrainingConfig& config);
@@ -86,7 +96,8 @@ class AppoTrainer final : public TrainingRun {
   void startWorkers();
   void stopWorkers();
   void learn(std::vector<RolloutSegment>& segments);
-  void publish();
+  /// Hands the current policy (version_) to `workers` for their next segment.
+  void release(const std::vector<int>& workers);
 
   TrainingConfig config_;
   EnvironmentHandle env_;
