@@ -18,7 +18,9 @@
 
 namespace hybridnav::cli {
 
-int runExplore(int argc, char** argv) {
+namespace {
+
+Args exploreArgs() {
   Args args;
   args.option("scene", "scene YAML (its map is the truth the robot discovers)")
       .option("controller", "local controller: " + joinedControllerNames(),
@@ -38,6 +40,70 @@ int runExplore(int argc, char** argv) {
       .option("png", "picture of the belief, trajectory and frontier goals")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
+  return args;
+}
+
+Json exploreJson(const Args& args, const world::Scene& scene, const compose::ExplorationRun& run,
+                 const std::optional<world::MapServerFiles>& map_files) {
+  const planning::ExplorationResult& r = run.result;
+  const world::TrajectoryScore& score = run.score;
+  const world::CellCounts known = r.map->grid().counts();
+  Json legs = Json::array();
+  for (const auto& leg : r.legs)
+    legs.push(Json::object()
+                  .set("goal", Json::array().push(leg.goal.x).push(leg.goal.y))
+                  .set("target", Json::array().push(leg.target.x).push(leg.target.y))
+                  .set("frontier_cells", static_cast<long>(leg.frontier_cells))
+                  .set("route_length", leg.path_distance)
+                  .set("outcome", planning::legOutcomeName(leg.outcome))
+                  .set("end_time", leg.end_time));
+  return Json::object()
+      .set("scene", scene.name)
+      .set("controller", args.get("controller"))
+      .set("planner", args.get("planner"))
+      .set("corruption", args.get("corruption"))
+      .set("legs", legs)
+      .set("complete", r.complete)
+      .set("explored_fraction", r.explored_fraction)
+      .set("free_cells", static_cast<long>(known.free))
+      .set("occupied_cells", static_cast<long>(known.occupied))
+      .set("unknown_cells", static_cast<long>(known.unknown))
+      .set("distance", score.distance)
+      .set("time", score.time)
+      .set("collisions", score.collisions)
+      .set("wall_time_s", r.navigation.wall_time_s)
+      .set("map_yaml", map_files ? Json(map_files->yaml.string()) : Json());
+}
+
+void printExploration(const Args& args, const compose::ExplorationRun& run,
+                      const std::optional<world::MapServerFiles>& map_files) {
+  const planning::ExplorationResult& r = run.result;
+  const world::TrajectoryScore& score = run.score;
+  Table t({"leg", "goal", "frontier cells", "route", "outcome", "time"});
+  for (std::size_t k = 0; k < r.legs.size(); ++k) {
+    const auto& leg = r.legs[k];
+    t.add({std::to_string(k + 1), fmt("(%.2f, %.2f)", leg.goal.x, leg.goal.y),
+           std::to_string(leg.frontier_cells), fmt("%.2f m", leg.path_distance),
+           planning::legOutcomeName(leg.outcome), fmt("%.1f s", leg.end_time)});
+  }
+  t.print();
+  std::cout << fmt(
+      "\nexplored %.1f %% of the free space in %.1f s (%zu goals, %s), %.1f m driven, "
+      "%d collisions, %.2f s wall\n",
+      100.0 * r.explored_fraction, score.time, r.legs.size(),
+      r.complete ? "no reachable frontier left" : "stopped early", score.distance, score.collisions,
+      r.navigation.wall_time_s);
+  if (args.has("out")) std::cout << "map: " << args.get("out") << '\n';
+  if (map_files)
+    std::cout << "map_server map: " << map_files->yaml.string() << ", " << map_files->pgm.string()
+              << '\n';
+  if (args.has("png")) std::cout << "picture: " << args.get("png") << '\n';
+}
+
+}  // namespace
+
+int runExplore(int argc, char** argv) {
+  Args args = exploreArgs();
   args.parse(argc, argv, 1);
   if (args.has("help")) {
     std::cout
@@ -80,56 +146,10 @@ int runExplore(int argc, char** argv) {
     bench::drawExploration(canvas, scene, r, score.contacts);
     canvas.writePng(args.get("png"));
   }
-  const world::CellCounts known = r.map->grid().counts();
-  if (args.has("json")) {
-    Json legs = Json::array();
-    for (const auto& leg : r.legs)
-      legs.push(Json::object()
-                    .set("goal", Json::array().push(leg.goal.x).push(leg.goal.y))
-                    .set("target", Json::array().push(leg.target.x).push(leg.target.y))
-                    .set("frontier_cells", static_cast<long>(leg.frontier_cells))
-                    .set("route_length", leg.path_distance)
-                    .set("outcome", planning::legOutcomeName(leg.outcome))
-                    .set("end_time", leg.end_time));
-    std::cout << Json::object()
-                     .set("scene", scene.name)
-                     .set("controller", args.get("controller"))
-                     .set("planner", args.get("planner"))
-                     .set("corruption", args.get("corruption"))
-                     .set("legs", legs)
-                     .set("complete", r.complete)
-                     .set("explored_fraction", r.explored_fraction)
-                     .set("free_cells", static_cast<long>(known.free))
-                     .set("occupied_cells", static_cast<long>(known.occupied))
-                     .set("unknown_cells", static_cast<long>(known.unknown))
-                     .set("distance", score.distance)
-                     .set("time", score.time)
-                     .set("collisions", score.collisions)
-                     .set("wall_time_s", r.navigation.wall_time_s)
-                     .set("map_yaml", map_files ? Json(map_files->yaml.string()) : Json())
-                     .report()
-              << '\n';
-    return 0;
-  }
-  Table t({"leg", "goal", "frontier cells", "route", "outcome", "time"});
-  for (std::size_t k = 0; k < r.legs.size(); ++k) {
-    const auto& leg = r.legs[k];
-    t.add({std::to_string(k + 1), fmt("(%.2f, %.2f)", leg.goal.x, leg.goal.y),
-           std::to_string(leg.frontier_cells), fmt("%.2f m", leg.path_distance),
-           planning::legOutcomeName(leg.outcome), fmt("%.1f s", leg.end_time)});
-  }
-  t.print();
-  std::cout << fmt(
-      "\nexplored %.1f %% of the free space in %.1f s (%zu goals, %s), %.1f m driven, "
-      "%d collisions, %.2f s wall\n",
-      100.0 * r.explored_fraction, score.time, r.legs.size(),
-      r.complete ? "no reachable frontier left" : "stopped early", score.distance, score.collisions,
-      r.navigation.wall_time_s);
-  if (args.has("out")) std::cout << "map: " << args.get("out") << '\n';
-  if (map_files)
-    std::cout << "map_server map: " << map_files->yaml.string() << ", " << map_files->pgm.string()
-              << '\n';
-  if (args.has("png")) std::cout << "picture: " << args.get("png") << '\n';
+  if (args.has("json"))
+    std::cout << exploreJson(args, scene, run, map_files).report() << '\n';
+  else
+    printExploration(args, run, map_files);
   return 0;
 }
 

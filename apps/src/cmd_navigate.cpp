@@ -129,7 +129,9 @@ void printRows(const std::vector<compose::RunRow>& rows, const compose::RunSumma
 
 }  // namespace
 
-int runNavigate(int argc, char** argv) {
+namespace {
+
+Args navigateArgs() {
   Args args;
   args.option("scene", "scene YAML")
       .option("barn", "BARN dataset folder (instead of --scene)")
@@ -175,6 +177,71 @@ int runNavigate(int argc, char** argv) {
       .option("trajectory", "CSV of the first run's trajectory")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
+  return args;
+}
+
+/// The method of the command line: MethodSpec's defaults with the options given; the
+/// waypoint rule of `first` (the first scene) when --spacing or --switch-radius changes it.
+compose::MethodSpec navigateMethod(const Args& args, const world::Scene& first) {
+  const std::string map_mode = args.get("map");
+  compose::MethodSpec method;
+  if (map_mode != "known" && map_mode != "unknown") {
+    if (!std::filesystem::is_regular_file(map_mode))
+      throw UsageError("--map must be known, unknown or a map file, got " + core::quote(map_mode) +
+                       " (no such file)");
+    method.prior_map = std::make_shared<const world::OccupancyGrid>(mapping::loadMapFile(map_mode));
+  }
+  std::optional<double> spacing, switch_radius;
+  if (args.has("spacing")) spacing = args.getPositive("spacing", kMaxWaypointSpacing);
+  if (args.has("switch-radius"))
+    switch_radius = args.getPositive("switch-radius", kMaxWaypointSpacing);
+  method.planner = args.get("planner");
+  method.controller = args.get("controller");
+  method.policy = args.get("policy");
+  method.corruption = args.get("corruption");
+  method.map = map_mode == "known" ? planning::MapMode::Known : planning::MapMode::Unknown;
+  method.fill_dead_beams = !args.has("raw-scan");
+  method.margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
+  method.safety_filter = args.has("safety-filter");
+  method.robot = args.get("robot");
+  method.track_obstacles = !args.has("no-tracking");
+  if (spacing || switch_radius) {
+    planning::WaypointConfig w =
+        compose::makeController(method, compose::prepareScene(first, method)).waypoints;
+    if (spacing) w.spacing = *spacing;
+    if (switch_radius) w.switch_radius = *switch_radius;
+    method.waypoints = w;
+  }
+  return method;
+}
+
+Json navigateJson(const Args& args, const compose::MethodSpec& method,
+                  const std::optional<compose::PolicyProvenance>& provenance,
+                  const std::vector<compose::RunRow>& rows, const compose::RunSummary& summary) {
+  Json list = Json::array();
+  for (const auto& r : rows) list.push(rowJson(r));
+  return Json::object()
+      .set("controller", args.get("controller"))
+      .set("policy", provenance ? Json::object()
+                                      .set("file", provenance->file.string())
+                                      .set("algorithm", provenance->algorithm)
+                                      .set("sha256", provenance->sha256)
+                                : Json())
+      .set("planner", args.get("planner"))
+      .set("map", args.get("map"))
+      .set("corruption", args.get("corruption"))
+      .set("raw_scan", args.has("raw-scan"))
+      .set("robot", method.robot.empty() ? Json() : Json(method.robot))
+      .set("safety_filter", method.safety_filter)
+      .set("tracking", method.track_obstacles)
+      .set("runs", list)
+      .set("summary", summaryJson(summary));
+}
+
+}  // namespace
+
+int runNavigate(int argc, char** argv) {
+  Args args = navigateArgs();
   args.parse(argc, argv, 1);
   if (args.has("help")) {
     std::cout << "usage: hybridnav navigate (--scene FILE | --barn DIR [--worlds test]) "
@@ -189,44 +256,11 @@ int runNavigate(int argc, char** argv) {
     throw UsageError("give exactly one of --scene or --barn");
   args.requireOutputFolders({"png", "trajectory"});
   const long runs = args.getInt("runs", 1, kMaxNavigationRuns);
-  const std::string map_mode = args.get("map");
-  std::shared_ptr<const world::OccupancyGrid> prior_map;
-  if (map_mode != "known" && map_mode != "unknown") {
-    if (!std::filesystem::is_regular_file(map_mode))
-      throw UsageError("--map must be known, unknown or a map file, got " + core::quote(map_mode) +
-                       " (no such file)");
-    prior_map = std::make_shared<const world::OccupancyGrid>(mapping::loadMapFile(map_mode));
-  }
   const std::uint64_t seed = args.getSeed("seed");
   const auto jobs = static_cast<std::size_t>(
       args.getInt("jobs", 1, static_cast<long>(compose::kMaxNavigationJobs)));
-  const double margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
-  std::optional<double> spacing, switch_radius;
-  if (args.has("spacing")) spacing = args.getPositive("spacing", kMaxWaypointSpacing);
-  if (args.has("switch-radius"))
-    switch_radius = args.getPositive("switch-radius", kMaxWaypointSpacing);
   const std::vector<RunScene> scenes = runScenes(args, runs, seed);
-
-  compose::MethodSpec method;
-  method.planner = args.get("planner");
-  method.controller = args.get("controller");
-  method.policy = args.get("policy");
-  method.corruption = args.get("corruption");
-  method.map = map_mode == "known" ? planning::MapMode::Known : planning::MapMode::Unknown;
-  method.prior_map = prior_map;
-  method.fill_dead_beams = !args.has("raw-scan");
-  method.margin = margin;
-  method.safety_filter = args.has("safety-filter");
-  method.robot = args.get("robot");
-  method.track_obstacles = !args.has("no-tracking");
-  if (spacing || switch_radius) {
-    planning::WaypointConfig w =
-        compose::makeController(method, compose::prepareScene(scenes.front().scene, method))
-            .waypoints;
-    if (spacing) w.spacing = *spacing;
-    if (switch_radius) w.switch_radius = *switch_radius;
-    method.waypoints = w;
-  }
+  const compose::MethodSpec method = navigateMethod(args, scenes.front().scene);
   method.validate();
   const std::optional<compose::PolicyProvenance> provenance = compose::policyProvenance(method);
   Progress progress("navigate", static_cast<long>(scenes.size()), "runs");
@@ -248,26 +282,7 @@ int runNavigate(int argc, char** argv) {
   if (scenes.size() > 1) progress.finish();
   const compose::RunSummary summary = compose::summarize(rows);
   if (args.has("json")) {
-    Json list = Json::array();
-    for (const auto& r : rows) list.push(rowJson(r));
-    std::cout << Json::object()
-                     .set("controller", args.get("controller"))
-                     .set("policy", provenance ? Json::object()
-                                                     .set("file", provenance->file.string())
-                                                     .set("algorithm", provenance->algorithm)
-                                                     .set("sha256", provenance->sha256)
-                                               : Json())
-                     .set("planner", args.get("planner"))
-                     .set("map", map_mode)
-                     .set("corruption", args.get("corruption"))
-                     .set("raw_scan", args.has("raw-scan"))
-                     .set("robot", method.robot.empty() ? Json() : Json(method.robot))
-                     .set("safety_filter", method.safety_filter)
-                     .set("tracking", method.track_obstacles)
-                     .set("runs", list)
-                     .set("summary", summaryJson(summary))
-                     .report()
-              << '\n';
+    std::cout << navigateJson(args, method, provenance, rows, summary).report() << '\n';
   } else {
     if (provenance)
       std::cout << "policy: " << provenance->file.string() << " ("

@@ -151,7 +151,9 @@ constexpr const char* kPlanBenchUsage =
 
 }  // namespace
 
-int runPlanBench(int argc, char** argv) {
+namespace {
+
+Args planBenchArgs() {
   Args args;
   args.option("movingai", "MovingAI .map file")
       .option("scen", "MovingAI .scen file (default: MAP.scen)")
@@ -177,6 +179,92 @@ int runPlanBench(int argc, char** argv) {
       .flag("json", "print one JSON object")
       .flag("quiet", "no progress on stderr")
       .flag("help", "show this help");
+  return args;
+}
+
+/// The scenarios of --movingai (with --scen, --buckets, --limit, --sample) or --barn (with
+/// --worlds, --radius).
+bench::ScenarioSet planBenchScenarios(const Args& args, bool movingai) {
+  bench::ScenarioSet set;
+  if (movingai) {
+    bench::MovingAiSelection sel;
+    if (args.has("buckets"))
+      sel.buckets = bench::parseBucketRange(args.get("buckets"), "--buckets");
+    if (args.has("limit"))
+      sel.limit = static_cast<std::size_t>(args.getInt("limit", 1, kMaxScenarios));
+    const std::string sample = args.get("sample");
+    if (sample != "spread" && sample != "top")
+      throw UsageError("option --sample: expected spread or top, got " + core::quote(sample));
+    sel.sampling = sample == "top" ? bench::Sampling::Top : bench::Sampling::Spread;
+    const std::string map = args.get("movingai");
+    set =
+        bench::loadMovingAiScenarios(map, args.has("scen") ? args.get("scen") : map + ".scen", sel);
+  } else {
+    const auto worlds = bench::parseBarnWorlds(args.get("worlds"), "--worlds");
+    set = bench::loadBarnScenarios(args.get("barn"), worlds,
+                                   args.getPositive("radius", planning::kMaxPlanRadius));
+  }
+
+  return set;
+}
+
+Json planBenchJson(const bench::PlanBenchResult& result, const bench::PlanBenchConfig& config,
+                   const std::vector<std::size_t>& invalid, int ranks, const Args& args) {
+  Json planners = Json::array();
+  for (std::size_t p = 0; p < result.summaries.size(); ++p)
+    planners.push(summaryJson(result.summaries[p], invalid[p]));
+  Json out = Json::object()
+                 .set("experiment", result.experiment)
+                 .set("scenarios", result.scenarios.size())
+                 .set("robot_radius", result.robot_radius)
+                 .set("time_limit", config.time_limit)
+                 .set("total_time_s", result.total_time_s)
+                 .set("jobs", config.jobs)
+                 .set("ranks", ranks)
+                 .set("planners", planners)
+                 .set("queries", queryRows(result));
+  if (args.has("db")) out.set("db", args.get("db"));
+  if (args.has("log")) out.set("log", args.get("log"));
+  if (args.has("png")) out.set("png", args.get("png"));
+  return out;
+}
+
+void printPlanBench(const bench::PlanBenchResult& result, const bench::PlanBenchConfig& config,
+                    const std::vector<std::size_t>& invalid, int ranks, bool movingai,
+                    const Args& args) {
+  std::cout << "experiment " << result.experiment << ": " << result.scenarios.size()
+            << " scenarios x " << config.planners.size() << " planners, time limit "
+            << fmt("%g", config.time_limit) << " s, robot radius " << fmt("%g", result.robot_radius)
+            << (movingai ? " (cells)" : " m") << ", " << fmt("%.1f", result.total_time_s) << " s"
+            << (config.jobs > 1 ? fmt(", %zu threads", config.jobs) : std::string())
+            << (ranks > 1 ? fmt(" x %d MPI ranks", ranks) : std::string()) << '\n';
+  Table t({"planner", "runs", "success", "median time", "p95 time", "median ratio", "worst ratio",
+           "< 1.00x", "<= 1.00x"});
+  for (const auto& s : result.summaries)
+    t.add({s.planner, std::to_string(s.runs), percent(s.success_rate), millis(s.median_time_s),
+           millis(s.p95_time_s), ratioText(s.median_ratio), ratioText(s.worst_ratio),
+           percent(s.below_one), percent(s.at_most_one)});
+  t.print();
+  const auto& all = bench::allPlanStatuses();
+  for (std::size_t p = 0; p < result.summaries.size(); ++p) {
+    const auto& s = result.summaries[p];
+    if (s.successes == s.runs) continue;
+    std::string line = s.planner + " failures:";
+    for (std::size_t k = 1; k < all.size(); ++k)
+      if (s.status_counts[k])
+        line += fmt(" %zu ", s.status_counts[k]) + std::string(planning::toString(all[k]));
+    if (invalid[p]) line += fmt(" %zu invalid paths", invalid[p]);
+    std::cout << line << '\n';
+  }
+  if (args.has("db")) std::cout << "wrote " << args.get("db") << " (OMPL benchmark database)\n";
+  if (args.has("log")) std::cout << "wrote " << args.get("log") << " (OMPL benchmark log)\n";
+  if (args.has("png")) std::cout << "wrote " << args.get("png") << " (box plots, success)\n";
+}
+
+}  // namespace
+
+int runPlanBench(int argc, char** argv) {
+  Args args = planBenchArgs();
   args.parse(argc, argv, 1);
   args.requireOutputFolders({"db", "log", "png"});
   if (args.has("help")) {
@@ -203,25 +291,7 @@ int runPlanBench(int argc, char** argv) {
       static_cast<std::size_t>(args.getInt("jobs", 1, static_cast<long>(bench::kMaxPlanBenchJobs)));
   config.validate();
 
-  bench::ScenarioSet set;
-  if (movingai) {
-    bench::MovingAiSelection sel;
-    if (args.has("buckets"))
-      sel.buckets = bench::parseBucketRange(args.get("buckets"), "--buckets");
-    if (args.has("limit"))
-      sel.limit = static_cast<std::size_t>(args.getInt("limit", 1, kMaxScenarios));
-    const std::string sample = args.get("sample");
-    if (sample != "spread" && sample != "top")
-      throw UsageError("option --sample: expected spread or top, got " + core::quote(sample));
-    sel.sampling = sample == "top" ? bench::Sampling::Top : bench::Sampling::Spread;
-    const std::string map = args.get("movingai");
-    set =
-        bench::loadMovingAiScenarios(map, args.has("scen") ? args.get("scen") : map + ".scen", sel);
-  } else {
-    const auto worlds = bench::parseBarnWorlds(args.get("worlds"), "--worlds");
-    set = bench::loadBarnScenarios(args.get("barn"), worlds,
-                                   args.getPositive("radius", planning::kMaxPlanRadius));
-  }
+  const bench::ScenarioSet set = planBenchScenarios(args, movingai);
 
   // Under mpirun every rank loads the same set; rank 0 alone writes and prints.
   const int launched = bench::mpiLaunchSize();
@@ -251,57 +321,16 @@ int runPlanBench(int argc, char** argv) {
   for (const auto& r : result.runs)
     if (r.length && !r.valid) ++invalid[r.planner];
 
-  if (args.has("json")) {
-    Json planners = Json::array();
-    for (std::size_t p = 0; p < result.summaries.size(); ++p)
-      planners.push(summaryJson(result.summaries[p], invalid[p]));
-    Json out = Json::object()
-                   .set("experiment", result.experiment)
-                   .set("scenarios", result.scenarios.size())
-                   .set("robot_radius", result.robot_radius)
-                   .set("time_limit", config.time_limit)
-                   .set("total_time_s", result.total_time_s)
-                   .set("jobs", config.jobs)
-                   .set("ranks", ranks)
-                   .set("planners", planners)
-                   .set("queries", queryRows(result));
-    if (args.has("db")) out.set("db", args.get("db"));
-    if (args.has("log")) out.set("log", args.get("log"));
-    if (args.has("png")) out.set("png", args.get("png"));
-    std::cout << out.report() << '\n';
-    return 0;
-  }
-  std::cout << "experiment " << result.experiment << ": " << result.scenarios.size()
-            << " scenarios x " << config.planners.size() << " planners, time limit "
-            << fmt("%g", config.time_limit) << " s, robot radius " << fmt("%g", result.robot_radius)
-            << (movingai ? " (cells)" : " m") << ", " << fmt("%.1f", result.total_time_s) << " s"
-            << (config.jobs > 1 ? fmt(", %zu threads", config.jobs) : std::string())
-            << (ranks > 1 ? fmt(" x %d MPI ranks", ranks) : std::string()) << '\n';
-  Table t({"planner", "runs", "success", "median time", "p95 time", "median ratio", "worst ratio",
-           "< 1.00x", "<= 1.00x"});
-  for (const auto& s : result.summaries)
-    t.add({s.planner, std::to_string(s.runs), percent(s.success_rate), millis(s.median_time_s),
-           millis(s.p95_time_s), ratioText(s.median_ratio), ratioText(s.worst_ratio),
-           percent(s.below_one), percent(s.at_most_one)});
-  t.print();
-  const auto& all = bench::allPlanStatuses();
-  for (std::size_t p = 0; p < result.summaries.size(); ++p) {
-    const auto& s = result.summaries[p];
-    if (s.successes == s.runs) continue;
-    std::string line = s.planner + " failures:";
-    for (std::size_t k = 1; k < all.size(); ++k)
-      if (s.status_counts[k])
-        line += fmt(" %zu ", s.status_counts[k]) + std::string(planning::toString(all[k]));
-    if (invalid[p]) line += fmt(" %zu invalid paths", invalid[p]);
-    std::cout << line << '\n';
-  }
-  if (args.has("db")) std::cout << "wrote " << args.get("db") << " (OMPL benchmark database)\n";
-  if (args.has("log")) std::cout << "wrote " << args.get("log") << " (OMPL benchmark log)\n";
-  if (args.has("png")) std::cout << "wrote " << args.get("png") << " (box plots, success)\n";
+  if (args.has("json"))
+    std::cout << planBenchJson(result, config, invalid, ranks, args).report() << '\n';
+  else
+    printPlanBench(result, config, invalid, ranks, movingai, args);
   return 0;
 }
 
-int runPlan(int argc, char** argv) {
+namespace {
+
+Args planArgs() {
   Args args;
   args.option("scene", "scene YAML (start and goal from it unless given)")
       .option("map", "bare map: map_server yaml, MovingAI .map, BARN .npy or OctoMap .bt")
@@ -324,6 +353,133 @@ int runPlan(int argc, char** argv) {
       .option("scale", "pixels per metre of the PNG", "40")
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
+  return args;
+}
+
+/// The scene a plan query runs on: --scene, --map (with --start and --goal) or --barn, with
+/// --start / --goal replacing the scene's own; `from_scene` when it came with a robot.
+struct PlanInput {
+  world::Scene scene;
+  bool from_scene = false;
+};
+
+PlanInput planInput(const Args& args) {
+  if (int(args.has("scene")) + int(args.has("map")) + int(args.has("barn")) != 1)
+    throw UsageError("give exactly one of --scene, --map and --barn");
+  if (args.has("world") && !args.has("barn")) throw UsageError("option --world needs --barn");
+  const std::optional<world::Pose2D> start =
+      args.has("start") ? std::optional(parsePose(args.get("start"), "start")) : std::nullopt;
+  const std::optional<world::Pose2D> goal =
+      args.has("goal") ? std::optional(parsePose(args.get("goal"), "goal")) : std::nullopt;
+  PlanInput in;
+  const std::string file = args.has("scene") ? args.get("scene")
+                           : args.has("map") ? args.get("map")
+                                             : args.get("barn");
+  if (args.has("barn")) {
+    const long index = args.getInt("world", 0, world::kBarnWorlds - 1);
+    in.scene = world::loadBarnScene(file, static_cast<int>(index));
+    in.from_scene = true;
+  } else if (args.has("scene")) {
+    auto loaded = mapping::loadSceneOrMapFile(file);
+    if (auto* s = std::get_if<world::Scene>(&loaded)) {
+      in.scene = std::move(*s);
+      in.from_scene = true;
+    } else {
+      in.scene.grid =
+          std::make_shared<world::OccupancyGrid>(std::get<world::OccupancyGrid>(loaded));
+    }
+  } else {
+    in.scene.grid = std::make_shared<world::OccupancyGrid>(mapping::loadMapFile(file));
+  }
+  if (!in.from_scene) {
+    in.scene.name = std::filesystem::path(file).filename().string();
+    if (!start || !goal)
+      throw UsageError("a bare map needs --start x,y[,yaw] and --goal x,y[,yaw]");
+  }
+  if (start) in.scene.start = *start;
+  if (goal) in.scene.goal = *goal;
+  return in;
+}
+
+/// What one query gave, checked against the scene.
+struct PlanOutcome {
+  std::string planner;
+  planning::PlanResult result;
+  double radius = 0.0;
+  bool valid = false;
+  double length = 0.0;
+};
+
+void drawPlan(const std::string& png, double scale, const world::Scene& scene,
+              const PlanOutcome& o) {
+  std::vector<world::Vec2> points;
+  for (const auto& p : o.result.path) points.push_back(p.position());
+  bench::SceneCanvas canvas(scene, scale);
+  canvas.drawMap();
+  if (!points.empty()) {
+    canvas.drawPolyline(points, {0.1, 0.3, 0.9}, 2.5);
+    canvas.drawPoints(points, {0.1, 0.3, 0.9}, 3.0);
+  }
+  canvas.drawStartGoal();
+  if (o.radius > 0.0)
+    canvas.drawRobot(scene.start, {world::Footprint::Kind::Circle, o.radius}, {0.1, 0.6, 0.1});
+  canvas.drawCaption(scene.name + ": " + o.planner + " " +
+                     std::string(planning::toString(o.result.status)) +
+                     (o.result.path.empty() ? "" : fmt(", %.3f m", o.length)));
+  canvas.writePng(png);
+}
+
+Json planJson(const world::Scene& scene, const PlanOutcome& o, const Args& args) {
+  const planning::PlanResult& result = o.result;
+  Json path = Json::array();
+  for (const auto& p : result.path) path.push(Json::array().push(p.x).push(p.y).push(p.theta));
+  Json out =
+      Json::object()
+          .set("scene", scene.name)
+          .set("planner", o.planner)
+          .set("status", std::string(planning::toString(result.status)))
+          .set("solved", result.solved())
+          .set("valid", o.valid)
+          .set("length", result.path.empty() ? Json(nullptr) : Json(o.length))
+          .set("cost", result.path.empty() ? Json(nullptr) : Json(result.cost))
+          .set("time_s", result.solve_time_s)
+          .set("waypoints", result.path.size())
+          .set("robot_radius", o.radius)
+          .set("start",
+               Json::array().push(scene.start.x).push(scene.start.y).push(scene.start.theta))
+          .set("goal", Json::array().push(scene.goal.x).push(scene.goal.y).push(scene.goal.theta));
+  if (scene.reference_length) out.set("reference_length", *scene.reference_length);
+  if (args.has("png")) out.set("png", args.get("png"));
+  out.set("path", path);
+  return out;
+}
+
+void printPlan(const world::Scene& scene, const PlanOutcome& o, const Args& args) {
+  const planning::PlanResult& result = o.result;
+  std::cout << "scene      " << scene.name << '\n'
+            << "planner    " << o.planner << '\n'
+            << "status     " << planning::toString(result.status) << '\n';
+  if (!result.path.empty()) {
+    std::cout << "length     " << fmt("%.4f m", o.length);
+    if (scene.reference_length)
+      std::cout << fmt(" (reference %.4f m, ratio %.4f)", *scene.reference_length,
+                       o.length / *scene.reference_length);
+    std::cout << '\n';
+  }
+  std::cout << "time       " << fmt("%.3f ms", 1e3 * result.solve_time_s) << '\n'
+            << "waypoints  " << result.path.size() << '\n'
+            << "valid      "
+            << (result.path.empty() ? "no path"
+                : o.valid           ? fmt("yes: collision-free for radius %g m", o.radius)
+                                    : fmt("NO: collides for radius %g m", o.radius))
+            << '\n';
+  if (args.has("png")) std::cout << "wrote      " << args.get("png") << '\n';
+}
+
+}  // namespace
+
+int runPlan(int argc, char** argv) {
+  Args args = planArgs();
   args.parse(argc, argv, 1);
   args.requireOutputFolders({"png"});
   if (args.has("help")) {
@@ -337,133 +493,40 @@ int runPlan(int argc, char** argv) {
               << args.help() << "\nplanners: " << joinedPlannerNames() << '\n';
     return 0;
   }
-  if (int(args.has("scene")) + int(args.has("map")) + int(args.has("barn")) != 1)
-    throw UsageError("give exactly one of --scene, --map and --barn");
-  if (args.has("world") && !args.has("barn")) throw UsageError("option --world needs --barn");
-  const std::optional<world::Pose2D> start =
-      args.has("start") ? std::optional(parsePose(args.get("start"), "start")) : std::nullopt;
-  const std::optional<world::Pose2D> goal =
-      args.has("goal") ? std::optional(parsePose(args.get("goal"), "goal")) : std::nullopt;
-  const double margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
-  const double time_limit = args.getPositive("time-limit", planning::kMaxPlanTimeLimit);
-  const auto iterations = static_cast<std::uint64_t>(
+  const PlanInput in = planInput(args);
+  const world::Scene& scene = in.scene;
+  planning::PlanRequest request;
+  request.clearance_margin = args.getDouble("margin", 0.0, planning::kMaxClearanceMargin);
+  request.time_limit = args.getPositive("time-limit", planning::kMaxPlanTimeLimit);
+  request.iterations = static_cast<std::uint64_t>(
       args.getInt("iterations", 0, static_cast<long>(planning::kMaxPlanIterations)));
   const double scale = args.getPositive("scale", kMaxScale);
-  const std::uint64_t seed = args.getSeed("seed");
-
-  world::Scene scene;
-  bool from_scene = false;
-  const std::string file = args.has("scene") ? args.get("scene")
-                           : args.has("map") ? args.get("map")
-                                             : args.get("barn");
-  if (args.has("barn")) {
-    const long index = args.getInt("world", 0, world::kBarnWorlds - 1);
-    scene = world::loadBarnScene(file, static_cast<int>(index));
-    from_scene = true;
-  } else if (args.has("scene")) {
-    auto loaded = mapping::loadSceneOrMapFile(file);
-    if (auto* s = std::get_if<world::Scene>(&loaded)) {
-      scene = std::move(*s);
-      from_scene = true;
-    } else {
-      scene.grid = std::make_shared<world::OccupancyGrid>(std::get<world::OccupancyGrid>(loaded));
-    }
-  } else {
-    scene.grid = std::make_shared<world::OccupancyGrid>(mapping::loadMapFile(file));
-  }
-  if (!from_scene) {
-    scene.name = std::filesystem::path(file).filename().string();
-    if (!start || !goal)
-      throw UsageError("a bare map needs --start x,y[,yaw] and --goal x,y[,yaw]");
-  }
-  if (start) scene.start = *start;
-  if (goal) scene.goal = *goal;
-  const double radius = args.has("radius") ? args.getDouble("radius", 0.0, planning::kMaxPlanRadius)
-                        : from_scene       ? scene.robot.footprint.boundingRadius()
-                                           : 0.0;
-
+  request.robot_radius = args.has("radius")
+                             ? args.getDouble("radius", 0.0, planning::kMaxPlanRadius)
+                         : in.from_scene ? scene.robot.footprint.boundingRadius()
+                                         : 0.0;
   planning::PlannerOptions options;
-  options.seed = static_cast<std::uint32_t>(seed);
+  options.seed = static_cast<std::uint32_t>(args.getSeed("seed"));
   auto planner = planning::makePlanner(args.get("planner"), scene.grid, options);
-  planning::PlanRequest request;
-  request.time_limit = time_limit;
-  request.iterations = iterations;
-  request.robot_radius = radius;
-  request.clearance_margin = margin;
-  const planning::PlanResult result = planner->plan(scene.start, scene.goal, request);
 
+  PlanOutcome o;
+  o.planner = planner->name();
+  o.radius = request.robot_radius;
+  o.result = planner->plan(scene.start, scene.goal, request);
   const bench::PathCheck check =
-      radius == 0.0 && scene.shapes.empty()
+      o.radius == 0.0 && scene.shapes.empty()
           ? bench::pointOnGridCheck(scene.grid)
-          : bench::sweptFootprintCheck(bench::truthWorld(*scene.grid, scene.shapes, radius,
+          : bench::sweptFootprintCheck(bench::truthWorld(*scene.grid, scene.shapes, o.radius,
                                                          /*shapes_only=*/args.has("barn")));
-  const bool valid = !result.path.empty() && check(result.path);
-  const double length = planning::pathLength(result.path);
-  std::vector<world::Vec2> points;
-  for (const auto& p : result.path) points.push_back(p.position());
-
-  if (args.has("png")) {
-    bench::SceneCanvas canvas(scene, scale);
-    canvas.drawMap();
-    if (!points.empty()) {
-      canvas.drawPolyline(points, {0.1, 0.3, 0.9}, 2.5);
-      canvas.drawPoints(points, {0.1, 0.3, 0.9}, 3.0);
-    }
-    canvas.drawStartGoal();
-    if (radius > 0.0)
-      canvas.drawRobot(scene.start, {world::Footprint::Kind::Circle, radius}, {0.1, 0.6, 0.1});
-    canvas.drawCaption(scene.name + ": " + planner->name() + " " +
-                       std::string(planning::toString(result.status)) +
-                       (result.path.empty() ? "" : fmt(", %.3f m", length)));
-    canvas.writePng(args.get("png"));
-  }
-
+  o.valid = !o.result.path.empty() && check(o.result.path);
+  o.length = planning::pathLength(o.result.path);
+  if (args.has("png")) drawPlan(args.get("png"), scale, scene, o);
+  if (args.has("json"))
+    std::cout << planJson(scene, o, args).report() << '\n';
+  else
+    printPlan(scene, o, args);
   // Exit code 1: the planner ran but found no path, or none the robot fits through.
-  const int exit_code = result.solved() && valid ? 0 : 1;
-  if (args.has("json")) {
-    Json path = Json::array();
-    for (const auto& p : result.path) path.push(Json::array().push(p.x).push(p.y).push(p.theta));
-    Json out =
-        Json::object()
-            .set("scene", scene.name)
-            .set("planner", planner->name())
-            .set("status", std::string(planning::toString(result.status)))
-            .set("solved", result.solved())
-            .set("valid", valid)
-            .set("length", result.path.empty() ? Json(nullptr) : Json(length))
-            .set("cost", result.path.empty() ? Json(nullptr) : Json(result.cost))
-            .set("time_s", result.solve_time_s)
-            .set("waypoints", result.path.size())
-            .set("robot_radius", radius)
-            .set("start",
-                 Json::array().push(scene.start.x).push(scene.start.y).push(scene.start.theta))
-            .set("goal",
-                 Json::array().push(scene.goal.x).push(scene.goal.y).push(scene.goal.theta));
-    if (scene.reference_length) out.set("reference_length", *scene.reference_length);
-    if (args.has("png")) out.set("png", args.get("png"));
-    out.set("path", path);
-    std::cout << out.report() << '\n';
-    return exit_code;
-  }
-  std::cout << "scene      " << scene.name << '\n'
-            << "planner    " << planner->name() << '\n'
-            << "status     " << planning::toString(result.status) << '\n';
-  if (!result.path.empty()) {
-    std::cout << "length     " << fmt("%.4f m", length);
-    if (scene.reference_length)
-      std::cout << fmt(" (reference %.4f m, ratio %.4f)", *scene.reference_length,
-                       length / *scene.reference_length);
-    std::cout << '\n';
-  }
-  std::cout << "time       " << fmt("%.3f ms", 1e3 * result.solve_time_s) << '\n'
-            << "waypoints  " << result.path.size() << '\n'
-            << "valid      "
-            << (result.path.empty() ? "no path"
-                : valid             ? fmt("yes: collision-free for radius %g m", radius)
-                                    : fmt("NO: collides for radius %g m", radius))
-            << '\n';
-  if (args.has("png")) std::cout << "wrote      " << args.get("png") << '\n';
-  return exit_code;
+  return o.result.solved() && o.valid ? 0 : 1;
 }
 
 }  // namespace hybridnav::cli

@@ -86,7 +86,9 @@ void requireConfigOutput(const std::filesystem::path& file, const std::string& f
 
 }  // namespace
 
-int runTrain(int argc, char** argv) {
+namespace {
+
+Args trainArgs() {
   Args args;
   args.option("config", "training config YAML (td3:, trainer:, env: blocks)")
       .option("env",
@@ -94,7 +96,7 @@ int runTrain(int argc, char** argv) {
               "steps, or PPO 100000 steps with --algo ppo)")
       .option("algo",
               "td3, ppo or appo (default: the config's; with --env pendulum: td3; appo runs "
-              "the PPO settings on free-running workers)")
+              "the PPO settings on a worker per environment copy)")
       .option("out", "policy file to write (safetensors); required with --config")
       .option("steps", "total environment steps (overrides trainer.steps)")
       .option("seed", "seed of the run (overrides trainer.seed)")
@@ -112,21 +114,11 @@ int runTrain(int argc, char** argv) {
       .flag("json", "print one JSON object")
       .flag("help", "show this help");
   args.exclusive("resume", "init");
-  args.parse(argc, argv, 1);
-  args.requireOutputFolders({"out", "checkpoint", "log"});
-  if (args.has("help")) {
-    std::cout << "usage: hybridnav train --config FILE --out POLICY [--steps N] [--seed S]\n"
-                 "           [--resume CKPT | --init POLICY] [--checkpoint CKPT] "
-                 "[--checkpoint-every N]\n           [--log CSV] [--json]\n"
-                 "       hybridnav train --env pendulum [--steps 20000] [--seed S] [--json]\n\n"
-                 "Trains a policy with TD3 (or PPO / asynchronous PPO: --algo, the config's "
-                 "algorithm:).\nTD3: warm-up with random actions, then exploration noise and "
-                 "gradient\nupdates; deterministic evaluations on held-out seeds; progress on "
-                 "stderr. Prints the final\nevaluation (mean return of trainer.eval_episodes "
-                 "deterministic episodes).\n\n"
-              << args.help();
-    return 0;
-  }
+  return args;
+}
+
+/// The run's config: --config or the built-in --env, with the command line's overrides.
+learning::TrainingConfig trainingConfigOf(const Args& args) {
   if (args.has("config") == args.has("env"))
     throw UsageError("give exactly one of --config or --env");
   learning::TrainingConfig config;
@@ -175,6 +167,47 @@ int runTrain(int argc, char** argv) {
               << " random-action steps (td3.warmup_steps): no gradient update will run, and the "
                  "policy written is the untrained actor\n";
 
+  return config;
+}
+
+Json trainJson(const Args& args, const learning::TrainingConfig& config,
+               const learning::TrainerResult& result) {
+  const Evaluation& e = result.final_eval;
+  return Json::object()
+      .set("policy", args.has("out") ? Json(args.get("out")) : Json())
+      .set("steps", static_cast<long>(result.steps))
+      .set("updates", static_cast<long>(result.updates))
+      .set("episodes", static_cast<long>(result.episodes))
+      .set("algorithm", learning::algorithmName(config.algorithm))
+      .set("seed", static_cast<unsigned long long>(config.trainer.seed))
+      .set("seconds", result.seconds)
+      .set("mean_return", e.mean_return)
+      .set("std_return", e.std_return)
+      .set("eval_episodes", e.episodes)
+      .set("final_eval", evaluationJson(e));
+}
+
+}  // namespace
+
+int runTrain(int argc, char** argv) {
+  Args args = trainArgs();
+  args.parse(argc, argv, 1);
+  args.requireOutputFolders({"out", "checkpoint", "log"});
+  if (args.has("help")) {
+    std::cout << "usage: hybridnav train --config FILE --out POLICY [--steps N] [--seed S]\n"
+                 "           [--resume CKPT | --init POLICY] [--checkpoint CKPT] "
+                 "[--checkpoint-every N]\n           [--log CSV] [--json]\n"
+                 "       hybridnav train --env pendulum [--steps 20000] [--seed S] [--json]\n\n"
+                 "Trains a policy with TD3 (or PPO / asynchronous PPO: --algo, the config's "
+                 "algorithm:).\nTD3: warm-up with random actions, then exploration noise and "
+                 "gradient\nupdates; deterministic evaluations on held-out seeds; progress on "
+                 "stderr. Prints the final\nevaluation (mean return of trainer.eval_episodes "
+                 "deterministic episodes).\n\n"
+              << args.help();
+    return 0;
+  }
+  const learning::TrainingConfig config = trainingConfigOf(args);
+  const bool mpi = args.get("workers") == "mpi";
   std::optional<learning::MpiSession> session;
   std::unique_ptr<learning::Rollouts> rollouts;
   if (mpi) {
@@ -203,24 +236,11 @@ int runTrain(int argc, char** argv) {
   const learning::TrainerResult result = trainer->run(std::ref(progress));
   if (args.has("out")) trainer->savePolicy(args.get("out"));
 
-  const Evaluation& e = result.final_eval;
   if (args.has("json")) {
-    std::cout << Json::object()
-                     .set("policy", args.has("out") ? Json(args.get("out")) : Json())
-                     .set("steps", static_cast<long>(result.steps))
-                     .set("updates", static_cast<long>(result.updates))
-                     .set("episodes", static_cast<long>(result.episodes))
-                     .set("algorithm", learning::algorithmName(config.algorithm))
-                     .set("seed", static_cast<unsigned long long>(config.trainer.seed))
-                     .set("seconds", result.seconds)
-                     .set("mean_return", e.mean_return)
-                     .set("std_return", e.std_return)
-                     .set("eval_episodes", e.episodes)
-                     .set("final_eval", evaluationJson(e))
-                     .report()
-              << '\n';
+    std::cout << trainJson(args, config, result).report() << '\n';
     return 0;
   }
+  const Evaluation& e = result.final_eval;
   std::cout << fmt("trained %lld steps (%lld updates, %lld episodes) in %.1f s, seed %llu\n",
                    static_cast<long long>(result.steps), static_cast<long long>(result.updates),
                    static_cast<long long>(result.episodes), result.seconds,

@@ -39,6 +39,18 @@ struct AgentSystem::Terrain {
   Terrain(const OccupancyGrid& grid, const std::vector<Shape>& shapes,
           const std::vector<AgentSpec>& agents, const AgentSystemConfig& config);
 
+  std::size_t cells() const {
+    return static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  }
+  /// Marks the cells a static shape touches (its signed distance below half a cell diagonal).
+  void blockShape(const Shape& s);
+  /// site and clearance of every cell from `blocked`.
+  void computeClearance();
+  /// The region of cells with at least `threshold` clearance (labelled once, then reused).
+  int regionFor(double threshold);
+  /// The component of `region` nearest to `position` through unblocked cells (-1 none).
+  int startLabel(const Region& region, Vec2 position) const;
+
   bool inBounds(int i, int j) const { return i >= 0 && j >= 0 && i < width && j < height; }
   int index(int i, int j) const { return j * width + i; }
   Vec2 centre(int c) const {
