@@ -9,8 +9,8 @@
 #include "hybridnav/core/atomic_file.hpp"
 #include "hybridnav/core/error.hpp"
 #include "hybridnav/learning/policy.hpp"
-#include "hybridnav/learning/training/ppo_trainer.hpp"
 #include "hybridnav/learning/training/train_config.hpp"
+#include "hybridnav/learning/training/training_run.hpp"
 
 namespace hybridnav::compose {
 namespace {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <string>
 
 #include "hybridnav/core/error.hpp"
@@ -297,6 +298,45 @@ PpoLossInfo PpoAgent::update(const PpoBatch& batch) {
   critic_adam_.step(critic_.params(), critic_grads_);
   ++updates_;
   return info;
+}
+
+void PpoLossSums::add(const PpoLossInfo& info) {
+  policy_loss += info.policy_loss;
+  value_loss += info.value_loss;
+  entropy += info.entropy;
+  approx_kl += info.approx_kl;
+  clip_fraction += info.clip_fraction;
+  ++updates;
+}
+
+void ppoEpochs(PpoAgent& agent, const PpoBatch& batch, const PpoConfig& config, PpoLossSums& sums) {
+  const Eigen::Index n = batch.obs.cols();
+  PpoBatch mb;
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
+  for (int epoch = 0; epoch < config.epochs; ++epoch) {
+    std::iota(order.begin(), order.end(), Eigen::Index(0));
+    for (Eigen::Index i = n - 1; i > 0; --i)
+      std::swap(order[static_cast<std::size_t>(i)],
+                order[agent.rng().uniformIndex(static_cast<std::uint64_t>(i + 1))]);
+    for (Eigen::Index start = 0; start < n; start += config.minibatch_size) {
+      const Eigen::Index m = std::min<Eigen::Index>(config.minibatch_size, n - start);
+      mb.obs.resize(batch.obs.rows(), m);
+      mb.actions.resize(batch.actions.rows(), m);
+      for (auto* v : {&mb.log_prob, &mb.values, &mb.advantages, &mb.returns}) v->resize(m);
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const Eigen::Index i = order[static_cast<std::size_t>(start + j)];
+        mb.obs.col(j) = batch.obs.col(i);
+        mb.actions.col(j) = batch.actions.col(i);
+        mb.log_prob[j] = batch.log_prob[i];
+        mb.values[j] = batch.values[i];
+        mb.advantages[j] = batch.advantages[i];
+        mb.returns[j] = batch.returns[i];
+      }
+      const PpoLossInfo info = agent.update(mb);
+      if (!info.applied) return;  // target_kl reached: this learn step ends
+      sums.add(info);
+    }
+  }
 }
 
 }  // namespace hybridnav::learning

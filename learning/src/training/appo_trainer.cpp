@@ -291,37 +291,7 @@ void AppoTrainer::learn(std::vector<RolloutSegment>& segments) {
   if (pc.anneal_lr)
     agent_.setLearningRate(pc.learning_rate *
                            std::max(0.0, 1.0 - double(step_) / double(config_.trainer.steps)));
-  PpoBatch mb;
-  std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
-  for (int epoch = 0; epoch < pc.epochs; ++epoch) {
-    std::iota(order.begin(), order.end(), Eigen::Index(0));
-    for (Eigen::Index i = n - 1; i > 0; --i)
-      std::swap(order[static_cast<std::size_t>(i)],
-                order[agent_.rng().uniformIndex(static_cast<std::uint64_t>(i + 1))]);
-    for (Eigen::Index start = 0; start < n; start += pc.minibatch_size) {
-      const Eigen::Index m = std::min<Eigen::Index>(pc.minibatch_size, n - start);
-      mb.obs.resize(all.obs.rows(), m);
-      mb.actions.resize(all.actions.rows(), m);
-      for (auto* v : {&mb.log_prob, &mb.values, &mb.advantages, &mb.returns}) v->resize(m);
-      for (Eigen::Index j = 0; j < m; ++j) {
-        const Eigen::Index i = order[static_cast<std::size_t>(start + j)];
-        mb.obs.col(j) = all.obs.col(i);
-        mb.actions.col(j) = all.actions.col(i);
-        mb.log_prob[j] = all.log_prob[i];
-        mb.values[j] = all.values[i];
-        mb.advantages[j] = all.advantages[i];
-        mb.returns[j] = all.returns[i];
-      }
-      const PpoLossInfo info = agent_.update(mb);
-      if (!info.applied) return;
-      log_policy_ += info.policy_loss;
-      log_value_ += info.value_loss;
-      log_entropy_ += info.entropy;
-      log_kl_ += info.approx_kl;
-      log_clip_ += info.clip_fraction;
-      ++log_updates_;
-    }
-  }
+  ppoEpochs(agent_, all, pc, log_sums_);
 }
 
 std::vector<double> AppoTrainer::taskSuccess() const {
@@ -331,109 +301,95 @@ std::vector<double> AppoTrainer::taskSuccess() const {
   return out;
 }
 
-TrainerResult AppoTrainer::run(const ProgressCallback& progress) {
-  const auto start = std::chrono::steady_clock::now();
+void AppoTrainer::iterate(int per_update) {
   const TrainerConfig& tc = config_.trainer;
-  if (!tc.checkpoint.empty()) core::removeStaleTemporaries(tc.checkpoint);
-  detail::CsvLog log(tc.log, kCsvHeader, step_);
-  auto interval_start = start;
-  std::int64_t interval_first = step_;
-  std::optional<Evaluation> final_eval;
-  const auto evaluateNow = [&] {
+  const int workers = static_cast<int>(envs_.size());
+  const std::vector<int> schedule = appoSchedule(version_, per_update, workers);
+  std::vector<RolloutSegment> segments;
+  for (int w : schedule) {
+    std::optional<RolloutSegment> seg = shared_->queue.take(w);
+    if (!seg) break;
+    segments.push_back(std::move(*seg));
+  }
+  {
+    std::lock_guard lock(shared_->mutex);
+    if (shared_->error) std::rethrow_exception(shared_->error);
+  }
+  if (segments.size() != schedule.size())
+    throw InputError("appo: the rollout queue closed unexpectedly");
+  for (const RolloutSegment& seg : segments) {
+    step_ += seg.obs.cols();
+    for (std::size_t k = 0; k < seg.finished.size(); ++k) {
+      window_.push(seg.finished[k]);
+      ++episodes_;
+      const int task = std::max(0, seg.finished_tasks[k]);
+      auto& outcomes = task_outcomes_[static_cast<std::size_t>(task)];
+      outcomes.push_back(seg.finished[k].outcome == EpisodeOutcome::Success);
+      if (outcomes.size() > std::size_t(tc.stats_window)) outcomes.pop_front();
+    }
+  }
+  learn(segments);
+  ++version_;
+  release(schedule);
+}
+
+TrainerResult AppoTrainer::run(const ProgressCallback& progress) {
+  const TrainerConfig& tc = config_.trainer;
+  const int per_update =
+      config_.appo.min_segments > 0 ? config_.appo.min_segments : static_cast<int>(envs_.size());
+  detail::LoopHooks hooks;
+  hooks.iterate = [&] { iterate(per_update); };
+  hooks.step = [&] { return step_; };
+  hooks.evaluate = [&] {
     return evaluate(agent_.actor(), *env_.eval, tc.eval_episodes, tc.eval_seed);
   };
-  const auto report = [&](std::optional<Evaluation> evaluation, double interval_s) {
+  hooks.status = [&](std::optional<Evaluation> evaluation, double interval_s,
+                     std::int64_t interval_steps, double elapsed_s) {
     TrainerStatus s;
     s.step = step_;
     s.total_steps = tc.steps;
     s.episodes = episodes_;
     s.updates = agent_.updates();
-    detail::fillTiming(s, interval_s, step_ - interval_first, detail::secondsSince(start));
+    detail::fillTiming(s, interval_s, interval_steps, elapsed_s);
     detail::fillWindow(window_, s);
-    using detail::csvCell;
-    std::optional<double> mean_policy, mean_value, mean_entropy, mean_kl, mean_clip;
-    if (log_updates_ > 0) {
-      const double u = double(log_updates_);
-      s.actor_loss = log_policy_ / u;
-      s.critic_loss = log_value_ / u;
-      s.entropy = log_entropy_ / u;
-      s.approx_kl = log_kl_ / u;
-      s.clip_fraction = log_clip_ / u;
-    }
+    detail::fillPpoLosses(log_sums_, s);
     s.evaluation = std::move(evaluation);
-    const auto rate = [&](double v) { return s.mean_return ? std::optional(v) : std::nullopt; };
-    log.row({std::to_string(s.step), csvCell(s.mean_return), csvCell(rate(s.success_rate)),
-             csvCell(rate(s.collision_rate)), csvCell(rate(s.timeout_rate)),
-             std::to_string(version_), csvCell(s.actor_loss), csvCell(s.critic_loss),
-             csvCell(s.entropy), csvCell(s.approx_kl), csvCell(s.clip_fraction),
-             csvCell(s.steps_per_s),
-             csvCell(s.evaluation ? std::optional(s.evaluation->mean_return) : std::nullopt),
-             csvCell(s.evaluation ? std::optional(s.evaluation->success_rate) : std::nullopt)});
-    if (progress) progress(s);
-    log_policy_ = log_value_ = log_entropy_ = log_kl_ = log_clip_ = 0.0;
-    log_updates_ = 0;
-    interval_start = std::chrono::steady_clock::now();
-    interval_first = step_;
+    return s;
   };
-  const int workers = static_cast<int>(envs_.size());
-  const int per_update = config_.appo.min_segments > 0 ? config_.appo.min_segments : workers;
+  hooks.csv_row = [&](const TrainerStatus& s) {
+    using detail::csvCell;
+    const auto rate = [&](double v) { return s.mean_return ? std::optional(v) : std::nullopt; };
+    return std::vector<std::string>{
+        std::to_string(s.step),
+        csvCell(s.mean_return),
+        csvCell(rate(s.success_rate)),
+        csvCell(rate(s.collision_rate)),
+        csvCell(rate(s.timeout_rate)),
+        std::to_string(version_),
+        csvCell(s.actor_loss),
+        csvCell(s.critic_loss),
+        csvCell(s.entropy),
+        csvCell(s.approx_kl),
+        csvCell(s.clip_fraction),
+        csvCell(s.steps_per_s),
+        csvCell(s.evaluation ? std::optional(s.evaluation->mean_return) : std::nullopt),
+        csvCell(s.evaluation ? std::optional(s.evaluation->success_rate) : std::nullopt)};
+  };
+  hooks.after_report = [&] { log_sums_ = {}; };
+  hooks.save_checkpoint = [&](const std::filesystem::path& p) { saveCheckpoint(p); };
+  hooks.counts = [&](TrainerResult& r) {
+    r.updates = agent_.updates();
+    r.episodes = episodes_;
+  };
   startWorkers();
   try {
-    while (step_ < tc.steps) {
-      const std::vector<int> schedule = appoSchedule(version_, per_update, workers);
-      std::vector<RolloutSegment> segments;
-      for (int w : schedule) {
-        std::optional<RolloutSegment> seg = shared_->queue.take(w);
-        if (!seg) break;
-        segments.push_back(std::move(*seg));
-      }
-      {
-        std::lock_guard lock(shared_->mutex);
-        if (shared_->error) std::rethrow_exception(shared_->error);
-      }
-      if (segments.size() != schedule.size())
-        throw InputError("appo: the rollout queue closed unexpectedly");
-      const std::int64_t before = step_;
-      for (const RolloutSegment& seg : segments) {
-        step_ += seg.obs.cols();
-        for (std::size_t k = 0; k < seg.finished.size(); ++k) {
-          window_.push(seg.finished[k]);
-          ++episodes_;
-          const int task = std::max(0, seg.finished_tasks[k]);
-          auto& outcomes = task_outcomes_[static_cast<std::size_t>(task)];
-          outcomes.push_back(seg.finished[k].outcome == EpisodeOutcome::Success);
-          if (outcomes.size() > std::size_t(tc.stats_window)) outcomes.pop_front();
-        }
-      }
-      learn(segments);
-      ++version_;
-      release(schedule);
-      const bool last = step_ >= tc.steps;
-      const double interval_s = detail::secondsSince(interval_start);
-      std::optional<Evaluation> evaluation;
-      if (last || detail::reached(before, step_, tc.eval_every)) evaluation = evaluateNow();
-      if (last) final_eval = evaluation;
-      if (evaluation || detail::reached(before, step_, tc.log_every))
-        report(std::move(evaluation), interval_s);
-      if (!tc.checkpoint.empty() && (last || detail::reached(before, step_, tc.checkpoint_every)))
-        saveCheckpoint(tc.checkpoint);
-    }
+    TrainerResult result = detail::runTrainingLoop(tc, kCsvHeader, hooks, progress);
+    stopWorkers();
+    return result;
   } catch (...) {
     stopWorkers();
     throw;
   }
-  stopWorkers();
-  if (!final_eval) {
-    final_eval = evaluateNow();
-    report(final_eval, 0.0);
-  }
-  TrainerResult result;
-  result.final_eval = *final_eval;
-  result.steps = step_;
-  result.updates = agent_.updates();
-  result.episodes = episodes_;
-  result.seconds = detail::secondsSince(start);
-  return result;
 }
 
 void AppoTrainer::savePolicy(const std::filesystem::path& path) const {

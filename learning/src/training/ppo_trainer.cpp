@@ -1,8 +1,5 @@
 // PpoTrainer: lock-step rollouts, GAE, minibatch epochs, evaluation, log and checkpoints.
 #include "hybridnav/learning/training/ppo_trainer.hpp"
-
-#include "hybridnav/learning/training/appo_trainer.hpp"
-
 #include <algorithm>
 #include <cstring>
 #include <numeric>
@@ -59,14 +56,6 @@ const TrainingConfig& ppoOnly(const TrainingConfig& config) {
 }
 
 /// Fisher-Yates with the agent's generator: the minibatch order of an epoch.
-std::vector<Eigen::Index> permutation(Eigen::Index n, core::Rng& rng) {
-  std::vector<Eigen::Index> p(static_cast<std::size_t>(n));
-  std::iota(p.begin(), p.end(), Eigen::Index(0));
-  for (Eigen::Index i = n - 1; i > 0; --i)
-    std::swap(p[static_cast<std::size_t>(i)],
-              p[static_cast<std::size_t>(rng.uniformIndex(static_cast<std::uint64_t>(i + 1)))]);
-  return p;
-}
 
 }  // namespace
 
@@ -162,45 +151,20 @@ void PpoTrainer::collect() {
 
 void PpoTrainer::learn() {
   const PpoConfig& pc = config_.ppo;
-  const Eigen::Index n = obs_.cols();
-  const Eigen::RowVectorXf adv = gaeAdvantages(rewards_, values_, next_values_, ended_,
-                                               slots_.size(), pc.gamma, pc.gae_lambda);
-  const Eigen::RowVectorXf returns = adv + values_;
+  PpoBatch batch;
+  batch.advantages = gaeAdvantages(rewards_, values_, next_values_, ended_, slots_.size(), pc.gamma,
+                                   pc.gae_lambda);
+  batch.returns = batch.advantages + values_;
   log_sums_.value += values_.mean();
   ++log_sums_.iterations;
   if (pc.anneal_lr)
     agent_.setLearningRate(pc.learning_rate *
                            std::max(0.0, 1.0 - double(step_) / double(config_.trainer.steps)));
-  PpoBatch mb;
-  for (int epoch = 0; epoch < pc.epochs; ++epoch) {
-    const std::vector<Eigen::Index> order = permutation(n, agent_.rng());
-    for (Eigen::Index start = 0; start < n; start += pc.minibatch_size) {
-      const Eigen::Index m = std::min<Eigen::Index>(pc.minibatch_size, n - start);
-      mb.obs.resize(obs_.rows(), m);
-      mb.actions.resize(actions_.rows(), m);
-      mb.log_prob.resize(m);
-      mb.advantages.resize(m);
-      mb.returns.resize(m);
-      mb.values.resize(m);
-      for (Eigen::Index j = 0; j < m; ++j) {
-        const Eigen::Index i = order[static_cast<std::size_t>(start + j)];
-        mb.obs.col(j) = obs_.col(i);
-        mb.actions.col(j) = actions_.col(i);
-        mb.log_prob[j] = log_prob_[i];
-        mb.advantages[j] = adv[i];
-        mb.returns[j] = returns[i];
-        mb.values[j] = values_[i];
-      }
-      const PpoLossInfo info = agent_.update(mb);
-      if (!info.applied) return;  // target_kl reached: this iteration's update ends
-      log_sums_.policy_loss += info.policy_loss;
-      log_sums_.value_loss += info.value_loss;
-      log_sums_.entropy += info.entropy;
-      log_sums_.approx_kl += info.approx_kl;
-      log_sums_.clip_fraction += info.clip_fraction;
-      ++log_sums_.updates;
-    }
-  }
+  batch.obs = obs_;
+  batch.actions = actions_;
+  batch.log_prob = log_prob_;
+  batch.values = values_;
+  ppoEpochs(agent_, batch, pc, log_sums_.losses);
 }
 
 TrainerStatus PpoTrainer::status(std::optional<Evaluation> evaluation, double interval_s,
@@ -213,64 +177,35 @@ TrainerStatus PpoTrainer::status(std::optional<Evaluation> evaluation, double in
   detail::fillTiming(s, interval_s, interval_steps, elapsed_s);
   detail::fillWindow(window_, s);
   if (log_sums_.iterations > 0) s.mean_q = log_sums_.value / double(log_sums_.iterations);
-  if (log_sums_.updates > 0) {
-    const double u = double(log_sums_.updates);
-    s.actor_loss = log_sums_.policy_loss / u;
-    s.critic_loss = log_sums_.value_loss / u;
-    s.entropy = log_sums_.entropy / u;
-    s.approx_kl = log_sums_.approx_kl / u;
-    s.clip_fraction = log_sums_.clip_fraction / u;
-  }
+  detail::fillPpoLosses(log_sums_.losses, s);
   s.evaluation = std::move(evaluation);
   return s;
 }
 
 TrainerResult PpoTrainer::run(const ProgressCallback& progress) {
-  const auto start = std::chrono::steady_clock::now();
   const TrainerConfig& tc = config_.trainer;
-  if (!tc.checkpoint.empty()) core::removeStaleTemporaries(tc.checkpoint);
-  detail::CsvLog log(tc.log, kCsvHeader, step_);
-  auto interval_start = start;
-  std::int64_t interval_first = step_;
-  std::optional<Evaluation> final_eval;
-  const auto evaluateNow = [&] {
-    return evaluate(agent_.actor(), *env_.eval, tc.eval_episodes, tc.eval_seed);
-  };
-  const auto report = [&](std::optional<Evaluation> evaluation, double interval_s) {
-    TrainerStatus s = status(std::move(evaluation), interval_s, step_ - interval_first,
-                             detail::secondsSince(start));
-    log.row(csvRow(s));
-    if (progress) progress(s);
-    log_sums_ = {};
-    interval_start = std::chrono::steady_clock::now();
-    interval_first = step_;
-  };
-  while (step_ < tc.steps) {
-    const std::int64_t before = step_;
+  detail::LoopHooks hooks;
+  hooks.iterate = [&] {
     collect();
     learn();
     ++iterations_;
-    const bool last = step_ >= tc.steps;
-    const double interval_s = detail::secondsSince(interval_start);
-    std::optional<Evaluation> evaluation;
-    if (last || detail::reached(before, step_, tc.eval_every)) evaluation = evaluateNow();
-    if (last) final_eval = evaluation;
-    if (evaluation || detail::reached(before, step_, tc.log_every))
-      report(std::move(evaluation), interval_s);
-    if (!tc.checkpoint.empty() && (last || detail::reached(before, step_, tc.checkpoint_every)))
-      saveCheckpoint(tc.checkpoint);
-  }
-  if (!final_eval) {
-    final_eval = evaluateNow();
-    report(final_eval, 0.0);
-  }
-  TrainerResult result;
-  result.final_eval = *final_eval;
-  result.steps = step_;
-  result.updates = agent_.updates();
-  result.episodes = episodes_;
-  result.seconds = detail::secondsSince(start);
-  return result;
+  };
+  hooks.step = [&] { return step_; };
+  hooks.evaluate = [&] {
+    return evaluate(agent_.actor(), *env_.eval, tc.eval_episodes, tc.eval_seed);
+  };
+  hooks.status = [&](std::optional<Evaluation> e, double interval_s, std::int64_t steps,
+                     double elapsed_s) {
+    return status(std::move(e), interval_s, steps, elapsed_s);
+  };
+  hooks.csv_row = csvRow;
+  hooks.after_report = [&] { log_sums_ = {}; };
+  hooks.save_checkpoint = [&](const std::filesystem::path& p) { saveCheckpoint(p); };
+  hooks.counts = [&](TrainerResult& r) {
+    r.updates = agent_.updates();
+    r.episodes = episodes_;
+  };
+  return detail::runTrainingLoop(tc, kCsvHeader, hooks, progress);
 }
 
 void PpoTrainer::savePolicy(const std::filesystem::path& path) const {
@@ -357,23 +292,6 @@ void PpoTrainer::init(const std::filesystem::path& path) {
     const std::vector<float> log_std = st.read<float>("log_std", {act});
     agent_.logStd() = Eigen::Map<const Eigen::VectorXf>(log_std.data(), act);
   }
-}
-
-std::unique_ptr<TrainingRun> makeTrainingRun(const TrainingConfig& config,
-                                             std::unique_ptr<Rollouts> rollouts) {
-  detail::validated(config);
-  EnvironmentHandle env = detail::buildEnvironment(config);
-  switch (config.algorithm) {
-    case Algorithm::Td3:
-      return std::make_unique<Td3Trainer>(config, std::move(env), std::move(rollouts));
-    case Algorithm::Ppo:
-      return std::make_unique<PpoTrainer>(config, std::move(env), std::move(rollouts));
-    case Algorithm::Appo:
-      if (rollouts)
-        throw InputError(config.source + ": asynchronous PPO runs its workers on threads");
-      return std::make_unique<AppoTrainer>(config, std::move(env));
-  }
-  throw InputError(config.source + ": unknown algorithm");
 }
 
 }  // namespace hybridnav::learning

@@ -229,53 +229,22 @@ TrainerStatus Td3Trainer::status(std::optional<Evaluation> evaluation, double in
 }
 
 TrainerResult Td3Trainer::run(const ProgressCallback& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  const TrainerConfig& tc = config_.trainer;
-  if (!tc.checkpoint.empty()) core::removeStaleTemporaries(tc.checkpoint);
-  detail::CsvLog log(tc.log, kCsvHeader, step_);
-  auto interval_start = start;
-  std::int64_t interval_first = step_;
-  std::optional<Evaluation> final_eval;
-
-  // The rate covers training only: the interval ends before an evaluation.
-  const auto report = [&](std::optional<Evaluation> evaluation, double interval_s) {
-    const TrainerStatus s =
-        status(std::move(evaluation), interval_s, step_ - interval_first, secondsSince(start));
-    log.row(csvRow(s));
-    if (progress) progress(s);
-    log_sums_ = {};
-    interval_start = std::chrono::steady_clock::now();
-    interval_first = step_;
+  detail::LoopHooks hooks;
+  hooks.iterate = [&] { stepRound(); };
+  hooks.step = [&] { return step_; };
+  hooks.evaluate = [&] { return evaluateNow(); };
+  hooks.status = [&](std::optional<Evaluation> e, double interval_s, std::int64_t steps,
+                     double elapsed_s) {
+    return status(std::move(e), interval_s, steps, elapsed_s);
   };
-
-  // Evaluations, log rows and checkpoints fall at the end of the round in which the step
-  // counter reaches a multiple of their period (every step with one environment).
-  const auto reached = [&](std::int64_t before, std::int64_t every) {
-    return detail::reached(before, step_, every);
+  hooks.csv_row = csvRow;
+  hooks.after_report = [&] { log_sums_ = {}; };
+  hooks.save_checkpoint = [&](const std::filesystem::path& p) { saveCheckpoint(p); };
+  hooks.counts = [&](TrainerResult& r) {
+    r.updates = agent_.updates();
+    r.episodes = episodes_;
   };
-  while (step_ < tc.steps) {
-    const std::int64_t before = step_;
-    stepRound();
-    const bool last = step_ == tc.steps;
-    const double interval_s = secondsSince(interval_start);
-    std::optional<Evaluation> evaluation;
-    if (last || reached(before, tc.eval_every)) evaluation = evaluateNow();
-    if (last) final_eval = evaluation;
-    if (evaluation || reached(before, tc.log_every)) report(std::move(evaluation), interval_s);
-    if (!tc.checkpoint.empty() && (last || reached(before, tc.checkpoint_every)))
-      saveCheckpoint(tc.checkpoint);
-  }
-  if (!final_eval) {  // nothing left to train (e.g. resumed at the end)
-    final_eval = evaluateNow();
-    report(final_eval, 0.0);
-  }
-  TrainerResult result;
-  result.final_eval = *final_eval;
-  result.steps = step_;
-  result.updates = agent_.updates();
-  result.episodes = episodes_;
-  result.seconds = secondsSince(start);
-  return result;
+  return detail::runTrainingLoop(config_.trainer, kCsvHeader, hooks, progress);
 }
 
 void Td3Trainer::savePolicy(const std::filesystem::path& path) const {

@@ -115,4 +115,56 @@ void fillTiming(TrainerStatus& s, double interval_s, std::int64_t interval_steps
   s.elapsed_s = elapsed_s;
 }
 
+void fillPpoLosses(const PpoLossSums& sums, TrainerStatus& s) {
+  if (sums.updates <= 0) return;
+  const double u = double(sums.updates);
+  s.actor_loss = sums.policy_loss / u;
+  s.critic_loss = sums.value_loss / u;
+  s.entropy = sums.entropy / u;
+  s.approx_kl = sums.approx_kl / u;
+  s.clip_fraction = sums.clip_fraction / u;
+}
+
+TrainerResult runTrainingLoop(const TrainerConfig& tc, std::string csv_header,
+                              const LoopHooks& hooks, const ProgressCallback& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!tc.checkpoint.empty()) core::removeStaleTemporaries(tc.checkpoint);
+  CsvLog log(tc.log, std::move(csv_header), hooks.step());
+  auto interval_start = start;
+  std::int64_t interval_first = hooks.step();
+  std::optional<Evaluation> final_eval;
+  const auto report = [&](std::optional<Evaluation> evaluation, double interval_s) {
+    const TrainerStatus s = hooks.status(std::move(evaluation), interval_s,
+                                         hooks.step() - interval_first, secondsSince(start));
+    log.row(hooks.csv_row(s));
+    if (progress) progress(s);
+    hooks.after_report();
+    interval_start = std::chrono::steady_clock::now();
+    interval_first = hooks.step();
+  };
+  while (hooks.step() < tc.steps) {
+    const std::int64_t before = hooks.step();
+    hooks.iterate();
+    const std::int64_t now = hooks.step();
+    const bool last = now >= tc.steps;
+    const double interval_s = secondsSince(interval_start);
+    std::optional<Evaluation> evaluation;
+    if (last || reached(before, now, tc.eval_every)) evaluation = hooks.evaluate();
+    if (last) final_eval = evaluation;
+    if (evaluation || reached(before, now, tc.log_every)) report(std::move(evaluation), interval_s);
+    if (!tc.checkpoint.empty() && (last || reached(before, now, tc.checkpoint_every)))
+      hooks.save_checkpoint(tc.checkpoint);
+  }
+  if (!final_eval) {
+    final_eval = hooks.evaluate();
+    report(final_eval, 0.0);
+  }
+  TrainerResult result;
+  result.final_eval = *final_eval;
+  result.steps = hooks.step();
+  hooks.counts(result);
+  result.seconds = secondsSince(start);
+  return result;
+}
+
 }  // namespace hybridnav::learning::detail

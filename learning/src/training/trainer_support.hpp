@@ -7,11 +7,13 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "hybridnav/learning/algorithms/ppo.hpp"
 #include "hybridnav/learning/buffers/episode_slots.hpp"
 #include "hybridnav/learning/buffers/rollouts.hpp"
 #include "hybridnav/learning/envs/env_registry.hpp"
@@ -58,7 +60,31 @@ std::vector<core::Rng> slotStreams(core::Rng& seeds, int envs);
 inline bool reached(std::int64_t before, std::int64_t now, std::int64_t every) {
   return every > 0 && now / every != before / every;
 }
+/// The means of PPO's losses since the last report (nothing while no update ran).
+void fillPpoLosses(const PpoLossSums& sums, TrainerStatus& s);
 /// Timing fields of a report: rate over the interval, ETA, elapsed time.
 void fillTiming(TrainerStatus& s, double interval_s, std::int64_t interval_steps, double elapsed_s);
+
+/// What a trainer gives the shared run loop.
+struct LoopHooks {
+  std::function<void()> iterate;       ///< collect and learn once (advances step())
+  std::function<std::int64_t()> step;  ///< environment steps so far
+  std::function<Evaluation()> evaluate;
+  /// A report's status from its evaluation, the interval's wall time and steps, and the run's.
+  std::function<TrainerStatus(std::optional<Evaluation>, double, std::int64_t, double)> status;
+  std::function<std::vector<std::string>(const TrainerStatus&)> csv_row;
+  std::function<void()> after_report;  ///< clears what the report averaged
+  std::function<void(const std::filesystem::path&)> save_checkpoint;
+  std::function<void(TrainerResult&)> counts;  ///< the result's updates and episodes
+};
+
+/// The run loop every trainer shares (what Stable-Baselines3's learn() owns): `iterate` until
+/// trainer.steps are done; after each iteration an evaluation when one is due (and after the
+/// last), a CSV row and a progress report when evaluated or a log row is due, and a checkpoint
+/// when one is due (each at the end of the iteration in which the step counter reaches a
+/// multiple of its period); a final evaluation when no iteration ran (resumed at the end). The
+/// interval's rate covers training only: it ends before the evaluation.
+TrainerResult runTrainingLoop(const TrainerConfig& tc, std::string csv_header,
+                              const LoopHooks& hooks, const ProgressCallback& progress);
 
 }  // namespace hybridnav::learning::detail

@@ -177,4 +177,18 @@ class PpoAgent {
 /// bias 0; Conv1d layers keep what they had. `gains` holds one gain per Linear layer in order.
 void initializeOrthogonal(nn::Mlp& net, const std::vector<double>& gains, core::Rng& rng);
 
+/// \brief Sums of the losses of PPO's minibatch updates, for the training log's means.
+struct PpoLossSums {
+  double policy_loss = 0.0, value_loss = 0.0, entropy = 0.0, approx_kl = 0.0, clip_fraction = 0.0;
+  std::int64_t updates = 0;
+  void add(const PpoLossInfo& info);
+};
+
+/// \brief PPO's learn step on one batch of rollout data (advantages and returns filled):
+/// ppo.epochs passes, each over a fresh permutation of the batch (from the agent's generator) in
+/// minibatches of ppo.minibatch_size; it ends early when an update reports target_kl reached.
+/// The losses of the updates taken are added to `sums`. Synchronous and asynchronous PPO share
+/// it.
+void ppoEpochs(PpoAgent& agent, const PpoBatch& batch, const PpoConfig& config, PpoLossSums& sums);
+
 }  // namespace hybridnav::learning

@@ -95,6 +95,9 @@ class AppoTrainer final : public TrainingRun {
 
   void startWorkers();
   void stopWorkers();
+  /// One update: the scheduled segments taken, counted and learned from, their workers
+  /// handed the new policy.
+  void iterate(int per_update);
   void learn(std::vector<RolloutSegment>& segments);
   /// Hands the current policy (version_) to `workers` for their next segment.
   void release(const std::vector<int>& workers);
@@ -111,8 +114,7 @@ class AppoTrainer final : public TrainingRun {
   std::int64_t step_ = 0;
   std::int64_t episodes_ = 0;
   std::int64_t version_ = 0;
-  double log_policy_ = 0.0, log_value_ = 0.0, log_entropy_ = 0.0, log_kl_ = 0.0, log_clip_ = 0.0;
-  std::int64_t log_updates_ = 0;
+  PpoLossSums log_sums_;
 };
 
 }  // namespace hybridnav::learning

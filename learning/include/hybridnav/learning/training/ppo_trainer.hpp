@@ -57,9 +57,9 @@ class PpoTrainer final : public TrainingRun {
 
  private:
   struct LogSums {
-    double value = 0.0, policy_loss = 0.0, value_loss = 0.0, entropy = 0.0, approx_kl = 0.0,
-           clip_fraction = 0.0;
-    std::int64_t updates = 0, iterations = 0;
+    double value = 0.0;  ///< of the mean value estimate per iteration
+    std::int64_t iterations = 0;
+    PpoLossSums losses;
   };
 
   PpoTrainer(const TrainingConfig& config, EnvironmentHandle env,
@@ -85,10 +85,5 @@ class PpoTrainer final : public TrainingRun {
   Eigen::RowVectorXf log_prob_, values_, rewards_, next_values_;
   std::vector<std::uint8_t> ended_;
 };
-
-/// \brief The trainer of config.algorithm (Td3Trainer for td3, PpoTrainer for ppo), with its
-/// environment built from the config and, when given, its rollout slots elsewhere.
-std::unique_ptr<TrainingRun> makeTrainingRun(const TrainingConfig& config,
-                                             std::unique_ptr<Rollouts> rollouts = nullptr);
 
 }  // namespace hybridnav::learning
