@@ -151,10 +151,8 @@ class Db {
   sqlite3* db_ = nullptr;
 };
 
-void fillDatabase(Db& db, const PlanBenchResult& r) {
-  // The schema of ompl_benchmark_statistics.py (OMPL 1.5), then the columns it adds per log.
-  db.exec("PRAGMA foreign_keys = ON");
-  db.exec("BEGIN TRANSACTION");
+/// The tables of ompl_benchmark_statistics.py's schema (OMPL 1.5).
+void createTables(Db& db) {
   db.exec(
       "CREATE TABLE experiments (id INTEGER PRIMARY KEY AUTOINCREMENT, name VARCHAR(512), "
       "totaltime REAL, timelimit REAL, memorylimit REAL, runcount INTEGER, version VARCHAR(128), "
@@ -173,55 +171,36 @@ void fillDatabase(Db& db, const PlanBenchResult& r) {
   db.exec(
       "CREATE TABLE progress (runid INTEGER, time REAL, PRIMARY KEY (runid, time), "
       "FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE)");
-  const auto exp_props = experimentProperties(r);
-  for (const auto& [name, value] : exp_props)
-    db.exec("ALTER TABLE experiments ADD " + name + " REAL");
-  for (const auto& p : omplRunProperties())
-    db.exec("ALTER TABLE runs ADD " + columnName(p.name) + " " + p.type);
+}
 
-  {
-    std::string sql =
-        "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, version, "
-        "hostname, cpuinfo, date, seed, setup";
-    for (const auto& [name, value] : exp_props) sql += ", " + name;
-    sql += ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?";
-    for (std::size_t k = 0; k < exp_props.size(); ++k) sql += ", ?";
-    Db::Statement st(db, sql + ")");
-    st.bind(1, oneToken(r.experiment));
-    st.bind(2, r.total_time_s);
-    st.bind(3, r.config.time_limit);
-    st.bind(4, 0.0);
-    st.bind(5, static_cast<long long>(r.scenarios.size()));
-    st.bind(6, std::string(kLibrary) + " " + kVersion);
-    st.bind(7, oneToken(r.host));
-    st.bind(8, withNewline(r.cpu));
-    st.bind(9, r.date);
-    st.bind(10, std::to_string(r.config.seed));
-    st.bind(11, withNewline(r.setup));
-    for (std::size_t k = 0; k < exp_props.size(); ++k)
-      st.bind(static_cast<int>(12 + k), exp_props[k].second);
-    st.run();
-  }
-  {
-    Db::Statement st(db, "INSERT INTO enums (name, value, description) VALUES (?, ?, ?)");
-    for (const auto s : allPlanStatuses()) {
-      st.bind(1, std::string("status"));
-      st.bind(2, static_cast<long long>(static_cast<int>(s)));
-      st.bind(3, std::string(planning::toString(s)));
-      st.run();
-    }
-  }
-  std::string settings;
-  for (const auto& line : commonProperties(r)) settings += line + "\n;";
-  {
-    Db::Statement st(db, "INSERT INTO plannerConfigs (id, name, settings) VALUES (?, ?, ?)");
-    for (std::size_t p = 0; p < r.config.planners.size(); ++p) {
-      st.bind(1, static_cast<long long>(p + 1));
-      st.bind(2, r.config.planners[p]);
-      st.bind(3, settings);
-      st.run();
-    }
-  }
+/// The experiment's row, with the properties the log adds as columns.
+void insertExperiment(Db& db, const PlanBenchResult& r,
+                      const std::vector<std::pair<std::string, double>>& exp_props) {
+  std::string sql =
+      "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, version, "
+      "hostname, cpuinfo, date, seed, setup";
+  for (const auto& [name, value] : exp_props) sql += ", " + name;
+  sql += ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?";
+  for (std::size_t k = 0; k < exp_props.size(); ++k) sql += ", ?";
+  Db::Statement st(db, sql + ")");
+  st.bind(1, oneToken(r.experiment));
+  st.bind(2, r.total_time_s);
+  st.bind(3, r.config.time_limit);
+  st.bind(4, 0.0);
+  st.bind(5, static_cast<long long>(r.scenarios.size()));
+  st.bind(6, std::string(kLibrary) + " " + kVersion);
+  st.bind(7, oneToken(r.host));
+  st.bind(8, withNewline(r.cpu));
+  st.bind(9, r.date);
+  st.bind(10, std::to_string(r.config.seed));
+  st.bind(11, withNewline(r.setup));
+  for (std::size_t k = 0; k < exp_props.size(); ++k)
+    st.bind(static_cast<int>(12 + k), exp_props[k].second);
+  st.run();
+}
+
+/// One row per query run.
+void insertRuns(Db& db, const PlanBenchResult& r) {
   const auto& props = omplRunProperties();
   std::string sql = "INSERT INTO runs (experimentid, plannerid";
   for (const auto& p : props) sql += ", " + columnName(p.name);
@@ -242,7 +221,10 @@ void fillDatabase(Db& db, const PlanBenchResult& r) {
     }
     st.run();
   }
-  // The two views the script computes after reading logs (no simplification time here).
+}
+
+/// The two views the script computes after reading logs (no simplification time here).
+void createViews(Db& db) {
   const std::string per_run =
       "SELECT plannerid, plannerConfigs.name AS plannerName, experimentid, solved, "
       "time AS total_time FROM plannerConfigs INNER JOIN experiments INNER JOIN runs "
@@ -260,6 +242,41 @@ void fillDatabase(Db& db, const PlanBenchResult& r) {
       "AVG(total_time) AS avg_total_time FROM (" +
       per_run +
       ") GROUP BY plannerid) GROUP BY plannerName ORDER BY avg_solved DESC, avg_total_time ASC");
+}
+
+void fillDatabase(Db& db, const PlanBenchResult& r) {
+  // The schema of ompl_benchmark_statistics.py (OMPL 1.5), then the columns it adds per log.
+  db.exec("PRAGMA foreign_keys = ON");
+  db.exec("BEGIN TRANSACTION");
+  createTables(db);
+  const auto exp_props = experimentProperties(r);
+  for (const auto& [name, value] : exp_props)
+    db.exec("ALTER TABLE experiments ADD " + name + " REAL");
+  for (const auto& p : omplRunProperties())
+    db.exec("ALTER TABLE runs ADD " + columnName(p.name) + " " + p.type);
+  insertExperiment(db, r, exp_props);
+  {
+    Db::Statement st(db, "INSERT INTO enums (name, value, description) VALUES (?, ?, ?)");
+    for (const auto s : allPlanStatuses()) {
+      st.bind(1, std::string("status"));
+      st.bind(2, static_cast<long long>(static_cast<int>(s)));
+      st.bind(3, std::string(planning::toString(s)));
+      st.run();
+    }
+  }
+  std::string settings;
+  for (const auto& line : commonProperties(r)) settings += line + "\n;";
+  {
+    Db::Statement st(db, "INSERT INTO plannerConfigs (id, name, settings) VALUES (?, ?, ?)");
+    for (std::size_t p = 0; p < r.config.planners.size(); ++p) {
+      st.bind(1, static_cast<long long>(p + 1));
+      st.bind(2, r.config.planners[p]);
+      st.bind(3, settings);
+      st.run();
+    }
+  }
+  insertRuns(db, r);
+  createViews(db);
   db.exec("COMMIT");
 }
 

@@ -73,6 +73,37 @@ void drawBars(cairo_t* cr, const Panel& p, const Px& px, const Py& py, double ba
   }
 }
 
+/// The legend of the labelled series, top right inside the axes.
+void drawLegend(cairo_t* cr, const Panel& p, double right, double top) {
+  double ly = top + 14.0;
+  for (const Series& s : p.series) {
+    if (s.label.empty()) continue;
+    cairo_set_source_rgba(cr, 1.0, 1.0, 1.0, 0.85);
+    cairo_set_font_size(cr, 10.0);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, s.label.c_str(), &e);
+    const double lx = right - e.x_advance - 34.0;
+    cairo_rectangle(cr, lx - 4.0, ly - 10.0, e.x_advance + 36.0, 14.0);
+    cairo_fill(cr);
+    cairo_set_source_rgba(cr, s.colour.r, s.colour.g, s.colour.b, s.colour.a);
+    if (s.bars) {
+      cairo_rectangle(cr, lx + 5.0, ly - 9.0, 12.0, 11.0);
+      cairo_fill(cr);
+    } else {
+      const double dash[] = {4.0, 3.0};
+      cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0.0);
+      cairo_set_line_width(cr, 2.0);
+      cairo_move_to(cr, lx, ly - 3.5);
+      cairo_line_to(cr, lx + 22.0, ly - 3.5);
+      cairo_stroke(cr);
+    }
+    cairo_set_dash(cr, nullptr, 0, 0.0);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, lx + 27.0, ly, s.label, 0.0, 10.0);
+    ly += 15.0;
+  }
+}
+
 void drawPanel(cairo_t* cr, const Panel& p, double x0, double w, double h) {
   const bool categorical = !p.categories.empty();
   const auto [xl, xh] = categorical ? std::pair<double, double>{-0.5, p.categories.size() - 0.5}
@@ -146,34 +177,7 @@ void drawPanel(cairo_t* cr, const Panel& p, double x0, double w, double h) {
       }
   }
   cairo_restore(cr);
-  // Legend, top right inside the axes.
-  double ly = top + 14.0;
-  for (const Series& s : p.series) {
-    if (s.label.empty()) continue;
-    cairo_set_source_rgba(cr, 1.0, 1.0, 1.0, 0.85);
-    cairo_set_font_size(cr, 10.0);
-    cairo_text_extents_t e;
-    cairo_text_extents(cr, s.label.c_str(), &e);
-    const double lx = right - e.x_advance - 34.0;
-    cairo_rectangle(cr, lx - 4.0, ly - 10.0, e.x_advance + 36.0, 14.0);
-    cairo_fill(cr);
-    cairo_set_source_rgba(cr, s.colour.r, s.colour.g, s.colour.b, s.colour.a);
-    if (s.bars) {
-      cairo_rectangle(cr, lx + 5.0, ly - 9.0, 12.0, 11.0);
-      cairo_fill(cr);
-    } else {
-      const double dash[] = {4.0, 3.0};
-      cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0.0);
-      cairo_set_line_width(cr, 2.0);
-      cairo_move_to(cr, lx, ly - 3.5);
-      cairo_line_to(cr, lx + 22.0, ly - 3.5);
-      cairo_stroke(cr);
-    }
-    cairo_set_dash(cr, nullptr, 0, 0.0);
-    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text(cr, lx + 27.0, ly, s.label, 0.0, 10.0);
-    ly += 15.0;
-  }
+  drawLegend(cr, p, right, top);
 }
 
 }  // namespace

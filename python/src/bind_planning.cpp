@@ -90,37 +90,7 @@ compose::MethodSpec methodSpec(const std::string& planner, const std::string& co
   return spec;
 }
 
-}  // namespace
-
-void bindPlanning(py::module_& m) {
-  // The keyword defaults of Navigator: the one table of method defaults (compose::MethodSpec).
-  const compose::MethodSpec kMethod;
-  py::class_<PlanOutput>(m, "PlanResult", "A planned path and how it was found.")
-      .def_readonly("status", &PlanOutput::status,
-                    "exact, approximate, start_occupied, goal_occupied, out_of_bounds, no_path, "
-                    "timeout or cancelled")
-      .def_property_readonly(
-          "path", [](const PlanOutput& p) { return posesToArray(p.path); },
-          "float64 (n, 3) [x, y, theta], start first")
-      .def_readonly("cost", &PlanOutput::cost, "path length (m)")
-      .def_readonly("solve_time", &PlanOutput::solve_time, "wall-clock time (s)")
-      .def_readonly("solved", &PlanOutput::solved)
-      .def("__bool__", [](const PlanOutput& p) { return p.solved; })
-      .def("__repr__", [](const PlanOutput& p) {
-        return "<hybridnav.PlanResult " + p.status + ", " + std::to_string(p.path.size()) +
-               " poses, cost " + std::to_string(p.cost) + " m>";
-      });
-  m.def("plan", &plan, py::arg("map"), py::arg("start"), py::arg("goal"),
-        py::arg("planner") = planning::kDefaultPlanner, py::arg("robot_radius") = py::none(),
-        py::arg("clearance_margin") = 0.0, py::arg("time_limit") = 1.0, py::arg("seed") = 1,
-        py::arg("unknown_is_free") = false,
-        "Plans from start to goal ((x, y[, theta]), m) on an OccupancyGrid or a Scene with a "
-        "planner of the registry (planner_names()). The path keeps robot_radius (default: the "
-        "scene's robot, 0 on a bare grid) plus clearance_margin free. Expected failures are "
-        "statuses; an unknown planner name raises InputError.");
-  m.def("planner_names", &planning::plannerNames, "Every name plan() accepts.");
-  m.def("controller_names", &compose::controllerNames, "Every local controller Navigator accepts.");
-
+void bindNavigationRun(py::module_& m) {
   py::class_<NavigationRun>(m, "NavigationRun", "One navigation run and its FCL score.")
       .def_property_readonly("reached_goal",
                              [](const NavigationRun& r) { return r.result.reached_goal; })
@@ -158,7 +128,41 @@ void bindPlanning(py::module_& m) {
           "waypoints", [](const NavigationRun& r) { return posesToArray(r.result.waypoints); })
       .def_property_readonly("score", [](const NavigationRun& r) { return r.row.score; })
       .def_property_readonly("wall_time", [](const NavigationRun& r) { return r.row.wall_time_s; });
+}
 
+}  // namespace
+
+void bindPlanning(py::module_& m) {
+  py::class_<PlanOutput>(m, "PlanResult", "A planned path and how it was found.")
+      .def_readonly("status", &PlanOutput::status,
+                    "exact, approximate, start_occupied, goal_occupied, out_of_bounds, no_path, "
+                    "timeout or cancelled")
+      .def_property_readonly(
+          "path", [](const PlanOutput& p) { return posesToArray(p.path); },
+          "float64 (n, 3) [x, y, theta], start first")
+      .def_readonly("cost", &PlanOutput::cost, "path length (m)")
+      .def_readonly("solve_time", &PlanOutput::solve_time, "wall-clock time (s)")
+      .def_readonly("solved", &PlanOutput::solved)
+      .def("__bool__", [](const PlanOutput& p) { return p.solved; })
+      .def("__repr__", [](const PlanOutput& p) {
+        return "<hybridnav.PlanResult " + p.status + ", " + std::to_string(p.path.size()) +
+               " poses, cost " + std::to_string(p.cost) + " m>";
+      });
+  m.def("plan", &plan, py::arg("map"), py::arg("start"), py::arg("goal"),
+        py::arg("planner") = planning::kDefaultPlanner, py::arg("robot_radius") = py::none(),
+        py::arg("clearance_margin") = 0.0, py::arg("time_limit") = 1.0, py::arg("seed") = 1,
+        py::arg("unknown_is_free") = false,
+        "Plans from start to goal ((x, y[, theta]), m) on an OccupancyGrid or a Scene with a "
+        "planner of the registry (planner_names()). The path keeps robot_radius (default: the "
+        "scene's robot, 0 on a bare grid) plus clearance_margin free. Expected failures are "
+        "statuses; an unknown planner name raises InputError.");
+  m.def("planner_names", &planning::plannerNames, "Every name plan() accepts.");
+  m.def("controller_names", &compose::controllerNames, "Every local controller Navigator accepts.");
+
+  bindNavigationRun(m);
+
+  // The keyword defaults of Navigator: the one table of method defaults (compose::MethodSpec).
+  const compose::MethodSpec kMethod;
   py::class_<compose::MethodSpec>(m, "Navigator",
                                   "A navigation method: global planner, local controller (with "
                                   "its policy), sensor damage, map mode, dead-beam repair. "

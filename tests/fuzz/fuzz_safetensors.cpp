@@ -4,7 +4,7 @@
 #include "hybridnav/nn/safetensors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace hybridnav::learning;
+  namespace nn = hybridnav::nn;
   return hybridnav::fuzz::rejectingInputErrors([&] {
     const nn::SafeTensors st =
         nn::SafeTensors::deserialize(hybridnav::fuzz::bytesOf(data, size), "fuzz.safetensors");

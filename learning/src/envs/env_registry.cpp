@@ -173,87 +173,74 @@ void readObservation(const YAML::Node& env, NavSpec& spec) {
   read(o, "goal_scale", spec.goal_scale, "env.observation");
 }
 
-NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) {
-  requireKeys(env, "env",
-              {"type", "observation", "action", "reward", "goals", "max_steps", "scene_pool",
-               "scene_seed", "corruption", "curriculum", "stages", "unseen_obstacles", "robot"});
-  NavEnvConfig c;
-  readObservation(env, c.spec);
-  if (const YAML::Node a = env["action"]) {
-    requireKeys(a, "env.action", {"v_max", "w_max", "reverse", "dt"});
-    read(a, "v_max", c.spec.v_max, "env.action");
-    read(a, "w_max", c.spec.w_max, "env.action");
-    read(a, "reverse", c.spec.reverse, "env.action");
-    read(a, "dt", c.spec.dt, "env.action");
-  }
-  if (const YAML::Node r = env["reward"]) {
-    requireKeys(r, "env.reward",
-                {"preset", "success", "collision", "timeout", "progress", "slack", "heading",
-                 "velocity", "turning", "obstacle", "obstacle_range"});
-    std::string preset = "progress";
-    read(r, "preset", preset, "env.reward");
-    c.reward = RewardConfig::preset(preset);
-    for (auto [key, field] :
-         {std::pair{"success", &c.reward.success}, std::pair{"collision", &c.reward.collision},
-          std::pair{"timeout", &c.reward.timeout}, std::pair{"progress", &c.reward.progress},
-          std::pair{"slack", &c.reward.slack}, std::pair{"heading", &c.reward.heading},
-          std::pair{"velocity", &c.reward.velocity}, std::pair{"turning", &c.reward.turning},
-          std::pair{"obstacle", &c.reward.obstacle},
-          std::pair{"obstacle_range", &c.reward.obstacle_range}})
-      read(r, key, *field, "env.reward");
-  }
-  if (const YAML::Node g = env["goals"]) {
-    requireKeys(
-        g, "env.goals",
-        {"mode", "path_fraction", "spacing", "switch_radius", "tolerance", "clearance_margin",
-         "tasks", "task", "start_jitter", "yaw_jitter", "hard_starts", "local_target"});
-    std::string mode = "random_local";
-    read(g, "mode", mode, "env.goals");
-    if (mode != "random_local" && mode != "path_waypoints" && mode != "tasks")
-      throw InputError("env.goals.mode must be random_local, path_waypoints or tasks, got " +
-                       core::quote(mode));
-    c.goal_mode = mode == "random_local"     ? GoalMode::RandomLocal
-                  : mode == "path_waypoints" ? GoalMode::PathWaypoints
-                                             : GoalMode::Tasks;
-    parseTasks(g, c);
-    read(g, "path_fraction", c.path_goal_fraction, "env.goals");
-    read(g, "spacing", c.waypoint_spacing, "env.goals");
-    read(g, "switch_radius", c.waypoint_switch_radius, "env.goals");
-    read(g, "tolerance", c.goal_tolerance, "env.goals");
-    read(g, "clearance_margin", c.start_clearance_margin, "env.goals");
-  }
-  if (const YAML::Node u = env["unseen_obstacles"]) {
-    requireKeys(u, "env.unseen_obstacles", {"count", "min_radius", "max_radius", "keep_clear"});
-    read(u, "count", c.unseen.count, "env.unseen_obstacles");
-    read(u, "min_radius", c.unseen.min_radius, "env.unseen_obstacles");
-    read(u, "max_radius", c.unseen.max_radius, "env.unseen_obstacles");
-    read(u, "keep_clear", c.unseen.keep_clear, "env.unseen_obstacles");
-  }
-  read(env, "max_steps", c.max_steps, "env");
-  read(env, "scene_pool", c.scene_pool, "env");
-  read(env, "scene_seed", c.scene_seed, "env");
-  if (const YAML::Node k = env["corruption"]) {
-    requireKeys(k, "env.corruption", {"probability", "specs", "fill", "predictor"});
-    read(k, "probability", c.corruption_probability, "env.corruption");
-    std::string fill = "none";
-    read(k, "fill", fill, "env.corruption");
-    c.fill_dead_from_memory = fillFromMemory(fill, "env.corruption.fill");
-    std::string predictor;
-    read(k, "predictor", predictor, "env.corruption");
-    if ((fill == "predictor") != !predictor.empty())
-      throw InputError("env.corruption: fill predictor and a predictor file go together");
-    if (!predictor.empty())
-      c.predictor = std::filesystem::path(predictor).is_relative()
-                        ? base / predictor
-                        : std::filesystem::path(predictor);
-    read(k, "specs", c.corruptions, "env.corruption");
-    for (const auto& spec : c.corruptions) world::Corruption::parse(spec);  // fail early
-  }
-  if (const YAML::Node k = env["curriculum"]) {
-    requireKeys(k, "env.curriculum", {"advance_success_rate", "window"});
-    read(k, "advance_success_rate", c.advance_success_rate, "env.curriculum");
-    read(k, "window", c.advance_window, "env.curriculum");
-  }
+/// env.action: the action bounds and the control period.
+void parseAction(const YAML::Node& a, NavEnvConfig& c) {
+  requireKeys(a, "env.action", {"v_max", "w_max", "reverse", "dt"});
+  read(a, "v_max", c.spec.v_max, "env.action");
+  read(a, "w_max", c.spec.w_max, "env.action");
+  read(a, "reverse", c.spec.reverse, "env.action");
+  read(a, "dt", c.spec.dt, "env.action");
+}
+
+/// env.reward: a preset and the terms that replace its values.
+void parseReward(const YAML::Node& r, NavEnvConfig& c) {
+  requireKeys(r, "env.reward",
+              {"preset", "success", "collision", "timeout", "progress", "slack", "heading",
+               "velocity", "turning", "obstacle", "obstacle_range"});
+  std::string preset = "progress";
+  read(r, "preset", preset, "env.reward");
+  c.reward = RewardConfig::preset(preset);
+  for (auto [key, field] :
+       {std::pair{"success", &c.reward.success}, std::pair{"collision", &c.reward.collision},
+        std::pair{"timeout", &c.reward.timeout}, std::pair{"progress", &c.reward.progress},
+        std::pair{"slack", &c.reward.slack}, std::pair{"heading", &c.reward.heading},
+        std::pair{"velocity", &c.reward.velocity}, std::pair{"turning", &c.reward.turning},
+        std::pair{"obstacle", &c.reward.obstacle},
+        std::pair{"obstacle_range", &c.reward.obstacle_range}})
+    read(r, key, *field, "env.reward");
+}
+
+/// env.goals: how goals are chosen (random local, path waypoints or tasks) and reached.
+void parseGoals(const YAML::Node& g, NavEnvConfig& c) {
+  requireKeys(g, "env.goals",
+              {"mode", "path_fraction", "spacing", "switch_radius", "tolerance", "clearance_margin",
+               "tasks", "task", "start_jitter", "yaw_jitter", "hard_starts", "local_target"});
+  std::string mode = "random_local";
+  read(g, "mode", mode, "env.goals");
+  if (mode != "random_local" && mode != "path_waypoints" && mode != "tasks")
+    throw InputError("env.goals.mode must be random_local, path_waypoints or tasks, got " +
+                     core::quote(mode));
+  c.goal_mode = mode == "random_local"     ? GoalMode::RandomLocal
+                : mode == "path_waypoints" ? GoalMode::PathWaypoints
+                                           : GoalMode::Tasks;
+  parseTasks(g, c);
+  read(g, "path_fraction", c.path_goal_fraction, "env.goals");
+  read(g, "spacing", c.waypoint_spacing, "env.goals");
+  read(g, "switch_radius", c.waypoint_switch_radius, "env.goals");
+  read(g, "tolerance", c.goal_tolerance, "env.goals");
+  read(g, "clearance_margin", c.start_clearance_margin, "env.goals");
+}
+
+/// env.corruption: per-episode sensor damage and how dead beams are filled.
+void parseCorruption(const YAML::Node& k, NavEnvConfig& c, const std::filesystem::path& base) {
+  requireKeys(k, "env.corruption", {"probability", "specs", "fill", "predictor"});
+  read(k, "probability", c.corruption_probability, "env.corruption");
+  std::string fill = "none";
+  read(k, "fill", fill, "env.corruption");
+  c.fill_dead_from_memory = fillFromMemory(fill, "env.corruption.fill");
+  std::string predictor;
+  read(k, "predictor", predictor, "env.corruption");
+  if ((fill == "predictor") != !predictor.empty())
+    throw InputError("env.corruption: fill predictor and a predictor file go together");
+  if (!predictor.empty())
+    c.predictor = std::filesystem::path(predictor).is_relative() ? base / predictor
+                                                                 : std::filesystem::path(predictor);
+  read(k, "specs", c.corruptions, "env.corruption");
+  for (const auto& spec : c.corruptions) world::Corruption::parse(spec);  // fail early
+}
+
+/// env.stages: the curriculum's stages, each with its goal distances and scenes.
+void parseStages(const YAML::Node& env, NavEnvConfig& c, const std::filesystem::path& base) {
   const YAML::Node stages = env["stages"];
   if (!stages || !stages.IsSequence() || stages.size() == 0)
     throw InputError("env.stages: a list of stages with scenes is required");
@@ -270,6 +257,34 @@ NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) 
         s.scenes.push_back(std::move(scene));
     c.stages.push_back(std::move(s));
   }
+}
+
+NavEnvConfig parseNav(const YAML::Node& env, const std::filesystem::path& base) {
+  requireKeys(env, "env",
+              {"type", "observation", "action", "reward", "goals", "max_steps", "scene_pool",
+               "scene_seed", "corruption", "curriculum", "stages", "unseen_obstacles", "robot"});
+  NavEnvConfig c;
+  readObservation(env, c.spec);
+  if (const YAML::Node a = env["action"]) parseAction(a, c);
+  if (const YAML::Node r = env["reward"]) parseReward(r, c);
+  if (const YAML::Node g = env["goals"]) parseGoals(g, c);
+  if (const YAML::Node u = env["unseen_obstacles"]) {
+    requireKeys(u, "env.unseen_obstacles", {"count", "min_radius", "max_radius", "keep_clear"});
+    read(u, "count", c.unseen.count, "env.unseen_obstacles");
+    read(u, "min_radius", c.unseen.min_radius, "env.unseen_obstacles");
+    read(u, "max_radius", c.unseen.max_radius, "env.unseen_obstacles");
+    read(u, "keep_clear", c.unseen.keep_clear, "env.unseen_obstacles");
+  }
+  read(env, "max_steps", c.max_steps, "env");
+  read(env, "scene_pool", c.scene_pool, "env");
+  read(env, "scene_seed", c.scene_seed, "env");
+  if (const YAML::Node k = env["corruption"]) parseCorruption(k, c, base);
+  if (const YAML::Node k = env["curriculum"]) {
+    requireKeys(k, "env.curriculum", {"advance_success_rate", "window"});
+    read(k, "advance_success_rate", c.advance_success_rate, "env.curriculum");
+    read(k, "window", c.advance_window, "env.curriculum");
+  }
+  parseStages(env, c, base);
   // env.robot: every scene is driven by that profile's robot with its LiDAR.
   if (const YAML::Node r = env["robot"]) {
     std::string name;
