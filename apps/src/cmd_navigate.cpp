@@ -13,6 +13,7 @@
 #include "hybridnav/bench/run_pictures.hpp"
 #include "hybridnav/compose/navigation_method.hpp"
 #include "hybridnav/compose/navigation_runs.hpp"
+#include "hybridnav/compose/scene_runs.hpp"
 #include "hybridnav/core/error.hpp"
 #include "hybridnav/mapping/map_files.hpp"
 #include "hybridnav/planning/planner_registry.hpp"
@@ -38,32 +39,13 @@ void requireRunCount(std::size_t scenes, long runs) {
 }
 
 std::vector<RunScene> runScenes(const Args& args, long runs, std::uint64_t seed) {
-  std::vector<RunScene> out;
   if (args.has("barn")) {
     const std::vector<int> worlds = world::parseBarnWorlds(args.get("worlds"), "--worlds");
     requireRunCount(worlds.size(), runs);
-    for (int w : worlds)
-      for (long r = 0; r < runs; ++r)
-        out.push_back(
-            {world::loadBarnScene(args.get("barn"), w), seed + static_cast<std::uint64_t>(r)});
-    return out;
+    return compose::barnRuns(args.get("barn"), worlds, static_cast<int>(runs), seed);
   }
-  const world::LoadedScene loaded = world::loadSceneFile(args.require("scene"));
-  for (long r = 0; r < runs; ++r) {
-    RunScene rs{loaded.scene, seed + static_cast<std::uint64_t>(r)};
-    // A generated scene gives each run its own layout, start and goal.
-    if (const auto* gen = std::get_if<world::GeneratorSource>(&loaded.map); gen && r > 0) {
-      Scene s = world::generateScene(gen->config, gen->seed + static_cast<std::uint64_t>(r),
-                                     loaded.scene.robot, loaded.scene.lidar);
-      s.name = loaded.scene.name;
-      s.goal_tolerance = loaded.scene.goal_tolerance;
-      s.time_limit = loaded.scene.time_limit;
-      s.unseen_obstacles = loaded.scene.unseen_obstacles;
-      rs.scene = std::move(s);
-    }
-    out.push_back(std::move(rs));
-  }
-  return out;
+  return compose::sceneRuns(world::loadSceneFile(args.require("scene")), static_cast<int>(runs),
+                            seed);
 }
 
 Json rowJson(const compose::RunRow& r) {

@@ -10,25 +10,6 @@ namespace hybridnav::compose {
 
 using core::InputError;
 
-std::vector<NavigationScene> sceneRuns(const world::LoadedScene& loaded, int runs,
-                                       std::uint64_t seed) {
-  std::vector<NavigationScene> out;
-  for (int r = 0; r < runs; ++r) {
-    NavigationScene ns{loaded.scene, seed + static_cast<std::uint64_t>(r)};
-    if (const auto* gen = std::get_if<world::GeneratorSource>(&loaded.map); gen && r > 0) {
-      world::Scene s = world::generateScene(gen->config, gen->seed + static_cast<std::uint64_t>(r),
-                                            loaded.scene.robot, loaded.scene.lidar);
-      s.name = loaded.scene.name;
-      s.goal_tolerance = loaded.scene.goal_tolerance;
-      s.time_limit = loaded.scene.time_limit;
-      s.unseen_obstacles = loaded.scene.unseen_obstacles;
-      ns.scene = std::move(s);
-    }
-    out.push_back(std::move(ns));
-  }
-  return out;
-}
-
 void RobustnessConfig::validate() const {
   if (static_scenes.empty() && dynamic_scenes.empty())
     throw InputError("robustness study: no scenes");

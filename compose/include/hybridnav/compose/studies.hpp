@@ -7,14 +7,10 @@
 #include <vector>
 
 #include "hybridnav/compose/navigation_method.hpp"
+#include "hybridnav/compose/scene_runs.hpp"
 #include "hybridnav/world/scene_io.hpp"
 
 namespace hybridnav::compose {
-
-/// \brief `runs` runs of a loaded scene: a generated scene gives each run its own layout,
-/// start and goal (generator seed + run), a fixed one repeats; run r is seeded seed + r.
-std::vector<NavigationScene> sceneRuns(const world::LoadedScene& loaded, int runs,
-                                       std::uint64_t seed);
 
 /// \brief Progress of a long study: done and total runs.
 using StudyProgress = std::function<void(long done, long total)>;
