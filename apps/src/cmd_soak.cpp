@@ -129,11 +129,11 @@ LegSoak soakLegs(world::Scene scene, const std::string& corruption, long legs,
   world::Simulator sim(scene, {.collision_mode = world::CollisionMode::StopAndCount,
                                .corruption = corruption,
                                .end_at_goal = false});
-  auto planner = planning::makePlanner(method.planner, scene.grid, {.seed = 1});
+  auto planner =
+      planning::makePlanner(method.planner, scene.grid, compose::plannerOptions(method, 1));
   compose::ControllerChoice choice = compose::makeController(method, scene);
   planning::LocalController* controller = choice.controller.get();
-  planning::NavigatorConfig config;
-  config.waypoints = choice.waypoints;
+  const planning::NavigatorConfig config = compose::navigatorConfig(method, choice);
   core::Rng rng(seed);
   out.memory.sample(0, legs);
   Progress progress("soak: navigation", legs, "legs");

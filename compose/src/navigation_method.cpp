@@ -203,6 +203,25 @@ world::Scene prepareScene(world::Scene scene, const MethodSpec& spec) {
   return scene;
 }
 
+planning::NavigatorConfig navigatorConfig(const MethodSpec& spec, const ControllerChoice& choice) {
+  planning::NavigatorConfig nav;
+  nav.map_mode = spec.map;
+  nav.prior_map = spec.prior_map;
+  nav.use_global_plan = choice.uses_global_plan;
+  nav.waypoints = choice.waypoints;
+  nav.clearance_margin = spec.margin;
+  nav.fill_dead_beams = spec.fill_dead_beams;
+  nav.track_obstacles = spec.track_obstacles;
+  return nav;
+}
+
+planning::PlannerOptions plannerOptions(const MethodSpec& spec, std::uint64_t seed) {
+  planning::PlannerOptions options;
+  options.unknown_is_free = spec.map == planning::MapMode::Unknown;
+  options.seed = static_cast<std::uint32_t>(seed);
+  return options;
+}
+
 namespace {
 
 /// One run: the scene driven with the method and scored.
@@ -221,20 +240,9 @@ RunRow runOne(std::size_t k, const NavigationScene& item, const MethodSpec& spec
   sim_config.collision_mode = world::CollisionMode::StopAndCount;
   sim_config.corruption = spec.corruption;
   world::Simulator sim(scene, sim_config);
-  planning::PlannerOptions options;
-  options.unknown_is_free = spec.map == planning::MapMode::Unknown;
-  options.seed = static_cast<std::uint32_t>(item.seed);
-  auto planner = planning::makePlanner(spec.planner, scene.grid, options);
+  auto planner = planning::makePlanner(spec.planner, scene.grid, plannerOptions(spec, item.seed));
   ControllerChoice choice = controllerOf(spec, scene);
-  planning::NavigatorConfig nav;
-  nav.map_mode = spec.map;
-  nav.prior_map = spec.prior_map;
-  nav.use_global_plan = choice.uses_global_plan;
-  nav.waypoints = choice.waypoints;
-  nav.clearance_margin = spec.margin;
-  nav.fill_dead_beams = spec.fill_dead_beams;
-  nav.track_obstacles = spec.track_obstacles;
-  planning::Navigator navigator(*planner, *choice.controller, nav);
+  planning::Navigator navigator(*planner, *choice.controller, navigatorConfig(spec, choice));
   const planning::NavigationResult result = navigator.run(sim, item.seed);
   RunRow row = scoreRun(static_cast<int>(k), scene, result, referenceLength(scene));
   row.steps = static_cast<int>(result.twists.size());

@@ -135,6 +135,11 @@ expect_bad_input lidar-mismatch navigate --scene "$tmp/office_180.yaml" \
   --policy "$src/data/policies/td3_clean.safetensors"
 expect_bad_input unknown-controller navigate --scene "$scene" --controller teleport
 expect_bad_input unknown-planner navigate --scene "$scene" --planner warp
+# --- soak: a short one, simulator steps and navigation legs on the method's navigator
+"$hn" soak --sim-steps 2000 --legs 10 --json >"$tmp/soak.json" 2>"$tmp/err" ||
+  bad "soak: $(cat "$tmp/err")"
+expect_contains soak-legs "$tmp/soak.json" '"legs":10,"reached":[1-9]'
+expect_contains soak-bound "$tmp/soak.json" '"within_bound":true'
 # --- explore an unknown office floor for a minute of simulated time
 if "$hn" explore --scene "$src/data/scenes/explore_01.yaml" --controller pure-pursuit \
     --time-limit 60 --out "$tmp/explored.bt" --map-out "$tmp/explored" --png "$tmp/explored.png" \

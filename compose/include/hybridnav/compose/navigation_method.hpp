@@ -97,6 +97,16 @@ std::vector<std::string> controllerNames();
 /// \brief The controller of spec for the scene, inside a SafetyFilter when spec asks for one.
 ControllerChoice makeController(const MethodSpec& spec, const world::Scene& scene);
 
+/// \brief The navigator settings of a method with its controller: map mode and starting
+/// belief, global plan or not, waypoint rule, clearance margin, dead-beam repair, tracking.
+/// runNavigation and every other driver of a method (soak's legs, a NavigationSession of your
+/// own) take them from here.
+planning::NavigatorConfig navigatorConfig(const MethodSpec& spec, const ControllerChoice& choice);
+
+/// \brief The planner options of a method's run: unknown space free with the unknown map, the
+/// run's seed.
+planning::PlannerOptions plannerOptions(const MethodSpec& spec, std::uint64_t seed);
+
 /// \brief One scene of a set of runs and the seed of its run.
 struct NavigationScene {
   world::Scene scene;
