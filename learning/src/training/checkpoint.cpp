@@ -10,6 +10,7 @@
 #include "hybridnav/nn/network_io.hpp"
 #include "hybridnav/nn/safetensors.hpp"
 #include "training/checkpoint_io.hpp"
+#include "training/trainer_support.hpp"
 
 namespace hybridnav::learning {
 
@@ -80,18 +81,7 @@ void Td3Trainer::saveCheckpoint(const std::filesystem::path& path) const {
   addScalar<std::int64_t>(st, "trainer.episodes", episodes_);
   addScalar<std::uint8_t>(st, "trainer.from_policy", from_policy_ ? 1 : 0);
   slots_.save(st);
-  const std::string eval_state = env_.eval->persistentState();
-  st.add<std::uint8_t>("trainer.eval_env_state", {static_cast<std::int64_t>(eval_state.size())},
-                       detail::bytesOf(eval_state));
-
-  std::vector<double> returns;
-  std::vector<std::uint8_t> outcomes;
-  for (const FinishedEpisode& f : window_.episodes()) {
-    returns.push_back(f.episode_return);
-    outcomes.push_back(static_cast<std::uint8_t>(f.outcome));
-  }
-  st.add<double>("stats.returns", {static_cast<std::int64_t>(returns.size())}, returns);
-  st.add<std::uint8_t>("stats.outcomes", {static_cast<std::int64_t>(outcomes.size())}, outcomes);
+  detail::addRunState(st, *env_.eval, window_);
   st.add<double>("log.sums", {3},
                  std::vector<double>{log_sums_.q, log_sums_.critic_loss, log_sums_.actor_loss});
   st.add<std::int64_t>("log.counts", {2},
@@ -157,23 +147,8 @@ void Td3Trainer::resume(const std::filesystem::path& path) {
   step_ = readScalar<std::int64_t>(st, "trainer.step");
   episodes_ = readScalar<std::int64_t>(st, "trainer.episodes");
   from_policy_ = readScalar<std::uint8_t>(st, "trainer.from_policy") != 0;
-  try {
-    env_.eval->restorePersistentState(stringOf(st.readAny<std::uint8_t>("trainer.eval_env_state")));
-  } catch (const InputError& e) {
-    throw InputError(where + ": " + e.what());
-  }
+  detail::readRunState(st, where, *env_.eval, window_);
   slots_.restore(st, obs_dim, act_dim);
-
-  const std::vector<double> returns = st.readAny<double>("stats.returns");
-  const std::vector<std::uint8_t> outcomes =
-      st.read<std::uint8_t>("stats.outcomes", {static_cast<std::int64_t>(returns.size())});
-  std::deque<FinishedEpisode> window;
-  for (std::size_t i = 0; i < returns.size(); ++i) {
-    if (outcomes[i] > static_cast<std::uint8_t>(EpisodeOutcome::Other))
-      throw InputError(where + ": tensor 'stats.outcomes' holds an unknown outcome");
-    window.push_back({returns[i], static_cast<EpisodeOutcome>(outcomes[i])});
-  }
-  window_.assign(std::move(window));
   const std::vector<double> sums = st.read<double>("log.sums", {3});
   const std::vector<std::int64_t> counts = st.read<std::int64_t>("log.counts", {2});
   log_sums_ = {sums[0], sums[1], sums[2], counts[0], counts[1]};

@@ -220,17 +220,7 @@ void PpoTrainer::saveCheckpoint(const std::filesystem::path& path) const {
   detail::addScalar<std::int64_t>(st, "trainer.episodes", episodes_);
   detail::addScalar<std::int64_t>(st, "trainer.iterations", iterations_);
   slots_.save(st);
-  const std::string eval_state = env_.eval->persistentState();
-  st.add<std::uint8_t>("trainer.eval_env_state", {static_cast<std::int64_t>(eval_state.size())},
-                       detail::bytesOf(eval_state));
-  std::vector<double> returns;
-  std::vector<std::uint8_t> outcomes;
-  for (const FinishedEpisode& f : window_.episodes()) {
-    returns.push_back(f.episode_return);
-    outcomes.push_back(static_cast<std::uint8_t>(f.outcome));
-  }
-  st.add<double>("stats.returns", {static_cast<std::int64_t>(returns.size())}, returns);
-  st.add<std::uint8_t>("stats.outcomes", {static_cast<std::int64_t>(outcomes.size())}, outcomes);
+  detail::addRunState(st, *env_.eval, window_);
   st.setMetadata("format", "pt");
   st.setMetadata("kind", "checkpoint");
   st.setMetadata("algorithm", "ppo");
@@ -255,23 +245,8 @@ void PpoTrainer::resume(const std::filesystem::path& path) {
   step_ = detail::readScalar<std::int64_t>(st, "trainer.step");
   episodes_ = detail::readScalar<std::int64_t>(st, "trainer.episodes");
   iterations_ = detail::readScalar<std::int64_t>(st, "trainer.iterations");
-  try {
-    env_.eval->restorePersistentState(
-        detail::stringOf(st.readAny<std::uint8_t>("trainer.eval_env_state")));
-  } catch (const InputError& e) {
-    throw InputError(where + ": " + e.what());
-  }
+  detail::readRunState(st, where, *env_.eval, window_);
   slots_.restore(st, agent_.observationDim(), agent_.actionDim());
-  const std::vector<double> returns = st.readAny<double>("stats.returns");
-  const std::vector<std::uint8_t> outcomes =
-      st.read<std::uint8_t>("stats.outcomes", {static_cast<std::int64_t>(returns.size())});
-  std::deque<FinishedEpisode> window;
-  for (std::size_t i = 0; i < returns.size(); ++i) {
-    if (outcomes[i] > static_cast<std::uint8_t>(EpisodeOutcome::Other))
-      throw InputError(where + ": tensor 'stats.outcomes' holds an unknown outcome");
-    window.push_back({returns[i], static_cast<EpisodeOutcome>(outcomes[i])});
-  }
-  window_.assign(std::move(window));
 }
 
 void PpoTrainer::init(const std::filesystem::path& path) {

@@ -1,6 +1,8 @@
 // Shared trainer pieces: CSV log, episode window, environments and local rollouts.
 #include "training/trainer_support.hpp"
 
+#include "training/checkpoint_io.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -165,6 +167,39 @@ TrainerResult runTrainingLoop(const TrainerConfig& tc, std::string csv_header,
   hooks.counts(result);
   result.seconds = secondsSince(start);
   return result;
+}
+
+void addRunState(nn::SafeTensors& st, const Environment& eval, const EpisodeWindow& window) {
+  const std::string eval_state = eval.persistentState();
+  st.add<std::uint8_t>("trainer.eval_env_state", {static_cast<std::int64_t>(eval_state.size())},
+                       bytesOf(eval_state));
+  std::vector<double> returns;
+  std::vector<std::uint8_t> outcomes;
+  for (const FinishedEpisode& f : window.episodes()) {
+    returns.push_back(f.episode_return);
+    outcomes.push_back(static_cast<std::uint8_t>(f.outcome));
+  }
+  st.add<double>("stats.returns", {static_cast<std::int64_t>(returns.size())}, returns);
+  st.add<std::uint8_t>("stats.outcomes", {static_cast<std::int64_t>(outcomes.size())}, outcomes);
+}
+
+void readRunState(const nn::SafeTensors& st, const std::string& where, Environment& eval,
+                  EpisodeWindow& window) {
+  try {
+    eval.restorePersistentState(stringOf(st.readAny<std::uint8_t>("trainer.eval_env_state")));
+  } catch (const core::InputError& e) {
+    throw core::InputError(where + ": " + e.what());
+  }
+  const std::vector<double> returns = st.readAny<double>("stats.returns");
+  const std::vector<std::uint8_t> outcomes =
+      st.read<std::uint8_t>("stats.outcomes", {static_cast<std::int64_t>(returns.size())});
+  std::deque<FinishedEpisode> episodes;
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    if (outcomes[i] > static_cast<std::uint8_t>(EpisodeOutcome::Other))
+      throw core::InputError(where + ": tensor 'stats.outcomes' holds an unknown outcome");
+    episodes.push_back({returns[i], static_cast<EpisodeOutcome>(outcomes[i])});
+  }
+  window.assign(std::move(episodes));
 }
 
 }  // namespace hybridnav::learning::detail

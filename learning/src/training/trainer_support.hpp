@@ -87,4 +87,11 @@ struct LoopHooks {
 TrainerResult runTrainingLoop(const TrainerConfig& tc, std::string csv_header,
                               const LoopHooks& hooks, const ProgressCallback& progress);
 
+/// The run's state beside the agent that every trainer's checkpoint holds: the evaluation
+/// environment's persistent state and the window of finished episodes.
+void addRunState(nn::SafeTensors& st, const Environment& eval, const EpisodeWindow& window);
+/// Restores what addRunState() wrote; InputError prefixed with `where` on a bad tensor.
+void readRunState(const nn::SafeTensors& st, const std::string& where, Environment& eval,
+                  EpisodeWindow& window);
+
 }  // namespace hybridnav::learning::detail
