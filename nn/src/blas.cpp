@@ -22,7 +22,8 @@ bool always() {
   return true;
 }
 
-// Fastest first (docs/learning.md, "Learning: TD3 in Eigen"): the first entry is the build's "auto".
+// Fastest first (docs/learning.md, "Learning: TD3 in Eigen"): the first entry is the build's
+// "auto".
 constexpr Kernel kKernels[] = {
 #ifdef HYBRIDNAV_HAVE_ONEDNN
     {"onednn", detail::onednnSgemm, detail::onednnDescription, always},

@@ -6,10 +6,10 @@
 namespace hybridnav::nn {
 
 /// \brief The float matrix-product kernels compiled into this build, fastest first on the
-/// CPUs measured (docs/learning.md, "Learning: TD3 in Eigen"): "onednn" (oneDNN's sgemm, which picks its own
-/// ISA at run time, AVX-512 down to SSE4.1) when the build found oneDNN, then "openblas"
-/// (cblas_sgemm, whose kernel OPENBLAS_CORETYPE can force). The double-precision products of
-/// gradient checks always use OpenBLAS.
+/// CPUs measured (docs/learning.md, "Learning: TD3 in Eigen"): "onednn" (oneDNN's sgemm, which
+/// picks its own ISA at run time, AVX-512 down to SSE4.1) when the build found oneDNN, then
+/// "openblas" (cblas_sgemm, whose kernel OPENBLAS_CORETYPE can force). The double-precision
+/// products of gradient checks always use OpenBLAS.
 std::vector<std::string> gemmKernels();
 
 /// \brief The kernel the networks' float products use now.

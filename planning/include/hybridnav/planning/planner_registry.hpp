@@ -12,8 +12,8 @@
 namespace hybridnav::planning {
 
 /// \brief The global planner `navigate`, the examples and the demo use unless told otherwise:
-/// RRT-Connect guided by an A* search (docs/results.md, "Global planners under navigation"); "thetastar" is
-/// the grid planner.
+/// RRT-Connect guided by an A* search (docs/results.md, "Global planners under navigation");
+/// "thetastar" is the grid planner.
 inline constexpr const char* kDefaultPlanner = "RRTConnect+guided";
 
 /// \brief Settings shared by every planner the registry builds.

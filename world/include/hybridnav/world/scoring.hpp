@@ -19,7 +19,8 @@ struct TimedPose {
   Pose2D pose{};
 };
 
-/// \brief Constants of the scores; all configurable, defaults as docs/cli.md ("Scores of an executed trajectory") states.
+/// \brief Constants of the scores; all configurable, defaults as docs/cli.md ("Scores of an
+/// executed trajectory") states.
 struct ScoreConfig {
   double contact_tolerance = 0.01;  ///< clearance at or below this counts as contact (m)
   int max_collisions = 4;           ///< c_max: this many collisions or more scores 0
