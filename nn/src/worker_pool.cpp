@@ -38,17 +38,42 @@ WorkerPool::~WorkerPool() {
   for (std::thread& t : threads_) t.join();
 }
 
-void WorkerPool::drain() {
+namespace {
+
+constexpr std::uint64_t kFieldMask = (std::uint64_t{1} << 20) - 1;
+constexpr std::uint64_t kStepMask = (std::uint64_t{1} << 24) - 1;
+
+std::uint64_t stepOf(std::uint64_t state) {
+  return state >> 40;
+}
+
+}  // namespace
+
+bool WorkerPool::claim(std::uint64_t step, int& task, int& tasks) {
+  std::uint64_t v = state_.load(std::memory_order_acquire);
   for (;;) {
-    const int task = next_.fetch_add(1, std::memory_order_acq_rel);
-    if (task >= tasks_) return;
+    if (stepOf(v) != step) return false;
+    const std::uint64_t total = (v >> 20) & kFieldMask, next = v & kFieldMask;
+    if (next >= total) return false;
+    if (state_.compare_exchange_weak(v, v + 1, std::memory_order_acq_rel,
+                                     std::memory_order_acquire)) {
+      task = static_cast<int>(next);
+      tasks = static_cast<int>(total);
+      return true;
+    }
+  }
+}
+
+void WorkerPool::drain(std::uint64_t step) {
+  int task = 0, tasks = 0;
+  while (claim(step, task, tasks)) {
     try {
       (*fn_)(task);
     } catch (...) {
       std::lock_guard lock(mutex_);
       if (!error_) error_ = std::current_exception();
     }
-    if (finished_.fetch_add(1, std::memory_order_acq_rel) + 1 == tasks_) {
+    if (finished_.fetch_add(1, std::memory_order_acq_rel) + 1 == tasks) {
       std::lock_guard lock(mutex_);
       done_.notify_all();
     }
@@ -69,7 +94,7 @@ void WorkerPool::workerLoop() {
       seen = generation_.load(std::memory_order_acquire);
       if (stop_) return;
     }
-    drain();
+    drain(stepOf(state_.load(std::memory_order_acquire)));
   }
 }
 
@@ -79,17 +104,22 @@ void WorkerPool::run(int tasks, const std::function<void(int)>& fn) {
     for (int t = 0; t < tasks; ++t) fn(t);
     return;
   }
+  if (tasks > kMaxTasks)
+    throw core::InputError("worker pool: " + std::to_string(tasks) + " tasks in one step, more " +
+                           "than the limit of " + std::to_string(kMaxTasks));
+  const std::uint64_t step = ++steps_ & kStepMask;
   {
     std::lock_guard lock(mutex_);
     fn_ = &fn;
-    tasks_ = tasks;
     finished_.store(0, std::memory_order_relaxed);
     error_ = nullptr;
-    next_.store(0, std::memory_order_release);  // publishes fn_ and tasks_ to task claimers
+    // Publishes fn_ to the claimers of this step; a thread still looking for tasks of the
+    // previous step sees another step number and takes none.
+    state_.store(step << 40 | static_cast<std::uint64_t>(tasks) << 20, std::memory_order_release);
     generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
-  drain();
+  drain(step);
   // Wait for the tasks other threads claimed.
   const auto until = std::chrono::steady_clock::now() + kSpin;
   while (finished_.load(std::memory_order_acquire) < tasks &&

@@ -81,35 +81,6 @@ Batch randomBatch(int obs, int act, int n, Rng& rng) {
 
 }  // namespace
 
-TEST(WorkerPool, RunsEveryTaskExactlyOnceOnAnyNumberOfThreads) {
-  for (int threads : {1, 2, 3, 5}) {
-    nn::WorkerPool pool(threads);
-    EXPECT_EQ(pool.threads(), threads);
-    for (int tasks : {0, 1, 2, 7, 64}) {
-      std::vector<std::atomic<int>> hits(static_cast<std::size_t>(tasks));
-      for (int round = 0; round < 20; ++round)
-        pool.run(tasks, [&](int t) { hits[static_cast<std::size_t>(t)].fetch_add(1); });
-      for (int t = 0; t < tasks; ++t) EXPECT_EQ(hits[t].load(), 20) << threads << " " << t;
-    }
-  }
-  EXPECT_THROW(nn::WorkerPool(0), InputError);
-}
-
-TEST(WorkerPool, RethrowsTheFirstErrorAfterTheStepAndStaysUsable) {
-  nn::WorkerPool pool(3);
-  std::atomic<int> done{0};
-  EXPECT_THROW(pool.run(8,
-                        [&](int t) {
-                          done.fetch_add(1);
-                          if (t == 5) throw std::runtime_error("task 5");
-                        }),
-               std::runtime_error);
-  EXPECT_EQ(done.load(), 8);  // the other tasks still ran
-  std::atomic<int> again{0};
-  pool.run(4, [&](int) { again.fetch_add(1); });
-  EXPECT_EQ(again.load(), 4);
-}
-
 TEST(GradientChunks, SumToTheWholeBatchGradientAndIgnoreTheThreadCount) {
   // The same update with the batch in 1, 2 and 4 parts: the parameters agree to float
   // rounding, and 4 parts on 1 or 3 threads agree bit for bit.

@@ -29,20 +29,29 @@ class WorkerPool {
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   int threads() const { return static_cast<int>(threads_.size()) + 1; }
-  /// \brief Runs fn(0) .. fn(tasks - 1) in parallel and waits for all of them.
+  /// \brief Most tasks of one step.
+  static constexpr int kMaxTasks = (1 << 20) - 1;
+
+  /// \brief Runs fn(0) .. fn(tasks - 1) in parallel and waits for all of them; InputError
+  /// beyond kMaxTasks.
   void run(int tasks, const std::function<void(int)>& fn);
 
  private:
   void workerLoop();
-  void drain();
+  /// Runs tasks of step `step` until none is left; tasks of another step are not taken.
+  void drain(std::uint64_t step);
+  /// Claims the next task of step `step`: false when that step has none left or is over.
+  bool claim(std::uint64_t step, int& task, int& tasks);
 
   std::vector<std::thread> threads_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable done_;
   const std::function<void(int)>* fn_ = nullptr;
-  int tasks_ = 0;
-  std::atomic<int> next_{0};
+  /// The step being run, its task count and the next unclaimed task, in one word (24, 20 and
+  /// 20 bits), so that a task is claimed only while its own step is posted.
+  std::atomic<std::uint64_t> state_{0};
+  std::uint64_t steps_ = 0;  ///< steps posted so far (the caller's)
   std::atomic<int> finished_{0};
   std::atomic<std::uint64_t> generation_{0};
   bool stop_ = false;
