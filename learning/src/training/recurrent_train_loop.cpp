@@ -6,31 +6,16 @@
 #include "hybridnav/core/random.hpp"
 #include "hybridnav/learning/algorithms/recurrent_td3.hpp"
 #include "hybridnav/learning/training/evaluation.hpp"
+#include "hybridnav/learning/training/train_loop.hpp"
 
 namespace hybridnav::learning {
 
 EvalResult evaluateRecurrentPolicy(RecurrentTd3Agent& agent, Environment& env, int episodes,
                                    std::uint64_t seed) {
-  if (episodes < 1)
-    throw core::InputError("evaluation episodes must be >= 1, got " + std::to_string(episodes));
-  core::Rng seeds(seed);
-  EvalResult result;
-  for (int e = 0; e < episodes; ++e) {
-    Eigen::VectorXf obs = env.reset(seeds.next());
-    RecurrentTd3Agent::State state = agent.initialState();
-    double total = 0.0;
-    for (;;) {
-      StepResult s = env.step(agent.act(obs, state));
-      total += s.reward;
-      if (s.terminated || s.truncated) break;
-      obs = std::move(s.obs);
-    }
-    result.returns.push_back(total);
-  }
-  const ReturnStats stats = returnStats(result.returns);
-  result.mean_return = stats.mean;
-  result.std_return = stats.std;
-  return result;
+  RecurrentTd3Agent::State state;
+  return evaluateEpisodes(
+      env, episodes, seed, [&] { state = agent.initialState(); },
+      [&](const Eigen::VectorXf& obs) { return agent.act(obs, state); });
 }
 
 TrainResult trainRecurrentTd3(Environment& env, Environment& eval_env,

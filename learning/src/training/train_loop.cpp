@@ -11,16 +11,19 @@
 
 namespace hybridnav::learning {
 
-EvalResult evaluatePolicy(Td3Agent& agent, Environment& env, int episodes, std::uint64_t seed) {
+EvalResult evaluateEpisodes(Environment& env, int episodes, std::uint64_t seed,
+                            const std::function<void()>& begin_episode,
+                            const std::function<Eigen::VectorXf(const Eigen::VectorXf&)>& act) {
   if (episodes < 1)
     throw core::InputError("evaluation episodes must be >= 1, got " + std::to_string(episodes));
   core::Rng seeds(seed);
   EvalResult result;
   for (int e = 0; e < episodes; ++e) {
     Eigen::VectorXf obs = env.reset(seeds.next());
+    begin_episode();
     double total = 0.0;
     for (;;) {
-      StepResult s = env.step(agent.act(obs));
+      StepResult s = env.step(act(obs));
       total += s.reward;
       if (s.terminated || s.truncated) break;
       obs = std::move(s.obs);
@@ -31,6 +34,11 @@ EvalResult evaluatePolicy(Td3Agent& agent, Environment& env, int episodes, std::
   result.mean_return = stats.mean;
   result.std_return = stats.std;
   return result;
+}
+
+EvalResult evaluatePolicy(Td3Agent& agent, Environment& env, int episodes, std::uint64_t seed) {
+  return evaluateEpisodes(
+      env, episodes, seed, [] {}, [&](const Eigen::VectorXf& obs) { return agent.act(obs); });
 }
 
 TrainResult trainTd3(Environment& env, Environment& eval_env, const Td3Config& config,

@@ -20,6 +20,13 @@ struct EvalResult {
 /// reset(seed of draw e of Rng(seed)). An episode ends when terminated or truncated.
 EvalResult evaluatePolicy(Td3Agent& agent, Environment& env, int episodes, std::uint64_t seed);
 
+/// \brief The returns of `episodes` episodes on seeds drawn from `seed`: each starts with
+/// `begin_episode()` (e.g. a recurrent policy's fresh state) and acts with `act(obs)` until it
+/// ends. evaluatePolicy and evaluateRecurrentPolicy are this with their agent's actor.
+EvalResult evaluateEpisodes(Environment& env, int episodes, std::uint64_t seed,
+                            const std::function<void()>& begin_episode,
+                            const std::function<Eigen::VectorXf(const Eigen::VectorXf&)>& act);
+
 /// \brief Outcome of trainTd3.
 struct TrainResult {
   EvalResult final_eval;                ///< deterministic evaluation after the last step
