@@ -417,12 +417,8 @@ void AppoTrainer::saveCheckpoint(const std::filesystem::path& path) const {
 void AppoTrainer::resume(const std::filesystem::path& path) {
   const nn::SafeTensors st = nn::SafeTensors::load(path);
   const std::string where = path.string();
-  if (st.metadataValue("kind") != "checkpoint" || st.metadataValue("algorithm") != "appo")
-    throw InputError(where + ": not an APPO training checkpoint");
-  detail::requireSameJson(st.requireMetadata("spec"), env_.spec_json, where, "environment", "spec",
-                          "checkpoint", "environment");
-  detail::requireSameJson(st.requireMetadata("ppo"), ppoConfigJson(config_.ppo), where,
-                          "ppo configuration", "ppo", "checkpoint", "config");
+  detail::requirePpoCheckpoint(st, where, "appo", "an APPO", env_.spec_json,
+                               ppoConfigJson(config_.ppo));
   detail::readPpoAgent(st, agent_);
   detail::readRng(st, "rng.workers", worker_seeds_);
   step_ = detail::readScalar<std::int64_t>(st, "trainer.step");

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "hybridnav/learning/algorithms/ppo.hpp"
@@ -36,6 +37,19 @@ inline void readPpoAgent(const nn::SafeTensors& st, PpoAgent& agent) {
   readAdam(st, "adam.critic", agent.criticOptimizer());
   agent.setUpdates(readScalar<std::int64_t>(st, "agent.updates"));
   readRng(st, "rng.agent", agent.rng());
+}
+
+/// Refuses a checkpoint that is not one of `algorithm` ("ppo" or "appo", called `label` in the
+/// message) for this environment and ppo: block.
+inline void requirePpoCheckpoint(const nn::SafeTensors& st, const std::string& where,
+                                 const std::string& algorithm, const std::string& label,
+                                 const std::string& spec_json, const std::string& ppo_json) {
+  if (st.metadataValue("kind") != "checkpoint" || st.metadataValue("algorithm") != algorithm)
+    throw core::InputError(where + ": not " + label + " training checkpoint");
+  requireSameJson(st.requireMetadata("spec"), spec_json, where, "environment", "spec", "checkpoint",
+                  "environment");
+  requireSameJson(st.requireMetadata("ppo"), ppo_json, where, "ppo configuration", "ppo",
+                  "checkpoint", "config");
 }
 
 }  // namespace hybridnav::learning::detail

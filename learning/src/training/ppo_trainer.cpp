@@ -235,12 +235,8 @@ void PpoTrainer::saveCheckpoint(const std::filesystem::path& path) const {
 void PpoTrainer::resume(const std::filesystem::path& path) {
   const nn::SafeTensors st = nn::SafeTensors::load(path);
   const std::string where = path.string();
-  if (st.metadataValue("kind") != "checkpoint" || st.metadataValue("algorithm") != "ppo")
-    throw InputError(where + ": not a PPO training checkpoint");
-  detail::requireSameJson(st.requireMetadata("spec"), env_.spec_json, where, "environment", "spec",
-                          "checkpoint", "environment");
-  detail::requireSameJson(st.requireMetadata("ppo"), ppoConfigJson(config_.ppo), where,
-                          "ppo configuration", "ppo", "checkpoint", "config");
+  detail::requirePpoCheckpoint(st, where, "ppo", "a PPO", env_.spec_json,
+                               ppoConfigJson(config_.ppo));
   detail::readPpoAgent(st, agent_);
   step_ = detail::readScalar<std::int64_t>(st, "trainer.step");
   episodes_ = detail::readScalar<std::int64_t>(st, "trainer.episodes");
