@@ -7,12 +7,12 @@
 
 #include "hybridnav/core/error.hpp"
 #include "hybridnav/core/random.hpp"
+#include "hybridnav/learning/algorithms/budget.hpp"
 #include "hybridnav/learning/algorithms/td3_bench.hpp"
 #include "hybridnav/learning/buffers/replay_buffer.hpp"
 #include "hybridnav/learning/envs/env_registry.hpp"
 #include "hybridnav/learning/envs/nav_env.hpp"
 #include "hybridnav/learning/limits.hpp"
-#include "hybridnav/learning/training/budget.hpp"
 #include "hybridnav/learning/training/train_config.hpp"
 #include "hybridnav/nn/network.hpp"
 

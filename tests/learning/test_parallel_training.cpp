@@ -15,6 +15,7 @@
 #include "hybridnav/learning/envs/pendulum.hpp"
 #include "hybridnav/learning/training/td3_trainer.hpp"
 #include "hybridnav/learning/training/train_config.hpp"
+#include "hybridnav/learning/training/train_loop.hpp"
 #include "hybridnav/nn/safetensors.hpp"
 #include "hybridnav/nn/worker_pool.hpp"
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "hybridnav/core/error.hpp"
-#include "hybridnav/learning/sector_predictor.hpp"
+#include "hybridnav/learning/envs/sector_predictor.hpp"
 
 namespace hn = hybridnav;
 using hn::learning::NavSpec;

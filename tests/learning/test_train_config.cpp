@@ -5,6 +5,7 @@
 #include "hybridnav/core/error.hpp"
 #include "hybridnav/learning/envs/pendulum.hpp"
 #include "hybridnav/learning/training/train_config.hpp"
+#include "hybridnav/learning/training/train_loop.hpp"
 #include "hybridnav/nn/json.hpp"
 
 using namespace hybridnav::learning;

@@ -13,6 +13,7 @@
 #include "hybridnav/learning/policy.hpp"
 #include "hybridnav/learning/training/td3_trainer.hpp"
 #include "hybridnav/learning/training/train_config.hpp"
+#include "hybridnav/learning/training/train_loop.hpp"
 #include "hybridnav/nn/safetensors.hpp"
 
 using namespace hybridnav::learning;

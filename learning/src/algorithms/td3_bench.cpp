@@ -4,10 +4,10 @@
 #include <chrono>
 
 #include "hybridnav/core/random.hpp"
+#include "hybridnav/learning/algorithms/budget.hpp"
 #include "hybridnav/learning/algorithms/td3.hpp"
 #include "hybridnav/learning/buffers/replay_buffer.hpp"
 #include "hybridnav/learning/limits.hpp"
-#include "hybridnav/learning/training/budget.hpp"
 #include "hybridnav/nn/blas.hpp"
 
 namespace hybridnav::learning {

@@ -6,7 +6,6 @@
 #include <numbers>
 
 #include "hybridnav/core/random.hpp"
-#include "hybridnav/learning/training/train_loop.hpp"
 
 namespace hybridnav::learning {
 
@@ -48,28 +47,6 @@ StepResult PendulumEnv::step(const Eigen::Ref<const Eigen::VectorXf>& action) {
   theta_dot_ = new_theta_dot;
   ++steps_;
   return {observation(), -cost, false, steps_ >= kMaxSteps};
-}
-
-Td3Config pendulumZooConfig() {
-  Td3Config c;
-  c.actor_hidden = {400, 300};
-  c.critic_hidden = {400, 300};
-  c.gamma = 0.98f;
-  c.actor_lr = 1e-3;
-  c.critic_lr = 1e-3;
-  c.buffer_size = 200'000;
-  c.warmup_steps = 10'000;
-  c.exploration_noise = 0.1f;
-  c.exploration_noise_final = 0.1f;
-  c.train_freq = PendulumEnv::kMaxSteps;
-  c.gradient_steps = PendulumEnv::kMaxSteps;
-  return c;
-}
-
-double trainPendulum(const Td3Config& config, std::int64_t steps, std::uint64_t seed) {
-  PendulumEnv env;
-  PendulumEnv eval_env;
-  return trainTd3(env, eval_env, config, steps, seed).final_eval.mean_return;
 }
 
 }  // namespace hybridnav::learning

@@ -1,5 +1,6 @@
 // Training config YAML (the only place that parses it) and its JSON form.
 #include "hybridnav/learning/training/train_config.hpp"
+#include "hybridnav/learning/training/train_loop.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -12,10 +13,10 @@
 
 #include "hybridnav/core/atomic_file.hpp"
 #include "hybridnav/core/error.hpp"
+#include "hybridnav/learning/algorithms/budget.hpp"
 #include "hybridnav/learning/envs/env_registry.hpp"
 #include "hybridnav/learning/envs/pendulum.hpp"
 #include "hybridnav/learning/limits.hpp"
-#include "hybridnav/learning/training/budget.hpp"
 #include "hybridnav/nn/json.hpp"
 #include "hybridnav/world/data_files.hpp"
 #include "hybridnav/world/numbers.hpp"

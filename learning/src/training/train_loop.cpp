@@ -7,6 +7,7 @@
 #include "hybridnav/core/error.hpp"
 #include "hybridnav/core/random.hpp"
 #include "hybridnav/learning/buffers/replay_buffer.hpp"
+#include "hybridnav/learning/envs/pendulum.hpp"
 #include "hybridnav/learning/training/evaluation.hpp"
 
 namespace hybridnav::learning {
@@ -83,6 +84,28 @@ TrainResult trainTd3(Environment& env, Environment& eval_env, const Td3Config& c
   result.final_eval = evaluatePolicy(agent, eval_env, eval_episodes, eval_seed);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+Td3Config pendulumZooConfig() {
+  Td3Config c;
+  c.actor_hidden = {400, 300};
+  c.critic_hidden = {400, 300};
+  c.gamma = 0.98f;
+  c.actor_lr = 1e-3;
+  c.critic_lr = 1e-3;
+  c.buffer_size = 200'000;
+  c.warmup_steps = 10'000;
+  c.exploration_noise = 0.1f;
+  c.exploration_noise_final = 0.1f;
+  c.train_freq = PendulumEnv::kMaxSteps;
+  c.gradient_steps = PendulumEnv::kMaxSteps;
+  return c;
+}
+
+double trainPendulum(const Td3Config& config, std::int64_t steps, std::uint64_t seed) {
+  PendulumEnv env;
+  PendulumEnv eval_env;
+  return trainTd3(env, eval_env, config, steps, seed).final_eval.mean_return;
 }
 
 }  // namespace hybridnav::learning

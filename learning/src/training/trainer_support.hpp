@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "hybridnav/learning/algorithms/ppo.hpp"
-#include "hybridnav/learning/buffers/episode_slots.hpp"
 #include "hybridnav/learning/buffers/rollouts.hpp"
 #include "hybridnav/learning/envs/env_registry.hpp"
+#include "hybridnav/learning/training/episode_slots.hpp"
 #include "hybridnav/learning/training/td3_trainer.hpp"
 
 namespace hybridnav::learning::detail {

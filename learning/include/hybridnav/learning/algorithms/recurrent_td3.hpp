@@ -8,7 +8,6 @@
 #include "hybridnav/learning/algorithms/td3.hpp"
 #include "hybridnav/learning/buffers/sequence_replay.hpp"
 #include "hybridnav/learning/envs/environment.hpp"
-#include "hybridnav/learning/training/train_loop.hpp"
 #include "hybridnav/nn/recurrent_mlp.hpp"
 
 namespace hybridnav::learning {
@@ -123,19 +122,5 @@ class RecurrentTd3Agent {
   Eigen::RowVectorXf observed_, mask_, target_;
   float count_ = 0.0f;  // real trained transitions in the batch
 };
-
-/// \brief Runs `episodes` episodes with the deterministic recurrent policy, its state reset to
-/// zero at every episode start; episode e starts from reset(seed of draw e of Rng(seed)).
-EvalResult evaluateRecurrentPolicy(RecurrentTd3Agent& agent, Environment& env, int episodes,
-                                   std::uint64_t seed);
-
-/// \brief trainTd3's loop for the recurrent agent: config.warmup_steps uniform random actions,
-/// then Gaussian exploration, the actor's state carried along each episode and reset at its
-/// start; every train_freq steps past the warm-up gradient_steps updates on sequences from a
-/// SequenceReplay of config.buffer_size transitions; finally `eval_episodes` deterministic
-/// episodes on eval_env from held-out seeds. All randomness derives from `seed`.
-TrainResult trainRecurrentTd3(Environment& env, Environment& eval_env,
-                              const RecurrentTd3Config& config, std::int64_t steps,
-                              std::uint64_t seed, int eval_episodes = 10);
 
 }  // namespace hybridnav::learning

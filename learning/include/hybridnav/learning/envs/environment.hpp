@@ -8,6 +8,9 @@
 
 namespace hybridnav::learning {
 
+/// \brief Seeds from here on are held out for evaluation: training episodes never use them.
+inline constexpr std::uint64_t kFirstHeldOutSeed = 1'000'000'000;
+
 /// \brief Result of one environment step (the gymnasium step tuple without info).
 struct StepResult {
   Eigen::VectorXf obs;      ///< observation after the step

@@ -11,7 +11,7 @@
 #include "hybridnav/core/random.hpp"
 #include "hybridnav/learning/envs/environment.hpp"
 #include "hybridnav/learning/envs/observation.hpp"
-#include "hybridnav/learning/sector_predictor.hpp"
+#include "hybridnav/learning/envs/sector_predictor.hpp"
 #include "hybridnav/mapping/scan_repair.hpp"
 #include "hybridnav/planning/waypoint_handoff.hpp"
 #include "hybridnav/world/scene.hpp"

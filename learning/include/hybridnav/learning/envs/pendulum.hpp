@@ -2,7 +2,6 @@
 
 #include <cstdint>
 
-#include "hybridnav/learning/algorithms/td3.hpp"
 #include "hybridnav/learning/envs/environment.hpp"
 
 namespace hybridnav::learning {
@@ -48,16 +47,5 @@ class PendulumEnv : public Environment {
   double theta_dot_ = 0.0;
   int steps_ = 0;
 };
-
-/// \brief RL Zoo's TD3 hyperparameters for Pendulum-v1 (rl-baselines3-zoo hyperparams/td3.yml:
-/// gamma 0.98, buffer 200000, learning_starts 10000, normal noise 0.1, lr 1e-3, net_arch
-/// [400, 300], train_freq one episode with as many gradient steps as it had steps, which for
-/// 200-step episodes is train_freq = gradient_steps = 200); SB3 defaults otherwise
-/// (batch 256, tau 0.005, policy delay 2, smoothing 0.2 clipped at 0.5).
-Td3Config pendulumZooConfig();
-
-/// \brief Trains TD3 on Pendulum-v1 for `steps` environment steps and returns the mean return
-/// of 10 deterministic evaluation episodes on held-out seeds. Same seed, same result.
-double trainPendulum(const Td3Config& config, std::int64_t steps, std::uint64_t seed);
 
 }  // namespace hybridnav::learning

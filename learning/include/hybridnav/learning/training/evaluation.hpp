@@ -9,9 +9,6 @@
 
 namespace hybridnav::learning {
 
-/// \brief Seeds from here on are held out for evaluation: training episodes never use them.
-inline constexpr std::uint64_t kFirstHeldOutSeed = 1'000'000'000;
-
 /// \brief How an episode ended, from its last step.
 enum class EpisodeOutcome : std::uint8_t {
   Success,    ///< the goal was reached

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "hybridnav/learning/algorithms/ppo.hpp"
-#include "hybridnav/learning/buffers/episode_slots.hpp"
 #include "hybridnav/learning/buffers/rollouts.hpp"
 #include "hybridnav/learning/envs/env_registry.hpp"
+#include "hybridnav/learning/training/episode_slots.hpp"
 #include "hybridnav/learning/training/td3_trainer.hpp"
 #include "hybridnav/nn/worker_pool.hpp"
 

@@ -1,5 +1,5 @@
 // The size budget of training configs (training/budget.hpp): checked before anything is allocated.
-#include "hybridnav/learning/training/budget.hpp"
+#include "hybridnav/learning/algorithms/budget.hpp"
 
 #include <algorithm>
 #include <string>

@@ -1,5 +1,5 @@
 // EpisodeSlots: per-slot episode bookkeeping of the learner, and its checkpoint form.
-#include "hybridnav/learning/buffers/episode_slots.hpp"
+#include "hybridnav/learning/training/episode_slots.hpp"
 
 #include <bit>
 #include <cstring>

@@ -1,5 +1,5 @@
 // The learned damaged-sector predictor: inputs, supervised training, filling dead beams.
-#include "hybridnav/learning/sector_predictor.hpp"
+#include "hybridnav/learning/envs/sector_predictor.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,6 @@
 #include "hybridnav/core/error.hpp"
 #include "hybridnav/learning/envs/env_registry.hpp"
 #include "hybridnav/learning/envs/nav_env.hpp"
-#include "hybridnav/learning/training/evaluation.hpp"
 #include "hybridnav/nn/network_io.hpp"
 #include "hybridnav/nn/safetensors.hpp"
 
