@@ -11,6 +11,7 @@
 
 #include "gemm.hpp"
 #include "hybridnav/core/error.hpp"
+#include "hybridnav/nn/limits.hpp"
 
 namespace hybridnav::nn {
 namespace {
@@ -182,8 +183,9 @@ BasicMlp<Scalar>::BasicMlp(int input_dim, std::vector<Layer> layers, core::Rng& 
 
 template <class Scalar>
 void BasicMlp<Scalar>::build() {
-  if (input_dim_ < 1)
-    throw InputError("network input dimension must be >= 1, got " + std::to_string(input_dim_));
+  if (input_dim_ < 1 || input_dim_ > kMaxRows)
+    throw InputError("network input dimension must be in [1, " + std::to_string(kMaxRows) +
+                     "], got " + std::to_string(input_dim_));
   if (layers_.empty()) throw InputError("network needs at least one layer");
   int dim = input_dim_;
   Eigen::Index offset = 0;
@@ -196,8 +198,9 @@ void BasicMlp<Scalar>::build() {
         [&](const auto& layer) {
           using T = std::decay_t<decltype(layer)>;
           if constexpr (std::is_same_v<T, Linear>) {
-            require(layer.out_features >= 1, li, "Linear",
-                    "out_features must be >= 1, got " + std::to_string(layer.out_features));
+            require(layer.out_features >= 1 && layer.out_features <= kMaxLayerWidth, li, "Linear",
+                    "out_features must be in [1, " + std::to_string(kMaxLayerWidth) + "], got " +
+                        std::to_string(layer.out_features));
             op.kind = Kind::Linear;
             op.out = layer.out_features;
             op.w = offset;
@@ -208,6 +211,12 @@ void BasicMlp<Scalar>::build() {
             require(layer.in_channels >= 1 && layer.out_channels >= 1 && layer.kernel >= 1 &&
                         layer.stride >= 1 && layer.passthrough >= 0,
                     li, kind, "channels, kernel and stride must be >= 1 and passthrough >= 0");
+            require(layer.in_channels <= kMaxLayerWidth && layer.out_channels <= kMaxLayerWidth, li,
+                    kind,
+                    "in_channels and out_channels must be at most " +
+                        std::to_string(kMaxLayerWidth) + ", got " +
+                        std::to_string(layer.in_channels) + " and " +
+                        std::to_string(layer.out_channels));
             const int scan = dim - layer.passthrough;
             require(scan > 0 && scan % layer.in_channels == 0, li, kind,
                     "input of " + std::to_string(dim) + " rows minus passthrough " +
@@ -227,6 +236,9 @@ void BasicMlp<Scalar>::build() {
             op.stride = layer.stride;
             op.pass = layer.passthrough;
             op.len_out = (op.len - op.kernel) / op.stride + 1;
+            require(std::int64_t{op.c_out} * op.len_out + op.pass <= kMaxRows, li, kind,
+                    "output of " + std::to_string(std::int64_t{op.c_out} * op.len_out + op.pass) +
+                        " rows exceeds the limit of " + std::to_string(kMaxRows));
             op.act = layer.activation;
             op.slope = static_cast<Scalar>(layer.negative_slope);
             op.out = op.c_out * op.len_out + op.pass;
@@ -249,6 +261,9 @@ void BasicMlp<Scalar>::build() {
           }
         },
         layers_[li]);
+    require(offset <= kMaxNetworkParameters, li, "network",
+            std::to_string(offset) + " parameters so far exceed the limit of " +
+                std::to_string(kMaxNetworkParameters));
     dim = op.out;
     ops_.push_back(op);
   }

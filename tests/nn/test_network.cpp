@@ -6,6 +6,7 @@
 #include "hybridnav/core/error.hpp"
 #include "hybridnav/core/random.hpp"
 #include "hybridnav/nn/network.hpp"
+#include "hybridnav/nn/network_io.hpp"
 
 using namespace hybridnav::nn;
 using hybridnav::core::InputError;
@@ -273,4 +274,32 @@ TEST(NetworkGradients, BackwardWithInputGradientEqualsBothPasses) {
   const Eigen::MatrixXd dx_b = net.backwardWithInputGradient(dy, b, grads_b);
   EXPECT_EQ(grads_a, grads_b);
   EXPECT_EQ(dx_a, dx_b);
+}
+
+TEST(NetworkLimits, ArchitecturesBeyondTheSizeLimitsAreRefusedBeforeAnythingIsAllocated) {
+  // As a policy file's metadata could declare them: a layer of 10^9 outputs, a convolution
+  // of 10^6 channels, two 16,384-wide layers (2^28 weights, above 2^26), an input of 2^21 rows.
+  const auto refused = [](const std::string& json, const std::string& says) {
+    try {
+      networkFromArchitecture(json, "p.safetensors");
+      ADD_FAILURE() << "accepted " << json;
+    } catch (const hybridnav::core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  refused(R"({"input_dim":4,"layers":[{"type":"Linear","out_features":1000000000}]})",
+          "out_features must be in [1, 16384], got 1000000000");
+  refused(
+      R"({"input_dim":64,"layers":[{"type":"Conv1d","in_channels":1,"out_channels":1000000,)"
+      R"("kernel_size":3,"stride":1,"passthrough":0,"activation":"ReLU","negative_slope":0.01}]})",
+      "in_channels and out_channels must be at most 16384");
+  refused(R"({"input_dim":16384,"layers":[{"type":"Linear","out_features":16384}]})",
+          "parameters so far exceed the limit of 67108864");
+  refused(R"({"input_dim":2097152,"layers":[{"type":"Linear","out_features":1}]})",
+          "network input dimension must be in [1, 1048576]");
+  // At the width limit itself a layer is built.
+  EXPECT_EQ(networkFromArchitecture(
+                R"({"input_dim":4,"layers":[{"type":"Linear","out_features":16384}]})", "ok")
+                .outputDim(),
+            16384);
 }

@@ -14,5 +14,8 @@ inline constexpr int kMaxLayerWidth = 16'384;
 inline constexpr std::int64_t kMaxNetworkParameters = std::int64_t{1} << 26;
 /// \brief Batch size times the summed layer outputs of one network (2^27 floats: 512 MB).
 inline constexpr std::int64_t kMaxBatchActivations = std::int64_t{1} << 27;
+/// \brief Rows of a network's input and of any layer's output (a Conv1d stage's channels
+/// times its length).
+inline constexpr int kMaxRows = 1 << 20;
 
 }  // namespace hybridnav::nn
