@@ -1,6 +1,7 @@
 #include "cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cctype>
 
 #include <algorithm>
 #include <charconv>
@@ -118,10 +119,20 @@ std::optional<std::string> outputFileProblem(const std::filesystem::path& file) 
 }
 
 void Args::requireOutputFolders(std::initializer_list<const char*> names) const {
-  for (const char* name : names)
-    if (has(name))
-      if (const auto problem = outputFileProblem(get(name)))
-        throw UsageError("option --" + std::string(name) + ": " + *problem);
+  for (const char* name : names) {
+    if (!has(name)) continue;
+    if (const auto problem = outputFileProblem(get(name)))
+      throw UsageError("option --" + std::string(name) + ": " + *problem);
+    // A picture's name says its format: --png writes PNG bytes, --svg SVG.
+    for (const std::string format : {"png", "svg"}) {
+      if (name != format) continue;
+      std::string ext = std::filesystem::path(get(name)).extension().string();
+      for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (ext != "." + format)
+        throw UsageError("option --" + format + ": " + core::quote(get(name)) + " must end in ." +
+                         format + " (the file is written as " + format + ")");
+    }
+  }
 }
 
 namespace {

@@ -134,6 +134,10 @@ sed 's/beams: 360/beams: 180/' "$src/data/scenes/office_01.yaml" >"$tmp/office_1
 expect_bad_input lidar-mismatch navigate --scene "$tmp/office_180.yaml" \
   --policy "$src/data/policies/td3_clean.safetensors"
 expect_bad_input unknown-controller navigate --scene "$scene" --controller teleport
+# A picture's file name says its format.
+expect_bad_input png-extension render --scene "$scene" --png "$tmp/render.jpg"
+expect_contains png-extension-message "$tmp/err" "must end in .png"
+expect_bad_input svg-extension render --scene "$scene" --svg "$tmp/render.png"
 expect_bad_input unknown-planner navigate --scene "$scene" --planner warp
 # --- soak: a short one, simulator steps and navigation legs on the method's navigator
 "$hn" soak --sim-steps 2000 --legs 10 --json >"$tmp/soak.json" 2>"$tmp/err" ||
