@@ -358,22 +358,9 @@ TrainerResult AppoTrainer::run(const ProgressCallback& progress) {
   };
   hooks.csv_row = [&](const TrainerStatus& s) {
     using detail::csvCell;
-    const auto rate = [&](double v) { return s.mean_return ? std::optional(v) : std::nullopt; };
-    return std::vector<std::string>{
-        std::to_string(s.step),
-        csvCell(s.mean_return),
-        csvCell(rate(s.success_rate)),
-        csvCell(rate(s.collision_rate)),
-        csvCell(rate(s.timeout_rate)),
-        std::to_string(version_),
-        csvCell(s.actor_loss),
-        csvCell(s.critic_loss),
-        csvCell(s.entropy),
-        csvCell(s.approx_kl),
-        csvCell(s.clip_fraction),
-        csvCell(s.steps_per_s),
-        csvCell(s.evaluation ? std::optional(s.evaluation->mean_return) : std::nullopt),
-        csvCell(s.evaluation ? std::optional(s.evaluation->success_rate) : std::nullopt)};
+    return detail::statusRow(
+        s, {std::to_string(version_), csvCell(s.actor_loss), csvCell(s.critic_loss),
+            csvCell(s.entropy), csvCell(s.approx_kl), csvCell(s.clip_fraction)});
   };
   hooks.after_report = [&] { log_sums_ = {}; };
   hooks.save_checkpoint = [&](const std::filesystem::path& p) { saveCheckpoint(p); };

@@ -36,18 +36,7 @@ constexpr const char* kCsvHeader =
 
 std::vector<std::string> csvRow(const TrainerStatus& s) {
   using detail::csvCell;
-  std::optional<double> eval_return, eval_success;
-  if (s.evaluation) {
-    eval_return = s.evaluation->mean_return;
-    eval_success = s.evaluation->success_rate;
-  }
-  const auto rate = [&](double v) { return s.mean_return ? std::optional(v) : std::nullopt; };
-  return {std::to_string(s.step),        csvCell(s.mean_return),
-          csvCell(rate(s.success_rate)), csvCell(rate(s.collision_rate)),
-          csvCell(rate(s.timeout_rate)), csvCell(s.mean_q),
-          csvCell(s.actor_loss),         csvCell(s.critic_loss),
-          csvCell(s.steps_per_s),        csvCell(eval_return),
-          csvCell(eval_success)};
+  return detail::statusRow(s, {csvCell(s.mean_q), csvCell(s.actor_loss), csvCell(s.critic_loss)});
 }
 
 core::Rng seedStreams(const TrainingConfig& config) {

@@ -202,4 +202,16 @@ void readRunState(const nn::SafeTensors& st, const std::string& where, Environme
   window.assign(std::move(episodes));
 }
 
+std::vector<std::string> statusRow(const TrainerStatus& s, std::vector<std::string> middle) {
+  const auto rate = [&](double v) { return s.mean_return ? std::optional(v) : std::nullopt; };
+  std::vector<std::string> row{std::to_string(s.step), csvCell(s.mean_return),
+                               csvCell(rate(s.success_rate)), csvCell(rate(s.collision_rate)),
+                               csvCell(rate(s.timeout_rate))};
+  for (std::string& cell : middle) row.push_back(std::move(cell));
+  row.push_back(csvCell(s.steps_per_s));
+  row.push_back(csvCell(s.evaluation ? std::optional(s.evaluation->mean_return) : std::nullopt));
+  row.push_back(csvCell(s.evaluation ? std::optional(s.evaluation->success_rate) : std::nullopt));
+  return row;
+}
+
 }  // namespace hybridnav::learning::detail

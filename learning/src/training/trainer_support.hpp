@@ -60,6 +60,10 @@ std::vector<core::Rng> slotStreams(core::Rng& seeds, int envs);
 inline bool reached(std::int64_t before, std::int64_t now, std::int64_t every) {
   return every > 0 && now / every != before / every;
 }
+/// A CSV row of a report: step, episode return, success, collision and timeout rates (empty
+/// while no episode finished), then the algorithm's `middle` cells, then steps_per_s,
+/// eval_return and eval_success (empty when not evaluated).
+std::vector<std::string> statusRow(const TrainerStatus& s, std::vector<std::string> middle);
 /// The means of PPO's losses since the last report (nothing while no update ran).
 void fillPpoLosses(const PpoLossSums& sums, TrainerStatus& s);
 /// Timing fields of a report: rate over the interval, ETA, elapsed time.
