@@ -50,8 +50,12 @@ function(hybridnav_sanitizer_defaults target)
 endfunction()
 
 # hybridnav_sanitizer_interface(<target>): the link options a consumer of <target> needs.
+# A sanitized library is used by programs compiled the same way: the runtimes at link time,
+# and the flags at compile time too (Eigen allocates differently under ASan, so a matrix made
+# in a sanitized library and freed in a program compiled without it is a bad free).
 function(hybridnav_sanitizer_interface target)
   if(HYBRIDNAV_SANITIZER_FLAGS)
+    target_compile_options(${target} INTERFACE ${HYBRIDNAV_SANITIZER_FLAGS})
     target_link_options(${target} INTERFACE ${HYBRIDNAV_SANITIZER_FLAGS})
   endif()
 endfunction()

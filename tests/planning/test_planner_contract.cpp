@@ -138,7 +138,10 @@ class PlannerContract : public ::testing::Test {
     if (Factory::kComplete)
       EXPECT_EQ(r.status, PlanStatus::NoPath);
     else
-      EXPECT_TRUE(r.status == PlanStatus::NoPath || r.status == PlanStatus::Timeout)
+      // A sampling planner ends when its work budget is spent (timeout) or, on a slow or
+      // loaded machine (a sanitizer build), at the wall-clock cap first (time_cap).
+      EXPECT_TRUE(r.status == PlanStatus::NoPath || r.status == PlanStatus::Timeout ||
+                  r.status == PlanStatus::TimeCap)
           << toString(r.status);
   }
 };
