@@ -2,7 +2,6 @@
 #include "hybridnav/learning/training/ppo_trainer.hpp"
 #include <algorithm>
 #include <cstring>
-#include <numeric>
 
 #include "hybridnav/core/atomic_file.hpp"
 #include "hybridnav/core/error.hpp"

@@ -1,7 +1,6 @@
 // The training loop: collection, updates, evaluation, statistics and the CSV log.
 #include "hybridnav/learning/training/td3_trainer.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -19,7 +18,6 @@ using core::InputError;
 using detail::buildEnvironment;
 using detail::checkedHandle;
 using detail::localRollouts;
-using detail::secondsSince;
 using detail::validated;
 
 namespace {
